@@ -1,0 +1,40 @@
+//! Embeds the default model file and every bone mesh under `assets/` into the library, so the
+//! binary works from any directory.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+fn main() {
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    let bones = assets.join("bones");
+    println!("cargo:rerun-if-changed={}", bones.display());
+    println!(
+        "cargo:rerun-if-changed={}",
+        assets.join("hand/model.yaml").display()
+    );
+    let mut names: Vec<String> = std::fs::read_dir(&bones)
+        .map(|dir| {
+            dir.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".obj"))
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    let mut code = String::from(
+        "/// Bone meshes shipped in `assets/bones/`, by their path relative to the model file.\n",
+    );
+    code.push_str("pub(crate) static EMBEDDED_MESHES: &[(&str, &str)] = &[\n");
+    for name in &names {
+        let path = bones.join(name);
+        println!("cargo:rerun-if-changed={}", path.display());
+        let _ = writeln!(
+            code,
+            "    (\"../bones/{name}\", include_str!({:?})),",
+            path.display().to_string()
+        );
+    }
+    code.push_str("];\n");
+    let out = Path::new(&std::env::var("OUT_DIR").unwrap()).join("embedded_meshes.rs");
+    std::fs::write(out, code).unwrap();
+}

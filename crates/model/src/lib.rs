@@ -1,0 +1,32 @@
+//! The hand and forearm anatomy as data.
+//!
+//! A [`Model`] holds the 30 bones of the thesis's Table B.1 grouped into rigid bodies, the
+//! hinge joints between those bodies, and the muscles of Appendix C as ordered control points
+//! riding on bones. The muscle geometry is the thesis's endpoint-interpolating uniform cubic
+//! B-spline ([`SplinePath`]). Bone meshes are OBJ files ([`Mesh`]); [`mass`] turns their
+//! volumes into masses and inertias. There is no physics and no GPU code here.
+//!
+//! ```
+//! let model = hand_model::default_model().unwrap();
+//! assert_eq!(model.dof(), 16);
+//! let m = &model.muscles[model.muscle("mla005k").unwrap()];
+//! assert!((m.rest_length - 514.961).abs() < 0.05);
+//! ```
+#![deny(missing_docs)]
+
+pub mod diagnostic;
+mod embedded;
+pub mod mass;
+pub mod mesh;
+mod model;
+pub mod pose;
+pub mod schema;
+pub mod spline;
+
+pub use diagnostic::InputError;
+pub use embedded::{DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes};
+pub use mesh::Mesh;
+pub use model::{
+    Body, BodyId, Bone, BoneId, ControlPoint, Joint, JointRef, Model, Muscle, MuscleGroup, MuscleId,
+};
+pub use spline::SplinePath;

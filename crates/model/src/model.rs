@@ -1,0 +1,529 @@
+//! The validated anatomy: bones, rigid bodies, joints, muscles and muscle groups.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use serde_saphyr::Spanned;
+
+use crate::diagnostic::{InputError, SourcePos, parse_yaml, suggestion};
+use crate::schema::{HillEntry, ModelFile};
+use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
+
+/// Index of a bone in [`Model::bones`].
+pub type BoneId = usize;
+/// Index of a rigid body in [`Model::bodies`].
+pub type BodyId = usize;
+/// Index of a muscle in [`Model::muscles`].
+pub type MuscleId = usize;
+
+/// One bone: part of exactly one rigid body, drawn with one mesh.
+#[derive(Clone, Debug)]
+pub struct Bone {
+    /// Name from Table B.1 (`lsul003` ...).
+    pub name: String,
+    /// The rigid body it belongs to.
+    pub body: BodyId,
+    /// What the bone is, in words (`Index : Proximal Phalanx`).
+    pub part: String,
+    /// Table B.1's pivot (mm).
+    pub pivot: Vec3,
+    /// The mesh path as written in the model file (relative to it).
+    pub mesh: String,
+}
+
+/// A hinge: one rotational degree of freedom between a body and its parent.
+#[derive(Clone, Debug)]
+pub struct Joint {
+    /// Name (`index.mcp`, `wrist.flexion` ...).
+    pub name: String,
+    /// A point on the axis, in rest-pose world coordinates (mm).
+    pub position: Vec3,
+    /// Unit axis; a positive angle is flexion (radial deviation for `wrist.abduction`).
+    pub axis: Vec3,
+    /// Lower and upper limit, degrees from the rest pose.
+    pub range_deg: [f32; 2],
+}
+
+/// A rigid body: a set of bones moving together.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Name (`forearm`, `palm`, `index.proximal` ...).
+    pub name: String,
+    /// The body it is jointed to; `None` for the fixed root (the forearm).
+    pub parent: Option<BodyId>,
+    /// The hinges from the parent to this body, applied parent-side first (two for the wrist).
+    pub joints: Vec<Joint>,
+    /// Its bones.
+    pub bones: Vec<BoneId>,
+}
+
+/// A muscle control point riding on a bone.
+#[derive(Clone, Copy, Debug)]
+pub struct ControlPoint {
+    /// The bone it moves with.
+    pub bone: BoneId,
+    /// That bone's body.
+    pub body: BodyId,
+    /// Rest-pose position (mm).
+    pub rest: Vec3,
+}
+
+/// A muscle: an ordered path of control points from insertion to origin.
+#[derive(Clone, Debug)]
+pub struct Muscle {
+    /// Id (`mla005k` ...).
+    pub id: String,
+    /// Control points, insertion first (the order of Appendix C).
+    pub points: Vec<ControlPoint>,
+    /// The B-spline layout over those points.
+    pub path: SplinePath,
+    /// Length in the rest pose (mm).
+    pub rest_length: f32,
+    /// Hill parameters set in the model file, overriding the simulator's defaults.
+    pub hill: HillEntry,
+}
+
+impl Muscle {
+    /// The body of the last control point (the proximal attachment).
+    pub fn origin_body(&self) -> BodyId {
+        self.points[self.points.len() - 1].body
+    }
+
+    /// The body of the first control point (the distal attachment).
+    pub fn insertion_body(&self) -> BodyId {
+        self.points[0].body
+    }
+
+    /// Rest positions of the control points.
+    pub fn rest_points(&self) -> Vec<Vec3> {
+        self.points.iter().map(|p| p.rest).collect()
+    }
+}
+
+/// A named set of muscles.
+#[derive(Clone, Debug)]
+pub struct MuscleGroup {
+    /// Name (`index.flexors` ...).
+    pub name: String,
+    /// Members.
+    pub muscles: Vec<MuscleId>,
+}
+
+/// The whole validated model.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// A label for the model.
+    pub name: String,
+    /// Where it came from (a path, or a label for the embedded default).
+    pub source: PathBuf,
+    /// Bone density (kg/mm^3).
+    pub bone_density: f32,
+    /// All bones.
+    pub bones: Vec<Bone>,
+    /// All bodies, parents before children; body 0 is the fixed root.
+    pub bodies: Vec<Body>,
+    /// All muscles.
+    pub muscles: Vec<Muscle>,
+    /// All named groups.
+    pub groups: Vec<MuscleGroup>,
+}
+
+/// A joint's place in the model: its body and its index among that body's joints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JointRef {
+    /// The child body the joint moves.
+    pub body: BodyId,
+    /// Which of that body's joints (0 or 1).
+    pub axis: usize,
+}
+
+impl Model {
+    /// Parses and validates a model from YAML text; `file` names it in errors.
+    pub fn from_yaml(file: &Path, text: &str) -> Result<Self, InputError> {
+        let raw: ModelFile = parse_yaml(file, text)?;
+        Builder { file }.build(raw)
+    }
+
+    /// Reads and validates a model file.
+    pub fn load(path: &Path) -> Result<Self, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            InputError::new(
+                path,
+                SourcePos::default(),
+                "",
+                format!("cannot read the model file: {e}"),
+            )
+        })?;
+        Self::from_yaml(path, &text)
+    }
+
+    /// Every joint in body order, with where it sits.
+    pub fn joints(&self) -> impl Iterator<Item = (JointRef, &Joint)> {
+        self.bodies.iter().enumerate().flat_map(|(body, b)| {
+            b.joints
+                .iter()
+                .enumerate()
+                .map(move |(axis, j)| (JointRef { body, axis }, j))
+        })
+    }
+
+    /// The number of degrees of freedom (one per hinge).
+    pub fn dof(&self) -> usize {
+        self.bodies.iter().map(|b| b.joints.len()).sum()
+    }
+
+    /// The joint with this name.
+    pub fn joint(&self, name: &str) -> Option<(JointRef, &Joint)> {
+        self.joints().find(|(_, j)| j.name == name)
+    }
+
+    /// The muscle with this id.
+    pub fn muscle(&self, id: &str) -> Option<MuscleId> {
+        self.muscles.iter().position(|m| m.id == id)
+    }
+
+    /// The group with this name.
+    pub fn group(&self, name: &str) -> Option<&MuscleGroup> {
+        self.groups.iter().find(|g| g.name == name)
+    }
+
+    /// The names of the groups a muscle belongs to, in model order.
+    pub fn groups_of(&self, muscle: MuscleId) -> Vec<&str> {
+        self.groups
+            .iter()
+            .filter(|g| g.muscles.contains(&muscle))
+            .map(|g| g.name.as_str())
+            .collect()
+    }
+
+    /// Whether `ancestor` is `body` or lies on the path from `body` to the root.
+    pub fn is_ancestor(&self, ancestor: BodyId, mut body: BodyId) -> bool {
+        loop {
+            if body == ancestor {
+                return true;
+            }
+            match self.bodies[body].parent {
+                Some(p) => body = p,
+                None => return false,
+            }
+        }
+    }
+}
+
+/// Turns a parsed [`ModelFile`] into a [`Model`], reporting the first problem found.
+struct Builder<'a> {
+    file: &'a Path,
+}
+
+impl Builder<'_> {
+    fn err<T>(&self, at: &Spanned<T>, field: String, message: impl Into<String>) -> InputError {
+        InputError::new(self.file, SourcePos::of(at), field, message)
+    }
+
+    fn build(&self, raw: ModelFile) -> Result<Model, InputError> {
+        if !(raw.bone_density.value.is_finite() && raw.bone_density.value > 0.0) {
+            return Err(self.err(
+                &raw.bone_density,
+                "bone_density".into(),
+                "must be a positive density in kg/mm^3 (bone is about 1.9e-6)",
+            ));
+        }
+        let mut bodies = self.bodies(&raw)?;
+        let body_index: HashMap<&str, BodyId> = raw
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| (b.name.value.as_str(), i))
+            .collect();
+        let bones = self.bones(&raw, &body_index)?;
+        for (i, bone) in bones.iter().enumerate() {
+            bodies[bone.body].bones.push(i);
+        }
+        if let Some((i, empty)) = bodies.iter().enumerate().find(|(_, b)| b.bones.is_empty()) {
+            return Err(self.err(
+                &raw.bodies[i].name,
+                format!("bodies[{i}]"),
+                format!(
+                    "body `{}` has no bones; every body needs at least one",
+                    empty.name
+                ),
+            ));
+        }
+        let muscles = self.muscles(&raw, &bones)?;
+        let groups = self.groups(&raw, &muscles)?;
+        Ok(Model {
+            name: raw.name,
+            source: self.file.to_path_buf(),
+            bone_density: raw.bone_density.value,
+            bones,
+            bodies,
+            muscles,
+            groups,
+        })
+    }
+
+    fn bodies(&self, raw: &ModelFile) -> Result<Vec<Body>, InputError> {
+        let mut index: HashMap<&str, BodyId> = HashMap::new();
+        let mut joint_names: HashMap<&str, ()> = HashMap::new();
+        let mut bodies = Vec::with_capacity(raw.bodies.len());
+        for (i, entry) in raw.bodies.iter().enumerate() {
+            let name = entry.name.value.as_str();
+            if index.insert(name, i).is_some() {
+                return Err(self.err(
+                    &entry.name,
+                    format!("bodies[{i}].name"),
+                    format!("duplicate body name `{name}`"),
+                ));
+            }
+            let parent = match &entry.parent {
+                None if i == 0 => None,
+                None => {
+                    return Err(self.err(
+                        &entry.name,
+                        format!("bodies[{i}].parent"),
+                        format!(
+                            "body `{name}` needs a parent: only the first body is the fixed root"
+                        ),
+                    ));
+                }
+                Some(p) if i == 0 => {
+                    return Err(self.err(
+                        p,
+                        format!("bodies[{i}].parent"),
+                        "the first body is the fixed root and has no parent",
+                    ));
+                }
+                Some(p) => match index.get(p.value.as_str()) {
+                    Some(&parent) if parent != i => Some(parent),
+                    _ => {
+                        let earlier = raw.bodies[..i].iter().map(|b| b.name.value.as_str());
+                        return Err(self.err(
+                            p,
+                            format!("bodies[{i}].parent"),
+                            format!(
+                                "unknown parent body `{}`: a parent must be listed before its child{}",
+                                p.value,
+                                suggestion(&p.value, earlier)
+                            ),
+                        ));
+                    }
+                },
+            };
+            let joints = entry.joints.as_ref().map_or(&[][..], |j| &j.value[..]);
+            let expected = if parent.is_some() { 1..=2 } else { 0..=0 };
+            if !expected.contains(&joints.len()) {
+                let message = if parent.is_some() {
+                    format!(
+                        "body `{name}` has {} joints; a jointed body needs one or two hinge axes",
+                        joints.len()
+                    )
+                } else {
+                    "the fixed root body cannot have joints".to_string()
+                };
+                let at = entry
+                    .joints
+                    .as_ref()
+                    .map_or(SourcePos::of(&entry.name), SourcePos::of);
+                return Err(InputError::new(
+                    self.file,
+                    at,
+                    format!("bodies[{i}].joints"),
+                    message,
+                ));
+            }
+            let mut built = Vec::with_capacity(joints.len());
+            for (k, j) in joints.iter().enumerate() {
+                let field = format!("bodies[{i}].joints[{k}]");
+                if joint_names.insert(j.name.value.as_str(), ()).is_some() {
+                    return Err(self.err(
+                        &j.name,
+                        format!("{field}.name"),
+                        format!("duplicate joint name `{}`", j.name.value),
+                    ));
+                }
+                let axis = Vec3::from(j.axis.value);
+                if !axis.is_finite() || axis.length() < 1e-6 {
+                    return Err(self.err(
+                        &j.axis,
+                        format!("{field}.axis"),
+                        "must be a non-zero direction [x, y, z]",
+                    ));
+                }
+                let [lo, hi] = j.range.value;
+                if !(lo.is_finite() && hi.is_finite() && lo <= 0.0 && 0.0 <= hi && lo < hi) {
+                    return Err(self.err(
+                        &j.range,
+                        format!("{field}.range"),
+                        format!("[{lo}, {hi}] is not a valid range: need [low, high] degrees with low <= 0 <= high, low < high (the rest pose is 0)"),
+                    ));
+                }
+                built.push(Joint {
+                    name: j.name.value.clone(),
+                    position: Vec3::from(j.position),
+                    axis: axis.normalize(),
+                    range_deg: [lo, hi],
+                });
+            }
+            bodies.push(Body {
+                name: name.to_string(),
+                parent,
+                joints: built,
+                bones: Vec::new(),
+            });
+        }
+        if bodies.is_empty() {
+            return Err(InputError::new(
+                self.file,
+                SourcePos::default(),
+                "bodies",
+                "the model needs at least one body",
+            ));
+        }
+        Ok(bodies)
+    }
+
+    fn bones(
+        &self,
+        raw: &ModelFile,
+        body_index: &HashMap<&str, BodyId>,
+    ) -> Result<Vec<Bone>, InputError> {
+        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut bones = Vec::with_capacity(raw.bones.len());
+        for (i, entry) in raw.bones.iter().enumerate() {
+            let name = entry.name.value.as_str();
+            if seen.insert(name, ()).is_some() {
+                return Err(self.err(
+                    &entry.name,
+                    format!("bones[{i}].name"),
+                    format!("duplicate bone name `{name}`"),
+                ));
+            }
+            let Some(&body) = body_index.get(entry.body.value.as_str()) else {
+                return Err(self.err(
+                    &entry.body,
+                    format!("bones[{i}].body"),
+                    format!(
+                        "unknown body `{}`{}",
+                        entry.body.value,
+                        suggestion(&entry.body.value, body_index.keys().copied())
+                    ),
+                ));
+            };
+            if entry.mesh.value.trim().is_empty() {
+                return Err(self.err(
+                    &entry.mesh,
+                    format!("bones[{i}].mesh"),
+                    "must name an OBJ file",
+                ));
+            }
+            bones.push(Bone {
+                name: name.to_string(),
+                body,
+                part: entry.part.clone(),
+                pivot: Vec3::from(entry.pivot),
+                mesh: entry.mesh.value.clone(),
+            });
+        }
+        Ok(bones)
+    }
+
+    fn muscles(&self, raw: &ModelFile, bones: &[Bone]) -> Result<Vec<Muscle>, InputError> {
+        let bone_index: HashMap<&str, BoneId> = bones
+            .iter()
+            .enumerate()
+            .map(|(i, b)| (b.name.as_str(), i))
+            .collect();
+        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut muscles = Vec::with_capacity(raw.muscles.value.len());
+        for (i, entry) in raw.muscles.value.iter().enumerate() {
+            let id = entry.id.value.as_str();
+            if seen.insert(id, ()).is_some() {
+                return Err(self.err(
+                    &entry.id,
+                    format!("muscles[{i}].id"),
+                    format!("duplicate muscle id `{id}`"),
+                ));
+            }
+            let count = entry.points.value.len();
+            let Some(path) = SplinePath::new(count) else {
+                return Err(self.err(
+                    &entry.points,
+                    format!("muscles[{i}].points"),
+                    format!("muscle `{id}` has {count} control points; a cubic B-spline needs at least {MIN_CONTROL_POINTS}"),
+                ));
+            };
+            let mut points = Vec::with_capacity(count);
+            for (k, p) in entry.points.value.iter().enumerate() {
+                let Some(&bone) = bone_index.get(p.bone.value.as_str()) else {
+                    return Err(self.err(
+                        &p.bone,
+                        format!("muscles[{i}].points[{k}].bone"),
+                        format!(
+                            "unknown bone `{}`{}",
+                            p.bone.value,
+                            suggestion(&p.bone.value, bone_index.keys().copied())
+                        ),
+                    ));
+                };
+                points.push(ControlPoint {
+                    bone,
+                    body: bones[bone].body,
+                    rest: Vec3::from(p.at),
+                });
+            }
+            let rest: Vec<Vec3> = points.iter().map(|p| p.rest).collect();
+            let rest_length = path.length(&rest);
+            muscles.push(Muscle {
+                id: id.to_string(),
+                points,
+                path,
+                rest_length,
+                hill: entry.hill.unwrap_or_default(),
+            });
+        }
+        Ok(muscles)
+    }
+
+    fn groups(&self, raw: &ModelFile, muscles: &[Muscle]) -> Result<Vec<MuscleGroup>, InputError> {
+        let muscle_index: HashMap<&str, MuscleId> = muscles
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (m.id.as_str(), i))
+            .collect();
+        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut groups = Vec::with_capacity(raw.groups.len());
+        for (i, entry) in raw.groups.iter().enumerate() {
+            let name = entry.name.value.as_str();
+            if seen.insert(name, ()).is_some() || muscle_index.contains_key(name) {
+                return Err(self.err(
+                    &entry.name,
+                    format!("groups[{i}].name"),
+                    format!(
+                        "`{name}` is already a muscle or group name; group names must be unique"
+                    ),
+                ));
+            }
+            let mut members = Vec::with_capacity(entry.muscles.len());
+            for (k, m) in entry.muscles.iter().enumerate() {
+                let Some(&id) = muscle_index.get(m.value.as_str()) else {
+                    return Err(self.err(
+                        m,
+                        format!("groups[{i}].muscles[{k}]"),
+                        format!(
+                            "unknown muscle `{}`{}",
+                            m.value,
+                            suggestion(&m.value, muscle_index.keys().copied())
+                        ),
+                    ));
+                };
+                members.push(id);
+            }
+            groups.push(MuscleGroup {
+                name: name.to_string(),
+                muscles: members,
+            });
+        }
+        Ok(groups)
+    }
+}

@@ -1,0 +1,108 @@
+//! Kinematics: where bodies and control points are for given joint angles.
+
+use glam::{Quat, Vec3};
+
+use crate::model::{Model, Muscle};
+
+/// A rigid motion `p -> rotation * p + translation`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidTransform {
+    /// The rotation.
+    pub rotation: Quat,
+    /// The translation applied after rotating (mm).
+    pub translation: Vec3,
+}
+
+impl RigidTransform {
+    /// The identity motion.
+    pub const IDENTITY: Self = Self {
+        rotation: Quat::IDENTITY,
+        translation: Vec3::ZERO,
+    };
+
+    /// A rotation by `angle` radians about the line through `point` along unit `axis`.
+    pub fn about_axis(point: Vec3, axis: Vec3, angle: f32) -> Self {
+        let rotation = Quat::from_axis_angle(axis, angle);
+        Self {
+            rotation,
+            translation: point - rotation * point,
+        }
+    }
+
+    /// Moves a point.
+    pub fn apply(&self, p: Vec3) -> Vec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// `self` after `other`: the motion that applies `other` first.
+    pub fn then_after(&self, other: &Self) -> Self {
+        Self {
+            rotation: self.rotation * other.rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+}
+
+/// Each body's motion away from the rest pose for the given joint angles (radians, in the
+/// order of [`Model::joints`]). The root stays put.
+pub fn body_transforms(model: &Model, angles: &[f32]) -> Vec<RigidTransform> {
+    let mut out = Vec::with_capacity(model.bodies.len());
+    let mut next = 0;
+    for body in &model.bodies {
+        let mut t = body.parent.map_or(RigidTransform::IDENTITY, |p| out[p]);
+        for joint in &body.joints {
+            let angle = angles.get(next).copied().unwrap_or(0.0);
+            next += 1;
+            // Joint frames are defined in the rest pose, so a child's hinge is moved by the
+            // parent's motion before it turns.
+            t = t.then_after(&RigidTransform::about_axis(
+                joint.position,
+                joint.axis,
+                angle,
+            ));
+        }
+        out.push(t);
+    }
+    out
+}
+
+/// The world positions of a muscle's control points with the bodies moved by `transforms`.
+pub fn muscle_points(muscle: &Muscle, transforms: &[RigidTransform], out: &mut Vec<Vec3>) {
+    out.clear();
+    out.extend(
+        muscle
+            .points
+            .iter()
+            .map(|p| transforms[p.body].apply(p.rest)),
+    );
+}
+
+/// A muscle's length at the given joint angles.
+pub fn muscle_length(model: &Model, muscle: &Muscle, angles: &[f32]) -> f32 {
+    let transforms = body_transforms(model, angles);
+    let mut points = Vec::new();
+    muscle_points(muscle, &transforms, &mut points);
+    muscle.path.length(&points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_about_a_pivot_keeps_the_pivot() {
+        let pivot = Vec3::new(800.0, -1600.0, 100.0);
+        let t = RigidTransform::about_axis(pivot, Vec3::Y, 0.7);
+        assert!((t.apply(pivot) - pivot).length() < 1e-3);
+        let p = pivot + Vec3::X * 10.0;
+        assert!(((t.apply(p) - pivot).length() - 10.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn composition_applies_right_first() {
+        let a = RigidTransform::about_axis(Vec3::ZERO, Vec3::Z, 0.5);
+        let b = RigidTransform::about_axis(Vec3::X, Vec3::Z, 0.3);
+        let p = Vec3::new(2.0, 1.0, 0.0);
+        assert!((a.then_after(&b).apply(p) - a.apply(b.apply(p))).length() < 1e-5);
+    }
+}

@@ -1,0 +1,118 @@
+//! The model file as written on disk (YAML), before validation.
+//!
+//! Every name and list that validation can reject is wrapped in [`Spanned`] so its error can
+//! point at the line it came from. Unknown keys are errors everywhere.
+
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+/// The whole model file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// A label for the model.
+    pub name: String,
+    /// Density of bone in kg/mm^3, used for masses and inertias from mesh volumes.
+    pub bone_density: Spanned<f32>,
+    /// Every bone: its rigid body, its pivot and its mesh.
+    pub bones: Vec<BoneEntry>,
+    /// The rigid bodies in tree order, the root first.
+    pub bodies: Vec<BodyEntry>,
+    /// The muscles and their control points.
+    pub muscles: Spanned<Vec<MuscleEntry>>,
+    /// Named muscle groups.
+    #[serde(default)]
+    pub groups: Vec<GroupEntry>,
+}
+
+/// One bone of Table B.1.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoneEntry {
+    /// The bone's name (`lsul003` ...).
+    pub name: Spanned<String>,
+    /// The rigid body the bone belongs to.
+    pub body: Spanned<String>,
+    /// What the bone is, in words.
+    #[serde(default)]
+    pub part: String,
+    /// The pivot of Table B.1 (mm).
+    pub pivot: [f32; 3],
+    /// The mesh file, relative to the model file.
+    pub mesh: Spanned<String>,
+}
+
+/// One rigid body.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyEntry {
+    /// The body's name.
+    pub name: Spanned<String>,
+    /// The body it hangs from; absent for the fixed root.
+    #[serde(default)]
+    pub parent: Option<Spanned<String>>,
+    /// The hinge axes connecting it to its parent, applied in order (one or two).
+    #[serde(default)]
+    pub joints: Option<Spanned<Vec<JointEntry>>>,
+}
+
+/// One hinge axis.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointEntry {
+    /// The joint's name (`index.mcp` ...).
+    pub name: Spanned<String>,
+    /// A point on the axis (mm).
+    pub position: [f32; 3],
+    /// The axis direction; positive rotation about it is flexion (or radial deviation).
+    pub axis: Spanned<[f32; 3]>,
+    /// Lower and upper limit in degrees from the rest pose.
+    pub range: Spanned<[f32; 2]>,
+}
+
+/// One muscle.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleEntry {
+    /// The muscle's id (`mla005k` ...).
+    pub id: Spanned<String>,
+    /// Control points from insertion to origin.
+    pub points: Spanned<Vec<PointEntry>>,
+    /// Hill-model parameters overriding the simulator's defaults.
+    #[serde(default)]
+    pub hill: Option<HillEntry>,
+}
+
+/// One control point riding on a bone.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointEntry {
+    /// The bone the point moves with.
+    pub bone: Spanned<String>,
+    /// Its rest position (mm).
+    pub at: [f32; 3],
+}
+
+/// Per-muscle Hill parameters (each optional).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HillEntry {
+    /// Passive elastic scale `k_s` (N).
+    pub k_s: Option<f32>,
+    /// Passive exponential shape `k_c` (dimensionless).
+    pub k_c: Option<f32>,
+    /// Passive damping `k_d` (N per unit strain rate, s).
+    pub k_d: Option<f32>,
+    /// Contractile stiffness `k_max` (N/mm).
+    pub k_max: Option<f32>,
+}
+
+/// A named set of muscles.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroupEntry {
+    /// The group's name (`index.flexors` ...).
+    pub name: Spanned<String>,
+    /// Its muscles' ids.
+    pub muscles: Vec<Spanned<String>>,
+}

@@ -1,0 +1,234 @@
+//! The muscle path: a uniform cubic B-spline with the thesis's endpoint interpolation.
+//!
+//! Equation 3.1 of the thesis blends four consecutive control points per knot interval. To make
+//! the curve start and end exactly at the first and last control point (Section 3.2.1), two
+//! extra intervals are added at each end, with control points `[P0 P0 P0 P1]`, `[P0 P0 P1 P2]`
+//! before the regular intervals and `[Pm-3 Pm-2 Pm-1 Pm-1]`, `[Pm-2 Pm-1 Pm-1 Pm-1]` after
+//! them. A path of `m` points therefore has `m + 1` intervals. The muscle length is the sum of
+//! chord lengths between samples at `t = 0, 0.1, ..., 1` in every interval, as in the thesis.
+//!
+//! The curve is linear in the control points, so every sample and every chord is a fixed
+//! weighted sum of at most four of them. [`SplinePath`] precomputes those weights once per
+//! muscle; evaluating the length and its gradient is then a single pass over the chords.
+
+use glam::Vec3;
+
+/// Samples per knot interval used for the length (t = 0, 0.1, ..., 1 gives 10 chords).
+pub const LENGTH_CHORDS_PER_INTERVAL: usize = 10;
+
+/// The fewest control points a cubic B-spline needs.
+pub const MIN_CONTROL_POINTS: usize = 4;
+
+/// The cubic B-spline basis weights at parameter `t` (equation 3.1).
+pub fn basis(t: f32) -> [f32; 4] {
+    let s = 1.0 - t;
+    let t2 = t * t;
+    let t3 = t2 * t;
+    [
+        s * s * s / 6.0,
+        (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+        (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
+        t3 / 6.0,
+    ]
+}
+
+/// One chord of the length polyline: a weighted sum of control points.
+#[derive(Clone, Copy, Debug)]
+struct Chord {
+    points: [u32; 4],
+    weights: [f32; 4],
+}
+
+/// The control-point index layout of an endpoint-interpolating cubic B-spline over `m` points.
+#[derive(Clone, Debug)]
+pub struct SplinePath {
+    point_count: usize,
+    intervals: Vec<[u32; 4]>,
+    chords: Vec<Chord>,
+}
+
+impl SplinePath {
+    /// The path over `point_count` control points, or `None` when there are fewer than four.
+    pub fn new(point_count: usize) -> Option<Self> {
+        if point_count < MIN_CONTROL_POINTS {
+            return None;
+        }
+        let last = (point_count - 1) as u32;
+        let mut intervals = vec![[0, 0, 0, 1], [0, 0, 1, 2]];
+        intervals.extend((0..=last - 3).map(|i| [i, i + 1, i + 2, i + 3]));
+        intervals.push([last - 2, last - 1, last, last]);
+        intervals.push([last - 1, last, last, last]);
+
+        let step = 1.0 / LENGTH_CHORDS_PER_INTERVAL as f32;
+        let mut chords = Vec::with_capacity(intervals.len() * LENGTH_CHORDS_PER_INTERVAL);
+        for points in &intervals {
+            for k in 0..LENGTH_CHORDS_PER_INTERVAL {
+                let a = basis(k as f32 * step);
+                let b = basis((k + 1) as f32 * step);
+                let weights = [b[0] - a[0], b[1] - a[1], b[2] - a[2], b[3] - a[3]];
+                chords.push(Chord {
+                    points: *points,
+                    weights,
+                });
+            }
+        }
+        Some(Self {
+            point_count,
+            intervals,
+            chords,
+        })
+    }
+
+    /// How many control points the path runs through.
+    pub fn point_count(&self) -> usize {
+        self.point_count
+    }
+
+    /// How many knot intervals the curve has (`point_count + 1`).
+    pub fn interval_count(&self) -> usize {
+        self.intervals.len()
+    }
+
+    /// The muscle length: the summed chord lengths of the sampled curve.
+    pub fn length(&self, points: &[Vec3]) -> f32 {
+        debug_assert_eq!(points.len(), self.point_count);
+        self.chords.iter().map(|c| chord(c, points).length()).sum()
+    }
+
+    /// The length and its gradient with respect to every control point, written to `grad`.
+    ///
+    /// `grad[j]` is `dL/dP_j`: a tension `T` in the muscle pulls control point `j` with force
+    /// `-T * grad[j]`, which by virtual work is exactly the pull of a tendon over pulleys.
+    pub fn length_and_gradient(&self, points: &[Vec3], grad: &mut [Vec3]) -> f32 {
+        debug_assert_eq!(points.len(), self.point_count);
+        debug_assert_eq!(grad.len(), self.point_count);
+        grad.fill(Vec3::ZERO);
+        let mut length = 0.0;
+        for c in &self.chords {
+            let d = chord(c, points);
+            let l = d.length();
+            length += l;
+            if l > 0.0 {
+                let u = d / l;
+                for (&p, &w) in c.points.iter().zip(&c.weights) {
+                    grad[p as usize] += u * w;
+                }
+            }
+        }
+        length
+    }
+
+    /// The unit direction of the curve leaving its first point and arriving at its last point,
+    /// taken from the first and last length chords (the exact end derivative vanishes at the
+    /// interpolated ends, so the chord is the meaningful direction there).
+    pub fn end_tangents(&self, points: &[Vec3]) -> (Vec3, Vec3) {
+        let first = self.chords.first().map(|c| chord(c, points));
+        let last = self.chords.last().map(|c| chord(c, points));
+        (
+            first.unwrap_or(Vec3::X).normalize_or_zero(),
+            last.unwrap_or(Vec3::X).normalize_or_zero(),
+        )
+    }
+
+    /// Points along the whole curve, `steps` per knot interval, from the first control point to
+    /// the last (`interval_count * steps + 1` points), for drawing.
+    pub fn sample(&self, points: &[Vec3], steps: usize, out: &mut Vec<Vec3>) {
+        out.clear();
+        let steps = steps.max(1);
+        let origin = points[0];
+        for (i, idx) in self.intervals.iter().enumerate() {
+            let first = if i == 0 { 0 } else { 1 };
+            for k in first..=steps {
+                let w = basis(k as f32 / steps as f32);
+                let mut p = Vec3::ZERO;
+                for (&j, &wj) in idx.iter().zip(&w) {
+                    p += (points[j as usize] - origin) * wj;
+                }
+                out.push(origin + p);
+            }
+        }
+    }
+}
+
+/// One chord vector. Weights of a chord sum to zero, so differences of control points are
+/// taken against the chord's first point: this keeps f32 precise at world coordinates in the
+/// thousands of millimetres.
+fn chord(c: &Chord, points: &[Vec3]) -> Vec3 {
+    let origin = points[c.points[0] as usize];
+    let mut d = Vec3::ZERO;
+    for (&p, &w) in c.points.iter().zip(&c.weights).skip(1) {
+        d += (points[p as usize] - origin) * w;
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(n: usize) -> Vec<Vec3> {
+        (0..n)
+            .map(|i| Vec3::new(i as f32 * 10.0, 0.0, 0.0))
+            .collect()
+    }
+
+    #[test]
+    fn needs_four_points() {
+        assert!(SplinePath::new(3).is_none());
+        assert_eq!(SplinePath::new(4).unwrap().interval_count(), 5);
+    }
+
+    #[test]
+    fn interpolates_the_end_points() {
+        let pts = vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(5.0, 9.0, 1.0),
+            Vec3::new(11.0, -3.0, 2.0),
+            Vec3::new(20.0, 4.0, -6.0),
+            Vec3::new(31.0, 0.0, 0.0),
+        ];
+        let path = SplinePath::new(pts.len()).unwrap();
+        let mut s = Vec::new();
+        path.sample(&pts, 8, &mut s);
+        assert_eq!(s.len(), path.interval_count() * 8 + 1);
+        assert!((s[0] - pts[0]).length() < 1e-5);
+        assert!((*s.last().unwrap() - pts[4]).length() < 1e-5);
+    }
+
+    #[test]
+    fn straight_line_length_is_its_span() {
+        let pts = line(6);
+        let path = SplinePath::new(6).unwrap();
+        assert!((path.length(&pts) - 50.0).abs() < 1e-3);
+        let (start, end) = path.end_tangents(&pts);
+        assert!((start - Vec3::X).length() < 1e-5 && (end - Vec3::X).length() < 1e-5);
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let mut pts = vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(5.0, 9.0, 1.0),
+            Vec3::new(11.0, -3.0, 2.0),
+            Vec3::new(20.0, 4.0, -6.0),
+            Vec3::new(31.0, 0.0, 3.0),
+        ];
+        let path = SplinePath::new(pts.len()).unwrap();
+        let mut grad = vec![Vec3::ZERO; pts.len()];
+        path.length_and_gradient(&pts, &mut grad);
+        let h = 1e-2;
+        for j in 0..pts.len() {
+            for axis in 0..3 {
+                let mut e = Vec3::ZERO;
+                e[axis] = h;
+                pts[j] += e;
+                let plus = path.length(&pts);
+                pts[j] -= 2.0 * e;
+                let minus = path.length(&pts);
+                pts[j] += e;
+                let fd = (plus - minus) / (2.0 * h);
+                assert!((fd - grad[j][axis]).abs() < 2e-3, "point {j} axis {axis}");
+            }
+        }
+    }
+}

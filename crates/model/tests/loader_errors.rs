@@ -1,0 +1,104 @@
+//! Bad model files are rejected with the file, line and field.
+
+use std::path::Path;
+
+use hand_model::{InputError, Model, default_model_yaml};
+
+fn load(text: &str) -> InputError {
+    Model::from_yaml(Path::new("bad.yaml"), text).expect_err("the model should be rejected")
+}
+
+/// The default model with the first occurrence of `from` replaced.
+fn edited(from: &str, to: &str) -> String {
+    let text = default_model_yaml();
+    assert!(text.contains(from), "the default model has no {from:?}");
+    text.replacen(from, to, 1)
+}
+
+fn line_of(text: &str, needle: &str) -> u64 {
+    text.lines().position(|l| l.contains(needle)).unwrap() as u64 + 1
+}
+
+#[test]
+fn unknown_bone() {
+    let text = edited("{bone: lsul027, at: [866.56", "{bone: lsul099, at: [866.56");
+    let e = load(&text);
+    assert_eq!(e.pos.line, line_of(&text, "lsul099"));
+    assert_eq!(e.field, "muscles[0].points[0].bone");
+    assert!(e.message.contains("unknown bone `lsul099`"), "{e}");
+    assert!(e.to_string().starts_with("bad.yaml:"), "{e}");
+}
+
+#[test]
+fn too_few_control_points() {
+    let text = default_model_yaml();
+    let start = text.find("  - id: mla005k\n").unwrap();
+    let points = text[start..].find("    points:\n").unwrap() + start + "    points:\n".len();
+    let mut lines = text[points..].lines();
+    let keep: Vec<&str> = lines.by_ref().take(3).collect();
+    let rest_start = text[points..]
+        .lines()
+        .take_while(|l| l.starts_with("      - "))
+        .map(|l| l.len() + 1)
+        .sum::<usize>()
+        + points;
+    let cut = format!(
+        "{}{}\n{}",
+        &text[..points],
+        keep.join("\n"),
+        &text[rest_start..]
+    );
+    let e = load(&cut);
+    assert!(
+        e.message.contains("has 3 control points") && e.message.contains("at least 4"),
+        "{e}"
+    );
+    assert!(e.field.ends_with(".points"), "{e}");
+    assert!(e.pos.line > 0);
+}
+
+#[test]
+fn duplicate_muscle_id() {
+    let text = edited("  - id: mla005r\n", "  - id: mla005k\n");
+    let e = load(&text);
+    assert!(e.message.contains("duplicate muscle id `mla005k`"), "{e}");
+    assert_eq!(
+        e.pos.line,
+        text.lines()
+            .enumerate()
+            .filter(|(_, l)| *l == "  - id: mla005k")
+            .nth(1)
+            .unwrap()
+            .0 as u64
+            + 1
+    );
+}
+
+#[test]
+fn missing_field() {
+    let text = edited("  - id: mla007\n", "  - name: mla007\n");
+    let e = load(&text);
+    assert!(e.pos.line > 0, "{e}");
+    assert!(e.field == "name" || e.field == "id", "{e}");
+    assert!(e.to_string().contains("bad.yaml:"), "{e}");
+}
+
+#[test]
+fn unknown_group_member_suggests_names() {
+    let text = edited("muscles: [mla013]", "muscles: [mla031]");
+    let e = load(&text);
+    assert!(
+        e.message.contains("unknown muscle `mla031`") && e.message.contains("did you mean"),
+        "{e}"
+    );
+}
+
+#[test]
+fn bad_range() {
+    let text = edited("range: [-30, 90]", "range: [10, 90]");
+    let e = load(&text);
+    assert!(
+        e.field.ends_with(".range") && e.message.contains("low <= 0"),
+        "{e}"
+    );
+}

@@ -1,0 +1,338 @@
+//! Generates a plausible mesh for every bone from the model's joints and muscle paths.
+//!
+//! No bone scans ship with the thesis, so each bone is a closed surface of revolution around
+//! its long axis: a shaft with rounded heads at the joints for the long bones (phalanges,
+//! metacarpals, radius and ulna), rounded blocks for the carpals and the sesamoid. Lengths
+//! come from the joint positions; thicknesses from how far the muscle control points riding
+//! on the bone lie from its axis (the tendons run over the bone's surface). Cross-sections are
+//! elliptical, flatter in the dorsal-palmar direction, as phalanges and metacarpals are.
+
+use glam::Vec3;
+use hand_model::{Mesh, Model};
+
+use crate::anatomy::{DISTAL_FRACTION, THUMB_DISTAL_FRACTION};
+
+/// Vertices around each ring of a bone mesh.
+const AROUND: usize = 16;
+/// Rings along each bone, poles included.
+const ALONG: usize = 24;
+/// Gap left at each joint between neighbouring bones (mm).
+const JOINT_GAP: f32 = 1.0;
+/// Dorsal-palmar thickness relative to the side-to-side width.
+const FLATTEN: f32 = 0.8;
+
+/// The shape of one bone.
+#[derive(Clone, Copy, Debug)]
+pub struct BoneShape {
+    /// Start of the long axis (mm).
+    pub start: Vec3,
+    /// End of the long axis (mm).
+    pub end: Vec3,
+    /// The dorsal direction (for the flattened cross-section).
+    pub dorsal: Vec3,
+    /// Shaft radius (mm).
+    pub shaft: f32,
+    /// Head radius at the start and at the end (mm).
+    pub heads: [f32; 2],
+    /// Roundness of the ends: 2 for an ellipsoid, larger for a blunter, longer body.
+    pub roundness: f32,
+}
+
+impl BoneShape {
+    /// The closed, outward-facing triangle mesh of this shape.
+    pub fn mesh(&self) -> Mesh {
+        let axis = self.end - self.start;
+        let along = axis.normalize();
+        let dorsal = (self.dorsal - along * self.dorsal.dot(along)).normalize();
+        let side = along.cross(dorsal);
+        let mut positions = vec![self.start];
+        for k in 1..ALONG - 1 {
+            let u = (1.0 - (std::f32::consts::PI * k as f32 / (ALONG - 1) as f32).cos()) / 2.0;
+            let radius = self.radius_at(u);
+            let centre = self.start + axis * u;
+            for i in 0..AROUND {
+                let a = std::f32::consts::TAU * i as f32 / AROUND as f32;
+                positions.push(centre + (side * a.cos() + dorsal * (a.sin() * FLATTEN)) * radius);
+            }
+        }
+        positions.push(self.end);
+        let last = (positions.len() - 1) as u32;
+        let ring = |k: usize, i: usize| (1 + (k - 1) * AROUND + i % AROUND) as u32;
+        let mut indices = Vec::new();
+        for i in 0..AROUND {
+            indices.extend([0, ring(1, i), ring(1, i + 1)]);
+            indices.extend([last, ring(ALONG - 2, i + 1), ring(ALONG - 2, i)]);
+        }
+        for k in 1..ALONG - 2 {
+            for i in 0..AROUND {
+                let (a, b, c, d) = (
+                    ring(k, i),
+                    ring(k, i + 1),
+                    ring(k + 1, i),
+                    ring(k + 1, i + 1),
+                );
+                indices.extend([a, d, b, a, c, d]);
+            }
+        }
+        let mut mesh = Mesh {
+            positions,
+            normals: Vec::new(),
+            indices,
+        };
+        mesh.normals = mesh.smooth_normals();
+        mesh
+    }
+
+    fn radius_at(&self, u: f32) -> f32 {
+        let p = self.roundness;
+        let envelope = (1.0 - (2.0 * u - 1.0).abs().powf(p)).max(0.0).powf(1.0 / p);
+        let bump = |d: f32| (-(d / 0.12) * (d / 0.12)).exp();
+        let profile = self.shaft
+            + (self.heads[0] - self.shaft) * bump(u)
+            + (self.heads[1] - self.shaft) * bump(1.0 - u);
+        profile * envelope
+    }
+}
+
+/// The hand's frame at the wrist: centre, long (towards the middle MCP), dorsal, radial.
+struct WristFrame {
+    centre: Vec3,
+    long: Vec3,
+    dorsal: Vec3,
+    radial: Vec3,
+}
+
+/// One shape per bone of `model`, in bone order, or an error naming what the model lacks.
+pub fn bone_shapes(model: &Model) -> Result<Vec<BoneShape>, String> {
+    let joint_pos = |name: &str| {
+        model
+            .joint(name)
+            .map(|(_, j)| j.position)
+            .ok_or(format!("the model has no joint {name}"))
+    };
+    let frame = {
+        let (_, flex) = model
+            .joint("wrist.flexion")
+            .ok_or("the model has no joint wrist.flexion")?;
+        let centre = flex.position;
+        let long = (joint_pos("middle.mcp")? - centre).normalize();
+        // The flexion axis is dorsal x long, so dorsal = long x axis.
+        let dorsal = long.cross(flex.axis).normalize();
+        let radial = joint_pos("index.mcp")? - joint_pos("little.mcp")?;
+        let radial = (radial - long * radial.dot(long) - dorsal * radial.dot(dorsal)).normalize();
+        WristFrame {
+            centre,
+            long,
+            dorsal,
+            radial,
+        }
+    };
+    model
+        .bones
+        .iter()
+        .enumerate()
+        .map(|(i, bone)| {
+            let body = &model.bodies[bone.body];
+            let part = bone.part.to_lowercase();
+            if let Some(joint) = body
+                .joints
+                .first()
+                .filter(|_| body.parent.is_some() && !body.name.starts_with("palm"))
+            {
+                phalanx(model, i, joint.position, &frame)
+            } else if part.contains("metacarpal") {
+                metacarpal(model, i, &part, &frame)
+            } else if part.contains("carpal") {
+                Ok(carpal(model, i, &frame))
+            } else if part.contains("sesamoid") {
+                let mcp = joint_pos("thumb.mcp")?;
+                let at = mcp - frame.dorsal * 6.0 - frame.long * 3.0;
+                Ok(BoneShape {
+                    start: at - frame.long * 3.0,
+                    end: at + frame.long * 3.0,
+                    dorsal: frame.dorsal,
+                    shaft: 2.5,
+                    heads: [2.5, 2.5],
+                    roundness: 2.0,
+                })
+            } else if part.contains("radius") || part.contains("ulna") {
+                Ok(forearm_bone(bone.pivot, part.contains("radius"), &frame))
+            } else {
+                Err(format!(
+                    "no shape rule for bone {} ({})",
+                    bone.name, bone.part
+                ))
+            }
+        })
+        .collect()
+}
+
+/// Median distance from the segment `a`-`b` of the control points riding on `bone`, or `None`.
+fn tendon_clearance(model: &Model, bone: usize, a: Vec3, b: Vec3) -> Option<f32> {
+    let dir = (b - a).normalize();
+    let len = (b - a).length();
+    let mut d: Vec<f32> = model
+        .muscles
+        .iter()
+        .flat_map(|m| &m.points)
+        .filter(|p| p.bone == bone)
+        .filter_map(|p| {
+            let s = (p.rest - a).dot(dir);
+            (0.0..=len)
+                .contains(&s)
+                .then(|| (p.rest - a - dir * s).length())
+        })
+        .collect();
+    d.sort_by(f32::total_cmp);
+    d.get(d.len() / 2).copied()
+}
+
+/// A long bone from `a` to `b` whose thickness follows its tendons.
+fn long_bone(model: &Model, bone: usize, a: Vec3, b: Vec3, dorsal: Vec3) -> BoneShape {
+    let dir = (b - a).normalize();
+    let (start, end) = (a + dir * JOINT_GAP, b - dir * JOINT_GAP);
+    let length = (end - start).length();
+    let clearance = tendon_clearance(model, bone, a, b).unwrap_or(0.18 * length);
+    let shaft = (0.5 * clearance).clamp(1.5, 0.12 * length + 1.5);
+    BoneShape {
+        start,
+        end,
+        dorsal,
+        shaft,
+        heads: [shaft * 1.45, shaft * 1.3],
+        roundness: 4.0,
+    }
+}
+
+fn phalanx(
+    model: &Model,
+    bone: usize,
+    pivot: Vec3,
+    frame: &WristFrame,
+) -> Result<BoneShape, String> {
+    let body = model.bones[bone].body;
+    let child = model.bodies.iter().find(|b| b.parent == Some(body));
+    let end = match child.and_then(|c| c.joints.first()) {
+        Some(j) => j.position,
+        None => {
+            // The distal phalanx: extend the previous segment as the model tool does.
+            let parent = model.bodies[body]
+                .parent
+                .ok_or("a phalanx without parent")?;
+            let prev = model.bodies[parent]
+                .joints
+                .first()
+                .ok_or("a phalanx whose parent has no joint")?
+                .position;
+            let fraction = if model.bodies[body].name.starts_with("thumb") {
+                THUMB_DISTAL_FRACTION
+            } else {
+                DISTAL_FRACTION
+            };
+            pivot + (pivot - prev) * fraction
+        }
+    };
+    let mut shape = long_bone(model, bone, pivot, end, frame.dorsal);
+    if child.is_none() {
+        shape.heads[1] = shape.shaft * 1.1; // the tuft of a distal phalanx is small
+    }
+    Ok(shape)
+}
+
+fn metacarpal(
+    model: &Model,
+    bone: usize,
+    part: &str,
+    frame: &WristFrame,
+) -> Result<BoneShape, String> {
+    let digit = ["thumb", "index", "middle", "ring", "little"]
+        .into_iter()
+        .find(|d| part.contains(d))
+        .ok_or_else(|| format!("metacarpal of no digit: {part}"))?;
+    let (_, mcp) = model
+        .joint(&format!("{digit}.mcp"))
+        .ok_or_else(|| format!("no joint {digit}.mcp"))?;
+    // The base sits at the carpometacarpal joint, about 30 % of the way from the wrist centre
+    // to the MCP (the carpals fill the rest), a little further for the mobile thumb.
+    let fraction = if digit == "thumb" { 0.35 } else { 0.3 };
+    let base = frame.centre + (mcp.position - frame.centre) * fraction;
+    Ok(long_bone(model, bone, base, mcp.position, frame.dorsal))
+}
+
+/// The eight carpals in two rows of four across the wrist, in table order (lsul005-012).
+fn carpal(model: &Model, bone: usize, frame: &WristFrame) -> BoneShape {
+    let carpals: Vec<usize> = model
+        .bones
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.part.to_lowercase().contains(": carpal"))
+        .map(|(i, _)| i)
+        .collect();
+    let k = carpals.iter().position(|&b| b == bone).unwrap_or(0);
+    let (row, col) = (k / 4, k % 4);
+    let across = [10.5, 3.5, -3.5, -10.5][col];
+    let at = frame.centre + frame.long * (7.0 + 11.0 * row as f32) + frame.radial * across;
+    BoneShape {
+        start: at - frame.long * 5.0,
+        end: at + frame.long * 5.0,
+        dorsal: frame.dorsal,
+        shaft: 4.2,
+        heads: [4.2, 4.2],
+        roundness: 2.5,
+    }
+}
+
+/// Radius (thumb side) or ulna, from the elbow pivot of Table B.1 to the wrist.
+fn forearm_bone(elbow: Vec3, radius: bool, frame: &WristFrame) -> BoneShape {
+    let side = if radius { 1.0 } else { -1.0 };
+    let distal = frame.centre - frame.long * 4.0 + frame.radial * (side * 9.0);
+    let proximal =
+        elbow + frame.radial * (side * 7.0) - frame.long * if radius { 0.0 } else { 15.0 };
+    let (shaft, heads) = if radius {
+        (5.0, [10.0, 6.5])
+    } else {
+        (4.5, [5.5, 8.5])
+    };
+    BoneShape {
+        start: distal,
+        end: proximal,
+        dorsal: frame.dorsal,
+        shaft,
+        heads,
+        roundness: 6.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shapes_are_closed_solids_with_outward_normals() {
+        let shape = BoneShape {
+            start: Vec3::ZERO,
+            end: Vec3::X * 30.0,
+            dorsal: Vec3::Z,
+            shaft: 3.0,
+            heads: [4.0, 3.5],
+            roundness: 4.0,
+        };
+        let mesh = shape.mesh();
+        assert!(mesh.is_watertight());
+        let solid = mesh.solid_properties();
+        assert!(solid.volume > 0.0, "triangles face outward");
+        // Between a thin and a fat cylinder of the same length.
+        let pi = std::f32::consts::PI;
+        assert!(
+            solid.volume > pi * 2.0f32.powi(2) * 30.0 && solid.volume < pi * 4.0f32.powi(2) * 30.0
+        );
+        let centre = solid.centroid;
+        let outward = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .filter(|(p, n)| (**p - centre).dot(**n) > 0.0)
+            .count();
+        assert_eq!(outward, mesh.positions.len());
+    }
+}

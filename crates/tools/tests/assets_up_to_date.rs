@@ -1,0 +1,52 @@
+//! The shipped model file and meshes are exactly what the tools generate, so every repair and
+//! derivation in them is written down in code.
+
+use std::path::Path;
+
+use hand_model::Model;
+use hand_tools::{anatomy::Anatomy, appendix::Appendix, emit, meshgen::bone_shapes};
+
+fn root() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+#[test]
+fn model_file_is_regenerated_identically() {
+    let text = std::fs::read_to_string(root().join("assets/hand/thesis-appendix-bc.txt")).unwrap();
+    let data = Appendix::parse(&text).unwrap();
+    assert_eq!(data.bones.len(), 30);
+    assert_eq!(data.muscles.len(), 25);
+    let anatomy = Anatomy::derive(&data).unwrap();
+    let generated = emit::model_yaml(&data, &anatomy);
+    let shipped = std::fs::read_to_string(root().join("assets/hand/model.yaml")).unwrap();
+    assert!(
+        generated == shipped,
+        "assets/hand/model.yaml is stale: run `cargo run -p hand-tools --bin extract-model`"
+    );
+    // The wrist fit reproduces Table 5.6's flexed and extended lengths closely.
+    assert!(anatomy.wrist.rms < 1.5, "{}", anatomy.wrist.rms);
+}
+
+#[test]
+fn meshes_are_regenerated_identically() {
+    let model = Model::load(&root().join("assets/hand/model.yaml")).unwrap();
+    for (bone, shape) in model.bones.iter().zip(bone_shapes(&model).unwrap()) {
+        let shipped = std::fs::read_to_string(
+            root()
+                .join("assets/bones")
+                .join(format!("{}.obj", bone.name)),
+        )
+        .unwrap();
+        let body = |s: &str| {
+            s.lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(str::to_owned)
+                .collect::<Vec<_>>()
+        };
+        assert!(
+            body(&shape.mesh().to_obj("")) == body(&shipped),
+            "assets/bones/{}.obj is stale: run make-meshes",
+            bone.name
+        );
+    }
+}

@@ -1,0 +1,44 @@
+//! `hand-render`: a thin command line over the `hand-model`, `hand-sim` and `hand-render-gpu`
+//! libraries. It parses arguments, dispatches, and turns errors into exit codes.
+
+mod cli;
+mod commands;
+mod model_source;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(code) => code,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "hand-render: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    let stdout = &mut std::io::stdout().lock();
+    match cli.command {
+        Some(Command::Muscles { json, model }) => {
+            commands::muscles::run(&model_source::load(&model)?, json, stdout)?
+        }
+        Some(Command::Model { json, model }) => {
+            commands::model::run(&model_source::load(&model)?, json, stdout)?
+        }
+        None => {
+            let Some(scene) = cli.run.scene else {
+                anyhow::bail!(
+                    "no scene given: run `hand-render SCENE.yaml -o DIR`, or see `hand-render --help`"
+                );
+            };
+            anyhow::bail!("{}: simulating scenes is not built yet", scene.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
