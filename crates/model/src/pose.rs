@@ -46,13 +46,26 @@ impl RigidTransform {
 /// Each body's motion away from the rest pose for the given joint angles (radians, in the
 /// order of [`Model::joints`]). The root stays put.
 pub fn body_transforms(model: &Model, angles: &[f32]) -> Vec<RigidTransform> {
-    let mut out = Vec::with_capacity(model.bodies.len());
+    forward_kinematics(model, angles).0
+}
+
+/// Each joint's current pivot and unit axis for the given angles, in [`Model::joints`] order:
+/// the rest-pose axis moved by everything before it (the parent body, and for the second wrist
+/// axis the first).
+pub fn joint_axes(model: &Model, angles: &[f32]) -> Vec<(Vec3, Vec3)> {
+    forward_kinematics(model, angles).1
+}
+
+fn forward_kinematics(model: &Model, angles: &[f32]) -> (Vec<RigidTransform>, Vec<(Vec3, Vec3)>) {
+    let mut bodies = Vec::with_capacity(model.bodies.len());
+    let mut axes = Vec::with_capacity(angles.len());
     let mut next = 0;
     for body in &model.bodies {
-        let mut t = body.parent.map_or(RigidTransform::IDENTITY, |p| out[p]);
+        let mut t = body.parent.map_or(RigidTransform::IDENTITY, |p| bodies[p]);
         for joint in &body.joints {
             let angle = angles.get(next).copied().unwrap_or(0.0);
             next += 1;
+            axes.push((t.apply(joint.position), t.rotation * joint.axis));
             // Joint frames are defined in the rest pose, so a child's hinge is moved by the
             // parent's motion before it turns.
             t = t.then_after(&RigidTransform::about_axis(
@@ -61,9 +74,9 @@ pub fn body_transforms(model: &Model, angles: &[f32]) -> Vec<RigidTransform> {
                 angle,
             ));
         }
-        out.push(t);
+        bodies.push(t);
     }
-    out
+    (bodies, axes)
 }
 
 /// The world positions of a muscle's control points with the bodies moved by `transforms`.

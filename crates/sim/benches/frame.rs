@@ -1,0 +1,38 @@
+//! Wall time per simulated 1/24 s frame, the whole hand with every muscle active.
+//! Run with `cargo bench -p hand-sim`.
+
+use std::time::Instant;
+
+use hand_sim::{HandSim, SimOptions, SimParams};
+
+fn main() {
+    let model = hand_model::default_model().expect("model");
+    let meshes = hand_model::load_meshes(&model).expect("meshes");
+    let params = SimParams::default();
+    // Moderate co-activation of every muscle (full co-activation is a known instability).
+    let excitation = vec![0.3; model.muscles.len()];
+    let mut sim = HandSim::new(
+        &model,
+        &meshes,
+        &params,
+        &SimOptions {
+            locked: vec![],
+            ..Default::default()
+        },
+    )
+    .expect("sim");
+    for _ in 0..24 {
+        sim.step_frame(&excitation);
+    }
+    let frames = 240;
+    let start = Instant::now();
+    for _ in 0..frames {
+        sim.step_frame(&excitation);
+    }
+    let per_frame = start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames);
+    println!(
+        "simulation: {per_frame:.3} ms per 1/24 s frame ({} substeps, {} muscles active, 16 DoF)",
+        params.substeps,
+        model.muscles.len()
+    );
+}

@@ -1,0 +1,60 @@
+//! Excitation to activation: equal (the thesis), or first-order dynamics.
+
+/// Every muscle's activation, and how it follows excitation.
+#[derive(Clone, Debug)]
+pub struct ActivationState {
+    activation: Vec<f32>,
+    dynamics: bool,
+    rise: f32,
+    fall: f32,
+}
+
+impl ActivationState {
+    /// All muscles at rest; with `dynamics`, activation follows excitation with time constant
+    /// `rise` (s) while rising and `fall` (s) while falling.
+    pub fn new(count: usize, dynamics: bool, rise: f32, fall: f32) -> Self {
+        Self {
+            activation: vec![0.0; count],
+            dynamics,
+            rise,
+            fall,
+        }
+    }
+
+    /// Moves every activation towards its excitation over `dt` seconds (exactly, for constant
+    /// excitation over the step), or sets it equal when dynamics are off.
+    pub fn advance(&mut self, excitation: &[f32], dt: f32) {
+        for (a, &u) in self.activation.iter_mut().zip(excitation) {
+            let u = u.clamp(0.0, 1.0);
+            if self.dynamics {
+                let tau = if u > *a { self.rise } else { self.fall };
+                *a = u + (*a - u) * (-dt / tau).exp();
+            } else {
+                *a = u;
+            }
+        }
+    }
+
+    /// The activation of muscle `i`.
+    pub fn activation(&self, i: usize) -> f32 {
+        self.activation[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rises_fast_and_falls_slowly() {
+        let mut s = ActivationState::new(1, true, 0.01, 0.04);
+        s.advance(&[1.0], 0.01);
+        assert!((s.activation(0) - (1.0 - (-1.0f32).exp())).abs() < 1e-5);
+        s.advance(&[1.0], 0.1);
+        s.advance(&[0.0], 0.04);
+        assert!((s.activation(0) - (-1.0f32).exp()).abs() < 1e-3);
+        let mut off = ActivationState::new(1, false, 0.01, 0.04);
+        off.advance(&[0.7], 0.001);
+        assert_eq!(off.activation(0), 0.7);
+    }
+}

@@ -1,0 +1,459 @@
+//! The muscle-driven hand as a rapier3d multibody, stepped frame by frame.
+
+use glam::{Quat, Vec3};
+use hand_model::mass::body_masses;
+use hand_model::pose::RigidTransform;
+use hand_model::{Mesh, Model, Muscle, SplinePath};
+use rapier3d::prelude::*;
+
+use crate::SimError;
+use crate::activation::ActivationState;
+use crate::hill::{HillParams, Tension};
+use crate::params::SimParams;
+use crate::peak_forces::peak_force;
+use crate::snapshot::{MuscleState, PoseSnapshot};
+
+/// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
+const NEWTON: f32 = 1000.0;
+
+/// How a scene sets the hand up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// Frames per second; one [`HandSim::step_frame`] advances 1 / fps.
+    pub fps: f32,
+    /// Gravity in mm/s^2 (model axes). Default zero.
+    pub gravity: Vec3,
+    /// Excitation reaches activation through first-order dynamics (off: they are equal).
+    pub activation_dynamics: bool,
+    /// Joints (by model name) held at their rest angle.
+    pub locked: Vec<String>,
+    /// Bones collide with bones they are not jointed to.
+    pub collisions: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            fps: 24.0,
+            gravity: Vec3::ZERO,
+            activation_dynamics: false,
+            locked: Vec::new(),
+            collisions: false,
+        }
+    }
+}
+
+/// One muscle as the simulator drives it.
+struct MuscleDrive {
+    hill: HillParams,
+    path: SplinePath,
+    /// The model body of each control point (`None` on the fixed forearm).
+    bodies: Vec<Option<usize>>,
+    /// Each control point in its body's local frame (sim frame for the forearm).
+    local: Vec<Vec3>,
+}
+
+/// Per-substep buffers, kept apart from the state and reused to avoid allocation.
+#[derive(Default)]
+struct Scratch {
+    points: Vec<Vec3>,
+    grad: Vec<Vec3>,
+    /// Force and torque (about the body's centre of mass) per model body.
+    wrench: Vec<(Vec3, Vec3)>,
+}
+
+/// The physics world: bodies, joints and the pipeline that steps them.
+struct World {
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    gravity: Vec3,
+}
+
+/// A hinge as the simulator reads it back: the two bodies it connects and its axis.
+struct HingeReadout {
+    parent: RigidBodyHandle,
+    child: RigidBodyHandle,
+    axis: Vec3,
+}
+
+/// The simulated hand.
+pub struct HandSim {
+    world: World,
+    /// The rapier body of each model body.
+    handles: Vec<RigidBodyHandle>,
+    /// Each model body's centre of mass at rest (sim frame).
+    rest_centres: Vec<Vec3>,
+    hinges: Vec<HingeReadout>,
+    muscles: Vec<MuscleDrive>,
+    activation: ActivationState,
+    state: Vec<MuscleState>,
+    scratch: Scratch,
+    /// Model coordinates of the sim frame's origin (the first joint): f32 stays precise.
+    origin: Vec3,
+    substeps: u32,
+    time: f32,
+    frame_dt: f32,
+}
+
+impl HandSim {
+    /// Builds the hand at rest from a model and its bone meshes (in bone order), which give
+    /// the bodies' masses and, with collisions on, their shapes.
+    pub fn new(
+        model: &Model,
+        meshes: &[Mesh],
+        params: &SimParams,
+        options: &SimOptions,
+    ) -> Result<Self, SimError> {
+        let masses = body_masses(model, meshes);
+        if !(options.fps.is_finite() && options.fps > 0.0) {
+            return Err(SimError::Invalid(format!(
+                "fps must be positive, not {}",
+                options.fps
+            )));
+        }
+        for name in &options.locked {
+            if model.joint(name).is_none() {
+                return Err(SimError::Invalid(format!(
+                    "unknown joint `{name}` in locked"
+                )));
+            }
+        }
+        let origin = model
+            .joints()
+            .next()
+            .map_or(Vec3::ZERO, |(_, j)| j.position);
+        let substeps = params.substeps.max(1);
+        let frame_dt = 1.0 / options.fps;
+        let mut integration = IntegrationParameters {
+            dt: frame_dt / substeps as f32,
+            // Millimetres: 1 m is 1000 units; rapier scales its tolerances by this.
+            length_unit: 1000.0,
+            ..IntegrationParameters::default()
+        };
+        integration.num_solver_iterations = 4;
+        let mut world = World {
+            pipeline: PhysicsPipeline::new(),
+            params: integration,
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            gravity: options.gravity,
+        };
+        let rest_centres: Vec<Vec3> = masses.iter().map(|m| m.centre - origin).collect();
+        let mut handles = Vec::with_capacity(model.bodies.len());
+        for (i, body) in model.bodies.iter().enumerate() {
+            let builder = if body.parent.is_none() {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::dynamic()
+            };
+            let m = &masses[i];
+            let rb = builder
+                .translation(rest_centres[i])
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    Vec3::ZERO,
+                    m.mass.max(1e-6),
+                    m.inertia,
+                ))
+                .build();
+            handles.push(world.bodies.insert(rb));
+        }
+
+        let mut hinges = Vec::new();
+        for (i, body) in model.bodies.iter().enumerate() {
+            let Some(parent) = body.parent else { continue };
+            let mut parent_handle = handles[parent];
+            let mut parent_centre = rest_centres[parent];
+            for (k, joint) in body.joints.iter().enumerate() {
+                let last = k + 1 == body.joints.len();
+                // All but the last axis end on a light link body at the pivot (the wrist).
+                let (child_handle, child_centre) = if last {
+                    (handles[i], rest_centres[i])
+                } else {
+                    let pivot = joint.position - origin;
+                    let link = RigidBodyBuilder::dynamic()
+                        .translation(pivot)
+                        .can_sleep(false)
+                        .additional_mass_properties(MassProperties::new(
+                            Vec3::ZERO,
+                            params.wrist_link_mass,
+                            Vec3::splat(0.4 * params.wrist_link_mass * 25.0),
+                        ))
+                        .build();
+                    (world.bodies.insert(link), pivot)
+                };
+                let pivot = joint.position - origin;
+                let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
+                let data: GenericJoint = if options.locked.contains(&joint.name) {
+                    FixedJointBuilder::new()
+                        .local_anchor1(a1)
+                        .local_anchor2(a2)
+                        .contacts_enabled(false)
+                        .into()
+                } else {
+                    let k = params.stiffness.for_joint(&joint.name) * NEWTON;
+                    let [lo, hi] = joint.range_deg.map(f32::to_radians);
+                    RevoluteJointBuilder::new(joint.axis)
+                        .local_anchor1(a1)
+                        .local_anchor2(a2)
+                        .limits([lo, hi])
+                        .motor_model(MotorModel::ForceBased)
+                        .motor_position(0.0, k, k * params.damping_time)
+                        .contacts_enabled(false)
+                        .into()
+                };
+                world
+                    .multibody_joints
+                    .insert(parent_handle, child_handle, data, true)
+                    .ok_or_else(|| {
+                        SimError::Invalid(format!("joint `{}` would close a loop", joint.name))
+                    })?;
+                hinges.push(HingeReadout {
+                    parent: parent_handle,
+                    child: child_handle,
+                    axis: joint.axis,
+                });
+                parent_handle = child_handle;
+                parent_centre = child_centre;
+            }
+        }
+        if options.collisions {
+            crate::collision::add_colliders(
+                model,
+                meshes,
+                &handles,
+                &rest_centres,
+                origin,
+                &mut world.colliders,
+                &mut world.bodies,
+            );
+        }
+
+        let muscles = model
+            .muscles
+            .iter()
+            .map(|m| MuscleDrive::new(m, model, &rest_centres, origin))
+            .collect();
+        let count = model.muscles.len();
+        let mut sim = Self {
+            world,
+            handles,
+            rest_centres,
+            hinges,
+            muscles,
+            activation: ActivationState::new(
+                count,
+                options.activation_dynamics,
+                params.activation_rise,
+                params.activation_fall,
+            ),
+            state: vec![MuscleState::default(); count],
+            scratch: Scratch::default(),
+            origin,
+            substeps,
+            time: 0.0,
+            frame_dt,
+        };
+        sim.update_muscles(&vec![0.0; count], 0.0, false);
+        Ok(sim)
+    }
+
+    /// The simulated time (s).
+    pub fn time(&self) -> f32 {
+        self.time
+    }
+
+    /// Advances one frame (1 / fps) with every muscle's excitation in `excitation` (model
+    /// order, each clamped to [0, 1]), recomputing muscle forces in every substep.
+    pub fn step_frame(&mut self, excitation: &[f32]) {
+        let dt = self.world.params.dt;
+        for _ in 0..self.substeps {
+            self.update_muscles(excitation, dt, true);
+            self.world.step();
+            for &h in &self.handles {
+                if let Some(rb) = self.world.bodies.get_mut(h) {
+                    rb.reset_forces(false);
+                    rb.reset_torques(false);
+                }
+            }
+        }
+        self.time += self.frame_dt;
+        // Report lengths and tensions at the frame's final pose.
+        self.update_muscles(excitation, 0.0, false);
+    }
+
+    /// Computes every muscle's length, rate and tension at the current pose; with `apply`,
+    /// also pushes the tension onto the bodies along the whole path.
+    fn update_muscles(&mut self, excitation: &[f32], dt: f32, apply: bool) {
+        if apply {
+            self.activation.advance(excitation, dt);
+        }
+        let scratch = &mut self.scratch;
+        scratch.wrench.clear();
+        scratch
+            .wrench
+            .resize(self.handles.len(), (Vec3::ZERO, Vec3::ZERO));
+        for (i, m) in self.muscles.iter().enumerate() {
+            scratch.points.clear();
+            let mut rate = 0.0;
+            scratch.grad.resize(m.local.len(), Vec3::ZERO);
+            let bodies = &self.world.bodies;
+            let handles = &self.handles;
+            let rb_of = |b: &Option<usize>| b.map(|b| &bodies[handles[b]]);
+            for (body, local) in m.bodies.iter().zip(&m.local) {
+                scratch
+                    .points
+                    .push(rb_of(body).map_or(*local, |rb| rb.position().transform_point(*local)));
+            }
+            let length = m
+                .path
+                .length_and_gradient(&scratch.points, &mut scratch.grad);
+            // dL/dt = sum of dL/dP_j . dP_j/dt.
+            for ((body, p), g) in m.bodies.iter().zip(&scratch.points).zip(&scratch.grad) {
+                if let Some(rb) = rb_of(body) {
+                    rate += g.dot(rb.velocity_at_point(*p));
+                }
+            }
+            let a = self.activation.activation(i);
+            let tension: Tension = m.hill.tension(a, length, rate);
+            let t = tension.total();
+            self.state[i] = MuscleState {
+                length,
+                activation: a,
+                tension: t,
+            };
+            if apply && t > 0.0 {
+                // The tension pulls every control point along -dL/dP: the whole path, not
+                // just the insertion, so each body it crosses feels its share.
+                for ((body, p), g) in m.bodies.iter().zip(&scratch.points).zip(&scratch.grad) {
+                    let (Some(b), Some(rb)) = (*body, rb_of(body)) else {
+                        continue;
+                    };
+                    let force = -t * NEWTON * *g;
+                    let w = &mut scratch.wrench[b];
+                    w.0 += force;
+                    w.1 += (*p - rb.center_of_mass()).cross(force);
+                }
+            }
+        }
+        if apply {
+            for (&h, &(force, torque)) in self.handles.iter().zip(&scratch.wrench) {
+                let rb = &mut self.world.bodies[h];
+                rb.add_force(force, false);
+                rb.add_torque(torque, false);
+            }
+        }
+    }
+
+    /// The pose, joint angles and muscle states now.
+    pub fn snapshot(&self) -> PoseSnapshot {
+        let bodies = self
+            .handles
+            .iter()
+            .zip(&self.rest_centres)
+            .map(|(&h, &rest)| {
+                let pose = self.world.bodies[h].position();
+                let rotation: Quat = pose.rotation;
+                RigidTransform {
+                    rotation,
+                    translation: self.origin + pose.translation - rotation * (rest + self.origin),
+                }
+            })
+            .collect();
+        let joint_angles = self
+            .hinges
+            .iter()
+            .map(|hinge| {
+                let r1: Quat = self.world.bodies[hinge.parent].position().rotation;
+                let r2: Quat = self.world.bodies[hinge.child].position().rotation;
+                let rel = r1.inverse() * r2;
+                let s = Vec3::new(rel.x, rel.y, rel.z).dot(hinge.axis);
+                let angle = 2.0 * s.atan2(rel.w);
+                // Wrap to (-pi, pi].
+                if angle > std::f32::consts::PI {
+                    angle - std::f32::consts::TAU
+                } else {
+                    angle
+                }
+            })
+            .collect();
+        PoseSnapshot {
+            time: self.time,
+            bodies,
+            joint_angles,
+            muscles: self.state.clone(),
+        }
+    }
+}
+
+impl MuscleDrive {
+    fn new(m: &Muscle, model: &Model, centres: &[Vec3], origin: Vec3) -> Self {
+        let (bodies, local) = m
+            .points
+            .iter()
+            .map(|p| {
+                let fixed = model.bodies[p.body].parent.is_none();
+                let sim = p.rest - origin;
+                if fixed {
+                    (None, sim)
+                } else {
+                    (Some(p.body), sim - centres[p.body])
+                }
+            })
+            .unzip();
+        Self {
+            hill: hill_params(m),
+            path: m.path.clone(),
+            bodies,
+            local,
+        }
+    }
+}
+
+/// A muscle's Hill parameters: the defaults for its peak force, overridden by the model file.
+pub fn hill_params(m: &Muscle) -> HillParams {
+    let defaults = HillParams::from_peak_force(m.rest_length, peak_force(&m.id));
+    HillParams {
+        rest_length: m.rest_length,
+        k_s: m.hill.k_s.unwrap_or(defaults.k_s),
+        k_c: m.hill.k_c.unwrap_or(defaults.k_c),
+        k_d: m.hill.k_d.unwrap_or(defaults.k_d),
+        k_max: m.hill.k_max.unwrap_or(defaults.k_max),
+    }
+}
+
+impl World {
+    fn step(&mut self) {
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+}

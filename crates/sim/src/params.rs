@@ -1,0 +1,87 @@
+//! The simulator's tunables, with units and sources.
+
+/// Passive joint properties and integration settings, in one place.
+///
+/// Bone-only segment masses are grams, and the muscles pull with tens to hundreds of newtons,
+/// so a hinge is a stiff, heavily damped system. Its passive spring and damper are applied by
+/// rapier's joint motor, implicitly, which keeps it stable at a few substeps per frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimParams {
+    /// Substeps per frame; muscle lengths, velocities and forces are recomputed in each.
+    /// Default 32 (1.3 ms at 24 fps). Muscle forces enter each step explicitly, and the
+    /// gram-scale distal phalanges pulled by a hundred newtons against their joint stops go
+    /// unstable at 8 or 16 substeps; 24 was the fewest found stable in every test, 32 leaves
+    /// a margin.
+    pub substeps: u32,
+    /// Passive rotational stiffness of each joint kind (N mm/rad). Finger joints: the
+    /// stiffness at which the finger's flexors at full activation reach about two thirds of
+    /// the joint's range, so activation maps to pose smoothly instead of slamming every joint
+    /// into its stop (measured passive MCP stiffness is 10-30 times lower, Kamper et al. 2002,
+    /// J. Biomech. 35; the difference stands for the antagonists' co-contraction tone).
+    pub stiffness: JointTable,
+    /// Time constant of each joint's passive damper (s): damping = stiffness * this. Default
+    /// 0.15 s, which makes a finger settle within about 0.2-0.5 s of a step in activation. The
+    /// damper is implicit (rapier's joint motor) and must outweigh the explicit damping of the
+    /// muscles' force-velocity relation, `a F_l r^2 / v_m`, summed over every muscle crossing
+    /// the joint (about 170 N mm s/rad at the wrist with all muscles active), or the hand
+    /// oscillates; 0.03 s was unstable with all muscles on.
+    pub damping_time: f32,
+    /// Mass of the light link between the two wrist hinges (kg). Default 1 g.
+    pub wrist_link_mass: f32,
+    /// Activation rise time constant when activation dynamics are on (s). Default 10 ms
+    /// (Zajac 1989, Crit. Rev. Biomed. Eng. 17: 10-20 ms).
+    pub activation_rise: f32,
+    /// Activation fall time constant (s). Default 40 ms (Zajac 1989: 30-50 ms).
+    pub activation_fall: f32,
+}
+
+/// One value per kind of joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointTable {
+    /// Finger metacarpophalangeal joints.
+    pub mcp: f32,
+    /// Finger proximal interphalangeal joints.
+    pub pip: f32,
+    /// Finger distal interphalangeal joints.
+    pub dip: f32,
+    /// Thumb metacarpophalangeal joint.
+    pub thumb_mcp: f32,
+    /// Thumb interphalangeal joint.
+    pub thumb_ip: f32,
+    /// Both wrist axes.
+    pub wrist: f32,
+}
+
+impl JointTable {
+    /// The value for a joint by its model name (`index.mcp`, `thumb.ip`, `wrist.flexion`).
+    pub fn for_joint(&self, name: &str) -> f32 {
+        match name {
+            "thumb.mcp" => self.thumb_mcp,
+            "thumb.ip" => self.thumb_ip,
+            n if n.starts_with("wrist.") => self.wrist,
+            n if n.ends_with(".mcp") => self.mcp,
+            n if n.ends_with(".pip") => self.pip,
+            _ => self.dip,
+        }
+    }
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        Self {
+            substeps: 32,
+            stiffness: JointTable {
+                mcp: 2500.0,
+                pip: 1500.0,
+                dip: 500.0,
+                thumb_mcp: 1200.0,
+                thumb_ip: 400.0,
+                wrist: 1600.0,
+            },
+            damping_time: 0.15,
+            wrist_link_mass: 1e-3,
+            activation_rise: 0.010,
+            activation_fall: 0.040,
+        }
+    }
+}

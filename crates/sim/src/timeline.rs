@@ -1,0 +1,122 @@
+//! Activation timelines: piecewise-linear keyframe tracks per muscle.
+
+/// One keyframe track: `(time s, value)` pairs in increasing time, linearly interpolated and
+/// held constant before the first and after the last key.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    keys: Vec<(f32, f32)>,
+}
+
+impl Track {
+    /// A track from keys sorted by time (callers validate order and values).
+    pub fn new(keys: Vec<(f32, f32)>) -> Self {
+        debug_assert!(keys.windows(2).all(|w| w[0].0 <= w[1].0));
+        Self { keys }
+    }
+
+    /// The value at time `t`.
+    pub fn value_at(&self, t: f32) -> f32 {
+        let Some(&(t0, v0)) = self.keys.first() else {
+            return 0.0;
+        };
+        if t <= t0 {
+            return v0;
+        }
+        for w in self.keys.windows(2) {
+            let ((ta, va), (tb, vb)) = (w[0], w[1]);
+            if t <= tb {
+                return if tb > ta {
+                    va + (vb - va) * (t - ta) / (tb - ta)
+                } else {
+                    vb
+                };
+            }
+        }
+        self.keys[self.keys.len() - 1].1
+    }
+}
+
+/// Where one muscle's excitation comes from.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Drive {
+    /// Not mentioned: zero.
+    #[default]
+    Off,
+    /// Named directly (overrides any group).
+    Direct(Track),
+    /// Through one or more groups; a muscle in several follows the largest at each moment.
+    Groups(Vec<Track>),
+}
+
+/// The excitation of every muscle over time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Timeline {
+    drives: Vec<Drive>,
+}
+
+impl Timeline {
+    /// A timeline for `muscle_count` muscles, all off.
+    pub fn new(muscle_count: usize) -> Self {
+        Self {
+            drives: vec![Drive::Off; muscle_count],
+        }
+    }
+
+    /// Drives `muscle` directly with `track`, replacing anything set through groups.
+    pub fn set_direct(&mut self, muscle: usize, track: Track) {
+        self.drives[muscle] = Drive::Direct(track);
+    }
+
+    /// Adds a group's `track` to `muscle`, unless the muscle is driven directly.
+    pub fn add_group(&mut self, muscle: usize, track: Track) {
+        match &mut self.drives[muscle] {
+            Drive::Direct(_) => {}
+            Drive::Groups(tracks) => tracks.push(track),
+            off @ Drive::Off => *off = Drive::Groups(vec![track]),
+        }
+    }
+
+    /// The number of muscles.
+    pub fn muscle_count(&self) -> usize {
+        self.drives.len()
+    }
+
+    /// Writes every muscle's excitation at time `t` into `out`, each in [0, 1].
+    pub fn excitations_at(&self, t: f32, out: &mut [f32]) {
+        for (o, d) in out.iter_mut().zip(&self.drives) {
+            *o = match d {
+                Drive::Off => 0.0,
+                Drive::Direct(track) => track.value_at(t),
+                Drive::Groups(tracks) => tracks.iter().map(|tr| tr.value_at(t)).fold(0.0, f32::max),
+            }
+            .clamp(0.0, 1.0);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_and_holds() {
+        let t = Track::new(vec![(0.5, 0.0), (1.0, 1.0), (2.0, 0.5)]);
+        assert_eq!(t.value_at(0.0), 0.0);
+        assert!((t.value_at(0.75) - 0.5).abs() < 1e-6);
+        assert!((t.value_at(1.5) - 0.75).abs() < 1e-6);
+        assert_eq!(t.value_at(9.0), 0.5);
+    }
+
+    #[test]
+    fn direct_overrides_groups_and_groups_combine_by_max() {
+        let mut tl = Timeline::new(2);
+        tl.add_group(0, Track::new(vec![(0.0, 0.3)]));
+        tl.set_direct(0, Track::new(vec![(0.0, 0.9)]));
+        tl.add_group(0, Track::new(vec![(0.0, 0.1)]));
+        tl.add_group(1, Track::new(vec![(0.0, 0.2)]));
+        tl.add_group(1, Track::new(vec![(0.0, 0.6)]));
+        let mut out = [0.0; 2];
+        tl.excitations_at(0.0, &mut out);
+        assert_eq!(out, [0.9, 0.6]);
+    }
+}

@@ -1,0 +1,82 @@
+//! Helpers shared by the dynamics tests.
+#![allow(dead_code)]
+
+use hand_model::{Mesh, Model};
+use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};
+
+/// The default model and its meshes, loaded once per test binary.
+pub fn hand() -> &'static (Model, Vec<Mesh>) {
+    static HAND: std::sync::OnceLock<(Model, Vec<Mesh>)> = std::sync::OnceLock::new();
+    HAND.get_or_init(|| {
+        let model = hand_model::default_model().unwrap();
+        let meshes = hand_model::load_meshes(&model).unwrap();
+        (model, meshes)
+    })
+}
+
+/// A timeline driving the named groups or muscles with their tracks.
+pub fn timeline(model: &Model, drives: &[(&str, Vec<(f32, f32)>)]) -> Timeline {
+    let mut tl = Timeline::new(model.muscles.len());
+    for (name, keys) in drives {
+        if let Some(m) = model.muscle(name) {
+            tl.set_direct(m, Track::new(keys.clone()));
+        } else {
+            for &m in &model
+                .group(name)
+                .unwrap_or_else(|| panic!("no group {name}"))
+                .muscles
+            {
+                tl.add_group(m, Track::new(keys.clone()));
+            }
+        }
+    }
+    tl
+}
+
+/// Ramp to 1 over 0.25 s and hold.
+pub fn ramp() -> Vec<(f32, f32)> {
+    vec![(0.0, 0.0), (0.25, 1.0)]
+}
+
+/// Runs `seconds` of simulation and returns joint angles (degrees) per frame, frame 0 first.
+pub fn run(timeline: &Timeline, locked: &[&str], seconds: f32) -> Vec<Vec<f32>> {
+    run_snapshots(timeline, locked, seconds)
+        .iter()
+        .map(|s| degrees(&s.joint_angles))
+        .collect()
+}
+
+/// Runs `seconds` of simulation and returns every frame's snapshot, frame 0 first.
+pub fn run_snapshots(
+    timeline: &Timeline,
+    locked: &[&str],
+    seconds: f32,
+) -> Vec<hand_sim::PoseSnapshot> {
+    let (model, meshes) = hand();
+    let options = SimOptions {
+        locked: locked.iter().map(|s| s.to_string()).collect(),
+        ..SimOptions::default()
+    };
+    let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options).unwrap();
+    let frames = (seconds * options.fps).round() as usize;
+    let mut excitation = vec![0.0; model.muscles.len()];
+    let mut out = vec![sim.snapshot()];
+    for f in 0..frames {
+        timeline.excitations_at(f as f32 / options.fps, &mut excitation);
+        sim.step_frame(&excitation);
+        out.push(sim.snapshot());
+    }
+    out
+}
+
+pub fn degrees(q: &[f32]) -> Vec<f32> {
+    q.iter().map(|a| a.to_degrees()).collect()
+}
+
+/// The index of a joint in `Model::joints` order.
+pub fn joint(model: &Model, name: &str) -> usize {
+    model
+        .joints()
+        .position(|(_, j)| j.name == name)
+        .unwrap_or_else(|| panic!("no joint {name}"))
+}

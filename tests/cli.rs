@@ -1,0 +1,90 @@
+//! The `hand-render` binary's commands, run as a user runs them.
+
+use std::process::Command;
+
+fn hand_render(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hand-render"))
+        .args(args)
+        .output()
+        .expect("run hand-render")
+}
+
+#[test]
+fn muscles_json_lists_every_muscle_with_exactly_the_documented_keys() {
+    let out = hand_render(&["muscles", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Vec<serde_json::Map<String, serde_json::Value>> =
+        serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(rows.len(), 25);
+    for row in &rows {
+        let mut keys: Vec<&str> = row.keys().map(String::as_str).collect();
+        keys.sort();
+        assert_eq!(
+            keys,
+            [
+                "group",
+                "id",
+                "insertion",
+                "origin",
+                "points",
+                "rest_length"
+            ]
+        );
+    }
+    let k = rows.iter().find(|r| r["id"] == "mla005k").unwrap();
+    assert_eq!(k["group"], "index.extensors");
+    assert_eq!(k["insertion"], "index.distal");
+    assert_eq!(k["origin"], "forearm");
+    assert!((k["rest_length"].as_f64().unwrap() - 514.961).abs() < 0.05);
+}
+
+#[test]
+fn muscles_table_has_a_line_per_muscle() {
+    let out = hand_render(&["muscles"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.lines().count(), 26, "header and 25 muscles");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("mla008_wrist") && l.contains("wrist.flexors"))
+    );
+}
+
+#[test]
+fn model_json_has_bodies_and_joints() {
+    let out = hand_render(&["model", "--json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["bodies"].as_array().unwrap().len(), 16);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 16);
+    let mcp = joints.iter().find(|j| j["name"] == "index.mcp").unwrap();
+    assert_eq!(mcp["parent"], "palm");
+    assert_eq!(mcp["range"], serde_json::json!([-30.0, 90.0]));
+}
+
+#[test]
+fn a_bad_model_file_names_file_line_and_field() {
+    let dir = std::env::temp_dir().join(format!("hand-render-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.yaml");
+    let text = hand_model::default_model_yaml().replacen(
+        "{bone: lsul027, at: [866.56",
+        "{bone: lsul0x7, at: [866.56",
+        1,
+    );
+    std::fs::write(&path, &text).unwrap();
+    let out = hand_render(&["muscles", "--model", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let line = text.lines().position(|l| l.contains("lsul0x7")).unwrap() + 1;
+    assert!(err.contains(&format!("bad.yaml:{line}:")), "{err}");
+    assert!(
+        err.contains("muscles[0].points[0].bone") && err.contains("did you mean"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
