@@ -1,5 +1,4 @@
 //! Helpers shared by the dynamics tests.
-#![allow(dead_code)]
 
 use hand_model::{Mesh, Model};
 use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};
