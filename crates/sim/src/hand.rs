@@ -139,7 +139,10 @@ impl HandSim {
             length_unit: 1000.0,
             ..IntegrationParameters::default()
         };
-        integration.num_solver_iterations = 4;
+        // One solver iteration per substep: with the springs implicit, more iterations only
+        // re-apply the explicit muscle forces in rapier's internal substeps, and under full
+        // co-activation they let the wrist overshoot its stops by 3-15 degrees (measured).
+        integration.num_solver_iterations = 1;
         let mut world = World {
             pipeline: PhysicsPipeline::new(),
             params: integration,
@@ -176,6 +179,8 @@ impl HandSim {
         }
 
         let mut hinges = Vec::new();
+        // (child body, stiffness) of every free hinge, set once the multibody is complete.
+        let mut springs = Vec::new();
         for (i, body) in model.bodies.iter().enumerate() {
             let Some(parent) = body.parent else { continue };
             let mut parent_handle = handles[parent];
@@ -207,14 +212,15 @@ impl HandSim {
                         .contacts_enabled(false)
                         .into()
                 } else {
-                    let k = params.stiffness.for_joint(&joint.name) * NEWTON;
                     let [lo, hi] = joint.range_deg.map(f32::to_radians);
+                    springs.push((
+                        child_handle,
+                        params.stiffness.for_joint(&joint.name) * NEWTON,
+                    ));
                     RevoluteJointBuilder::new(joint.axis)
                         .local_anchor1(a1)
                         .local_anchor2(a2)
                         .limits([lo, hi])
-                        .motor_model(MotorModel::ForceBased)
-                        .motor_position(0.0, k, k * params.damping_time)
                         .contacts_enabled(false)
                         .into()
                 };
@@ -232,6 +238,14 @@ impl HandSim {
                 parent_handle = child_handle;
                 parent_centre = child_centre;
             }
+        }
+        for (child, k) in springs {
+            set_passive_spring(
+                &mut world.multibody_joints,
+                child,
+                k,
+                k * params.damping_time,
+            );
         }
         if options.collisions {
             crate::collision::add_colliders(
@@ -436,6 +450,32 @@ pub fn hill_params(m: &Muscle) -> HillParams {
         k_d: m.hill.k_d.unwrap_or(defaults.k_d),
         k_max: m.hill.k_max.unwrap_or(defaults.k_max),
     }
+}
+
+/// The passive spring and damper of the hinge that moves `child`: the multibody's own
+/// implicit joint spring (backward Euler in generalized coordinates) and joint damping. A joint
+/// motor would do the same explicitly through the velocity solver, which injects energy into
+/// the gram-scale phalanges and went unstable.
+fn set_passive_spring(
+    joints: &mut MultibodyJointSet,
+    child: RigidBodyHandle,
+    stiffness: f32,
+    damping: f32,
+) {
+    /// A revolute joint's free coordinate is its angular X axis.
+    const REVOLUTE_DOF: usize = 3;
+    let Some(&link_id) = joints.rigid_body_link(child) else {
+        return;
+    };
+    let Some(multibody) = joints.get_multibody_mut(link_id.multibody) else {
+        return;
+    };
+    let Some(link) = multibody.link_mut(link_id.id) else {
+        return;
+    };
+    link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
+    let dof = link.assembly_id();
+    multibody.damping_mut()[dof] = damping;
 }
 
 impl World {

@@ -3,15 +3,14 @@
 /// Passive joint properties and integration settings, in one place.
 ///
 /// Bone-only segment masses are grams, and the muscles pull with tens to hundreds of newtons,
-/// so a hinge is a stiff, heavily damped system. Its passive spring and damper are applied by
-/// rapier's joint motor, implicitly, which keeps it stable at a few substeps per frame.
+/// so a hinge is a stiff, heavily damped system. Its passive spring and damper are the
+/// multibody joint's own, integrated implicitly in generalized coordinates, which keeps it
+/// stable at a few substeps per frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
     /// Substeps per frame; muscle lengths, velocities and forces are recomputed in each.
-    /// Default 32 (1.3 ms at 24 fps). Muscle forces enter each step explicitly, and the
-    /// gram-scale distal phalanges pulled by a hundred newtons against their joint stops go
-    /// unstable at 8 or 16 substeps; 24 was the fewest found stable in every test, 32 leaves
-    /// a margin.
+    /// Default 8: the muscle forces enter each step explicitly, the passive joint springs and
+    /// dampers implicitly, and 4 were already stable in the tests.
     pub substeps: u32,
     /// Passive rotational stiffness of each joint kind (N mm/rad). Finger joints: the
     /// stiffness at which the finger's flexors at full activation reach about two thirds of
@@ -20,11 +19,8 @@ pub struct SimParams {
     /// J. Biomech. 35; the difference stands for the antagonists' co-contraction tone).
     pub stiffness: JointTable,
     /// Time constant of each joint's passive damper (s): damping = stiffness * this. Default
-    /// 0.15 s, which makes a finger settle within about 0.2-0.5 s of a step in activation. The
-    /// damper is implicit (rapier's joint motor) and must outweigh the explicit damping of the
-    /// muscles' force-velocity relation, `a F_l r^2 / v_m`, summed over every muscle crossing
-    /// the joint (about 170 N mm s/rad at the wrist with all muscles active), or the hand
-    /// oscillates; 0.03 s was unstable with all muscles on.
+    /// 0.15 s: a finger follows a step in activation to 90 % in about 0.4 s, the pace of a
+    /// deliberate gesture rather than a twitch.
     pub damping_time: f32,
     /// Mass of the light link between the two wrist hinges (kg). Default 1 g.
     pub wrist_link_mass: f32,
@@ -69,7 +65,7 @@ impl JointTable {
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            substeps: 32,
+            substeps: 8,
             stiffness: JointTable {
                 mcp: 2500.0,
                 pip: 1500.0,

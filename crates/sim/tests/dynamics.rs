@@ -24,7 +24,6 @@ fn a_relaxed_hand_stays_at_rest() {
 /// Flexors or extensors of one digit at full activation, wrist locked: which joints move how,
 /// and which muscles shorten.
 #[test]
-#[ignore = "known failure (issue 3): full flexion overshoots the PIP stop (middle.pip 109 of 100 deg)"]
 fn each_digit_flexes_and_extends_with_the_right_length_pattern() {
     let (model, _) = hand();
     for digit in DIGITS {
@@ -120,7 +119,6 @@ fn wrist_groups_move_the_wrist() {
 }
 
 #[test]
-#[ignore = "known failure (issue 3): a step in activation flexes the MCP within one frame"]
 fn flexion_reaches_ninety_percent_within_a_second() {
     let (model, _) = hand();
     let i = joint(model, "index.mcp");
@@ -150,7 +148,6 @@ fn assert_sane(q: &[Vec<f32>], what: &str) {
 }
 
 #[test]
-#[ignore = "known failure (issue 3): all 25 muscles at 1 spin the wrist; see the issue note"]
 fn every_muscle_at_once_is_stable() {
     let (model, _) = hand();
     let all: Vec<(&str, Vec<(f32, f32)>)> = model
@@ -162,7 +159,6 @@ fn every_muscle_at_once_is_stable() {
 }
 
 #[test]
-#[ignore = "known failure (issue 3): strong co-activation goes unstable; see the issue note"]
 fn random_timelines_are_stable() {
     let (model, _) = hand();
     let mut seed = 0x2545_f491_4f6c_dd1du64;
