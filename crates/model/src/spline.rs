@@ -32,11 +32,16 @@ pub fn basis(t: f32) -> [f32; 4] {
     ]
 }
 
-/// One chord of the length polyline: a weighted sum of control points.
-#[derive(Clone, Copy, Debug)]
-struct Chord {
-    points: [u32; 4],
-    weights: [f32; 4],
+/// The weights of points 1-3 of an interval in each of its chords, relative to point 0: a
+/// chord's weights sum to zero, so chord `k` is `sum_j w[k][j] (P_j+1 - P_0)`. The same for
+/// every interval of every muscle.
+fn chord_weights() -> [[f32; 3]; LENGTH_CHORDS_PER_INTERVAL] {
+    let step = 1.0 / LENGTH_CHORDS_PER_INTERVAL as f32;
+    std::array::from_fn(|k| {
+        let a = basis(k as f32 * step);
+        let b = basis((k + 1) as f32 * step);
+        [b[1] - a[1], b[2] - a[2], b[3] - a[3]]
+    })
 }
 
 /// The control-point index layout of an endpoint-interpolating cubic B-spline over `m` points.
@@ -44,7 +49,7 @@ struct Chord {
 pub struct SplinePath {
     point_count: usize,
     intervals: Vec<[u32; 4]>,
-    chords: Vec<Chord>,
+    weights: [[f32; 3]; LENGTH_CHORDS_PER_INTERVAL],
 }
 
 impl SplinePath {
@@ -58,24 +63,10 @@ impl SplinePath {
         intervals.extend((0..=last - 3).map(|i| [i, i + 1, i + 2, i + 3]));
         intervals.push([last - 2, last - 1, last, last]);
         intervals.push([last - 1, last, last, last]);
-
-        let step = 1.0 / LENGTH_CHORDS_PER_INTERVAL as f32;
-        let mut chords = Vec::with_capacity(intervals.len() * LENGTH_CHORDS_PER_INTERVAL);
-        for points in &intervals {
-            for k in 0..LENGTH_CHORDS_PER_INTERVAL {
-                let a = basis(k as f32 * step);
-                let b = basis((k + 1) as f32 * step);
-                let weights = [b[0] - a[0], b[1] - a[1], b[2] - a[2], b[3] - a[3]];
-                chords.push(Chord {
-                    points: *points,
-                    weights,
-                });
-            }
-        }
         Some(Self {
             point_count,
             intervals,
-            chords,
+            weights: chord_weights(),
         })
     }
 
@@ -89,10 +80,30 @@ impl SplinePath {
         self.intervals.len()
     }
 
+    /// An interval's points 1-3 relative to its point 0. Working with differences keeps f32
+    /// precise at world coordinates in the thousands of millimetres.
+    fn offsets(points: &[Vec3], idx: &[u32; 4]) -> [Vec3; 3] {
+        let origin = points[idx[0] as usize];
+        [1, 2, 3].map(|j| points[idx[j] as usize] - origin)
+    }
+
+    fn chord(w: &[f32; 3], d: &[Vec3; 3]) -> Vec3 {
+        d[0] * w[0] + d[1] * w[1] + d[2] * w[2]
+    }
+
     /// The muscle length: the summed chord lengths of the sampled curve.
     pub fn length(&self, points: &[Vec3]) -> f32 {
         debug_assert_eq!(points.len(), self.point_count);
-        self.chords.iter().map(|c| chord(c, points).length()).sum()
+        self.intervals
+            .iter()
+            .map(|idx| {
+                let d = Self::offsets(points, idx);
+                self.weights
+                    .iter()
+                    .map(|w| Self::chord(w, &d).length())
+                    .sum::<f32>()
+            })
+            .sum()
     }
 
     /// The length and its gradient with respect to every control point, written to `grad`.
@@ -104,15 +115,23 @@ impl SplinePath {
         debug_assert_eq!(grad.len(), self.point_count);
         grad.fill(Vec3::ZERO);
         let mut length = 0.0;
-        for c in &self.chords {
-            let d = chord(c, points);
-            let l = d.length();
-            length += l;
-            if l > 0.0 {
-                let u = d / l;
-                for (&p, &w) in c.points.iter().zip(&c.weights) {
-                    grad[p as usize] += u * w;
+        for idx in &self.intervals {
+            let d = Self::offsets(points, idx);
+            let mut g = [Vec3::ZERO; 3];
+            for w in &self.weights {
+                let c = Self::chord(w, &d);
+                let l = c.length();
+                length += l;
+                if l > 0.0 {
+                    let u = c / l;
+                    g[0] += u * w[0];
+                    g[1] += u * w[1];
+                    g[2] += u * w[2];
                 }
+            }
+            grad[idx[0] as usize] -= g[0] + g[1] + g[2];
+            for (j, gj) in g.iter().enumerate() {
+                grad[idx[j + 1] as usize] += *gj;
             }
         }
         length
@@ -122,12 +141,14 @@ impl SplinePath {
     /// taken from the first and last length chords (the exact end derivative vanishes at the
     /// interpolated ends, so the chord is the meaningful direction there).
     pub fn end_tangents(&self, points: &[Vec3]) -> (Vec3, Vec3) {
-        let first = self.chords.first().map(|c| chord(c, points));
-        let last = self.chords.last().map(|c| chord(c, points));
-        (
-            first.unwrap_or(Vec3::X).normalize_or_zero(),
-            last.unwrap_or(Vec3::X).normalize_or_zero(),
-        )
+        let first = &self.intervals[0];
+        let last = &self.intervals[self.intervals.len() - 1];
+        let start = Self::chord(&self.weights[0], &Self::offsets(points, first));
+        let end = Self::chord(
+            &self.weights[LENGTH_CHORDS_PER_INTERVAL - 1],
+            &Self::offsets(points, last),
+        );
+        (start.normalize_or_zero(), end.normalize_or_zero())
     }
 
     /// Points along the whole curve, `steps` per knot interval, from the first control point to
@@ -135,31 +156,17 @@ impl SplinePath {
     pub fn sample(&self, points: &[Vec3], steps: usize, out: &mut Vec<Vec3>) {
         out.clear();
         let steps = steps.max(1);
-        let origin = points[0];
         for (i, idx) in self.intervals.iter().enumerate() {
+            let d = Self::offsets(points, idx);
+            let origin = points[idx[0] as usize];
             let first = if i == 0 { 0 } else { 1 };
             for k in first..=steps {
                 let w = basis(k as f32 / steps as f32);
-                let mut p = Vec3::ZERO;
-                for (&j, &wj) in idx.iter().zip(&w) {
-                    p += (points[j as usize] - origin) * wj;
-                }
-                out.push(origin + p);
+                // The basis sums to one, so the point is P0 + sum_j w_j (P_j - P0).
+                out.push(origin + Self::chord(&[w[1], w[2], w[3]], &d));
             }
         }
     }
-}
-
-/// One chord vector. Weights of a chord sum to zero, so differences of control points are
-/// taken against the chord's first point: this keeps f32 precise at world coordinates in the
-/// thousands of millimetres.
-fn chord(c: &Chord, points: &[Vec3]) -> Vec3 {
-    let origin = points[c.points[0] as usize];
-    let mut d = Vec3::ZERO;
-    for (&p, &w) in c.points.iter().zip(&c.weights).skip(1) {
-        d += (points[p as usize] - origin) * w;
-    }
-    d
 }
 
 #[cfg(test)]

@@ -9,8 +9,9 @@
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
     /// Substeps per frame; muscle lengths, velocities and forces are recomputed in each.
-    /// Default 8: the muscle forces enter each step explicitly, the passive joint springs and
-    /// dampers implicitly, and 4 were already stable in the tests.
+    /// Default 6 (0.8 ms per frame on a 2-core machine): the muscle forces enter each step
+    /// explicitly, the passive joint springs and dampers implicitly; 4 were already stable in
+    /// the single-finger tests, 6 passes every stability test.
     pub substeps: u32,
     /// Passive rotational stiffness of each joint kind (N mm/rad). Finger joints: the
     /// stiffness at which the finger's flexors at full activation reach about two thirds of
@@ -65,7 +66,7 @@ impl JointTable {
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            substeps: 8,
+            substeps: 6,
             stiffness: JointTable {
                 mcp: 2500.0,
                 pip: 1500.0,
