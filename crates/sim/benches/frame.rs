@@ -3,14 +3,17 @@
 
 use std::time::Instant;
 
-use hand_sim::{HandSim, SimOptions, SimParams};
+use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};
 
 fn main() {
     let model = hand_model::default_model().expect("model");
     let meshes = hand_model::load_meshes(&model).expect("meshes");
     let params = SimParams::default();
-    // Moderate co-activation of every muscle (full co-activation is a known instability).
-    let excitation = vec![0.3; model.muscles.len()];
+    // Every muscle at 0.3: all forces computed and applied in every substep.
+    let mut timeline = Timeline::new(model.muscles.len());
+    for m in 0..model.muscles.len() {
+        timeline.set_direct(m, Track::new(vec![(0.0, 0.3)]));
+    }
     let mut sim = HandSim::new(
         &model,
         &meshes,
@@ -22,12 +25,12 @@ fn main() {
     )
     .expect("sim");
     for _ in 0..24 {
-        sim.step_frame(&excitation);
+        sim.step_frame(&timeline);
     }
     let frames = 240;
     let start = Instant::now();
     for _ in 0..frames {
-        sim.step_frame(&excitation);
+        sim.step_frame(&timeline);
     }
     let per_frame = start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames);
     println!(

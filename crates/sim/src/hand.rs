@@ -12,6 +12,7 @@ use crate::hill::{HillParams, Tension};
 use crate::params::SimParams;
 use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
+use crate::timeline::Timeline;
 
 /// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
 const NEWTON: f32 = 1000.0;
@@ -100,8 +101,11 @@ pub struct HandSim {
     /// Model coordinates of the sim frame's origin (the first joint): f32 stays precise.
     origin: Vec3,
     substeps: u32,
-    time: f32,
+    /// Frames stepped so far.
+    frames: u64,
     frame_dt: f32,
+    /// This substep's excitation of every muscle.
+    excitation: Vec<f32>,
 }
 
 impl HandSim {
@@ -281,43 +285,43 @@ impl HandSim {
             scratch: Scratch::default(),
             origin,
             substeps,
-            time: 0.0,
+            frames: 0,
             frame_dt,
+            excitation: vec![0.0; count],
         };
-        sim.update_muscles(&vec![0.0; count], 0.0, false);
+        sim.update_muscles(false);
         Ok(sim)
     }
 
     /// The simulated time (s).
     pub fn time(&self) -> f32 {
-        self.time
+        self.frames as f32 * self.frame_dt
     }
 
-    /// Advances one frame (1 / fps) with every muscle's excitation in `excitation` (model
-    /// order, each clamped to [0, 1]), recomputing muscle forces in every substep.
-    pub fn step_frame(&mut self, excitation: &[f32]) {
+    /// Advances one frame (1 / fps), reading every muscle's excitation from `timeline` at the
+    /// start of each substep and recomputing the muscle forces there.
+    pub fn step_frame(&mut self, timeline: &Timeline) {
         let dt = self.world.params.dt;
-        for _ in 0..self.substeps {
-            self.update_muscles(excitation, dt, true);
+        let start = self.time();
+        for s in 0..self.substeps {
+            timeline.excitations_at(start + s as f32 * dt, &mut self.excitation);
+            self.activation.advance(&self.excitation, dt);
+            self.update_muscles(true);
             self.world.step();
             for &h in &self.handles {
-                if let Some(rb) = self.world.bodies.get_mut(h) {
-                    rb.reset_forces(false);
-                    rb.reset_torques(false);
-                }
+                let rb = &mut self.world.bodies[h];
+                rb.reset_forces(false);
+                rb.reset_torques(false);
             }
         }
-        self.time += self.frame_dt;
+        self.frames += 1;
         // Report lengths and tensions at the frame's final pose.
-        self.update_muscles(excitation, 0.0, false);
+        self.update_muscles(false);
     }
 
     /// Computes every muscle's length, rate and tension at the current pose; with `apply`,
     /// also pushes the tension onto the bodies along the whole path.
-    fn update_muscles(&mut self, excitation: &[f32], dt: f32, apply: bool) {
-        if apply {
-            self.activation.advance(excitation, dt);
-        }
+    fn update_muscles(&mut self, apply: bool) {
         let scratch = &mut self.scratch;
         scratch.wrench.clear();
         scratch
@@ -408,7 +412,7 @@ impl HandSim {
             })
             .collect();
         PoseSnapshot {
-            time: self.time,
+            time: self.time(),
             bodies,
             joint_angles,
             muscles: self.state.clone(),

@@ -58,11 +58,9 @@ pub fn run_snapshots(
     };
     let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options).unwrap();
     let frames = (seconds * options.fps).round() as usize;
-    let mut excitation = vec![0.0; model.muscles.len()];
     let mut out = vec![sim.snapshot()];
-    for f in 0..frames {
-        timeline.excitations_at(f as f32 / options.fps, &mut excitation);
-        sim.step_frame(&excitation);
+    for _ in 0..frames {
+        sim.step_frame(timeline);
         out.push(sim.snapshot());
     }
     out
