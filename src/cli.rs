@@ -30,6 +30,18 @@ pub struct RunArgs {
     /// The scene file (YAML).
     #[arg(value_name = "SCENE")]
     pub scene: Option<PathBuf>,
+    /// The directory for the PNG frames (frame_0000.png, ...).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Simulate only; write no frames.
+    #[arg(long)]
+    pub no_render: bool,
+    /// Write one CSV row per frame: joint angles, muscle lengths, activations, tensions.
+    #[arg(long, value_name = "FILE.csv")]
+    pub telemetry: Option<PathBuf>,
+    /// Show no progress.
+    #[arg(short, long)]
+    pub quiet: bool,
     #[command(flatten)]
     pub model: ModelArgs,
 }

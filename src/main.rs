@@ -4,6 +4,10 @@
 mod cli;
 mod commands;
 mod model_source;
+mod output;
+mod progress;
+mod scene;
+mod telemetry;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -38,14 +42,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Model { json, model }) => {
             commands::model::run(&model_source::load(&model)?, json, stdout)?
         }
-        None => {
-            let Some(scene) = cli.run.scene else {
-                anyhow::bail!(
-                    "no scene given: run `hand-render SCENE.yaml -o DIR`, or see `hand-render --help`"
-                );
-            };
-            anyhow::bail!("{}: simulating scenes is not built yet", scene.display());
-        }
+        None => commands::run::run(&cli.run)?,
     }
     Ok(ExitCode::SUCCESS)
 }

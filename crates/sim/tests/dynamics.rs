@@ -242,17 +242,27 @@ fn runs_are_deterministic() {
 #[test]
 fn activation_dynamics_lag_excitation() {
     let (model, meshes) = hand();
-    let options = hand_sim::SimOptions { activation_dynamics: true, ..Default::default() };
-    let mut sim = hand_sim::HandSim::new(model, meshes, &hand_sim::SimParams::default(), &options).unwrap();
+    let options = hand_sim::SimOptions {
+        activation_dynamics: true,
+        ..Default::default()
+    };
+    let mut sim =
+        hand_sim::HandSim::new(model, meshes, &hand_sim::SimParams::default(), &options).unwrap();
     let m = model.muscle("mla011d").unwrap();
     // Excitation 1 for the first frame, 0 from then on.
     let frame = 1.0 / 24.0;
-    let tl = timeline(model, &[("mla011d", vec![(frame - 1e-4, 1.0), (frame, 0.0)])]);
+    let tl = timeline(
+        model,
+        &[("mla011d", vec![(frame - 1e-4, 1.0), (frame, 0.0)])],
+    );
     sim.step_frame(&tl);
     let a1 = sim.snapshot().muscles[m].activation;
     // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17.
     assert!(a1 > 0.95 && a1 < 0.995, "{a1}");
     sim.step_frame(&tl);
     let a2 = sim.snapshot().muscles[m].activation;
-    assert!((a2 - a1 * (-frame / 0.040).exp()).abs() < 0.02, "falls with 40 ms: {a2}");
+    assert!(
+        (a2 - a1 * (-frame / 0.040).exp()).abs() < 0.02,
+        "falls with 40 ms: {a2}"
+    );
 }

@@ -1,0 +1,101 @@
+//! Progress of long work on stderr: a live line with frame count and ETA on a terminal,
+//! plain log lines (about every 10 %) otherwise, nothing when quiet.
+
+use std::io::{IsTerminal, Write};
+use std::time::Instant;
+
+/// How progress is shown.
+enum Style {
+    Quiet,
+    Live,
+    Log,
+}
+
+/// Progress over a known number of frames.
+pub struct Progress {
+    style: Style,
+    total: usize,
+    done: usize,
+    started: Instant,
+    what: &'static str,
+}
+
+impl Progress {
+    /// Progress over `total` frames of `what` ("simulating", "rendering").
+    pub fn new(total: usize, quiet: bool, what: &'static str) -> Self {
+        let style = if quiet {
+            Style::Quiet
+        } else if std::io::stderr().is_terminal() {
+            Style::Live
+        } else {
+            Style::Log
+        };
+        Self {
+            style,
+            total,
+            done: 0,
+            started: Instant::now(),
+            what,
+        }
+    }
+
+    /// One more frame done.
+    pub fn tick(&mut self) {
+        self.done += 1;
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let eta = elapsed / self.done as f64 * (self.total - self.done.min(self.total)) as f64;
+        let err = &mut std::io::stderr();
+        match self.style {
+            Style::Quiet => {}
+            Style::Live => {
+                let width = 30;
+                let filled = width * self.done / self.total.max(1);
+                let _ = write!(
+                    err,
+                    "\r{} [{}{}] {}/{} frames, ETA {eta:.1} s ",
+                    self.what,
+                    "#".repeat(filled),
+                    " ".repeat(width - filled),
+                    self.done,
+                    self.total
+                );
+                let _ = err.flush();
+            }
+            Style::Log => {
+                let step = (self.total / 10).max(1);
+                if self.done % step == 0 || self.done == self.total {
+                    let _ = writeln!(
+                        err,
+                        "{} frame {}/{} ({elapsed:.1} s, ETA {eta:.1} s)",
+                        self.what, self.done, self.total
+                    );
+                }
+            }
+        }
+    }
+
+    /// Ends the live line and reports the total time.
+    pub fn finish(self) {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let err = &mut std::io::stderr();
+        match self.style {
+            Style::Quiet => {}
+            Style::Live => {
+                let _ = writeln!(
+                    err,
+                    "\r{} {} frames in {elapsed:.1} s{}",
+                    self.what,
+                    self.done,
+                    " ".repeat(30)
+                );
+            }
+            Style::Log => {
+                let _ = writeln!(
+                    err,
+                    "{} done: {} frames in {elapsed:.1} s",
+                    self.what, self.done
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! Scene files through the binary: bad input is named precisely, telemetry is complete and
+//! repeatable.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A scratch directory removed at the end of the test.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("hand-render-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    fn file(&self, name: &str, text: &str) -> PathBuf {
+        let path = self.0.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn hand_render(args: &[&Path]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hand-render"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Runs a bad scene and returns stderr, checking the exit code and the file:line prefix.
+fn rejected(name: &str, text: &str, line: usize) -> String {
+    let dir = Scratch::new(name);
+    let scene = dir.file("scene.yaml", text);
+    let out = hand_render(&[&scene, Path::new("--no-render")]);
+    assert_eq!(out.status.code(), Some(2), "{name} should fail");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        err.contains(&format!("scene.yaml:{line}:")),
+        "{name}: no line {line} in {err}"
+    );
+    err
+}
+
+#[test]
+fn unknown_key() {
+    let err = rejected("key", "duration: 1.0\nfsp: 24\n", 2);
+    assert!(err.contains("fsp"), "{err}");
+}
+
+#[test]
+fn unknown_muscle_suggests_names() {
+    let err = rejected(
+        "muscle",
+        "duration: 1.0\nactivations:\n  index.flexor: [[0.0, 1.0]]\n",
+        3,
+    );
+    assert!(
+        err.contains("activations.index.flexor") && err.contains("did you mean `index.flexors`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn activation_out_of_range() {
+    let err = rejected(
+        "range",
+        "duration: 1.0\nactivations:\n  mla005k:\n    - [0.0, 0.5]\n    - [0.5, 1.5]\n",
+        5,
+    );
+    assert!(
+        err.contains("activations.mla005k[1]") && err.contains("outside [0, 1]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn times_out_of_order_or_outside_the_scene() {
+    let err = rejected(
+        "order",
+        "duration: 1.0\nactivations:\n  mla005k: [[0.5, 0.5], [0.2, 1.0]]\n",
+        3,
+    );
+    assert!(err.contains("time order"), "{err}");
+    let err = rejected(
+        "outside",
+        "duration: 1.0\nactivations:\n  mla005k: [[0.5, 0.5], [1.2, 1.0]]\n",
+        3,
+    );
+    assert!(
+        err.contains("outside the scene") && err.contains("[0, 1]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_locked_joint() {
+    let err = rejected(
+        "locked",
+        "duration: 1.0\nlocked: [wrist.flexion, index.mpc]\n",
+        2,
+    );
+    assert!(
+        err.contains("locked[1]") && err.contains("`index.mcp`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_duration_and_fps() {
+    let err = rejected("duration", "duration: -1\n", 1);
+    assert!(err.contains("`duration`"), "{err}");
+    let err = rejected("fps", "duration: 1\nfps: 0\n", 2);
+    assert!(err.contains("`fps`"), "{err}");
+    rejected("missing", "fps: 24\n", 1);
+}
+
+const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
+
+#[test]
+fn telemetry_has_a_row_per_frame_and_the_documented_columns() {
+    let dir = Scratch::new("telemetry");
+    let scene = dir.file("scene.yaml", SCENE);
+    let csv = dir.0.join("t.csv");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--quiet"),
+        Path::new("--telemetry"),
+        &csv,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "--quiet prints nothing");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    let header = &rows[0];
+    assert_eq!(&header[..3], ["frame", "t", "q.wrist.flexion"]);
+    assert_eq!(header.len(), 2 + 16 + 3 * 25);
+    assert_eq!(&header[18..21], ["l.mla007", "a.mla007", "f.mla007"]);
+    assert_eq!(rows.len(), 1 + 13, "frames at t = 0, 1/12, ..., 1");
+    assert_eq!((rows[1][0], rows[1][1]), ("0", "0.000000"));
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let last = rows.last().unwrap();
+    assert!(last[col("q.index.mcp")].parse::<f32>().unwrap() > 20.0);
+    assert!(
+        last[col("f.mla011d")].parse::<f32>().unwrap() > 50.0,
+        "a flexor at full activation pulls tens of newtons"
+    );
+    assert_eq!(last[col("a.mla011d")], "1.0000");
+    assert!(!dir.0.join("t.csv.partial").exists());
+}
+
+#[test]
+fn telemetry_is_byte_identical_across_runs() {
+    let dir = Scratch::new("determinism");
+    let scene = dir.file("scene.yaml", SCENE);
+    let (a, b) = (dir.0.join("a.csv"), dir.0.join("b.csv"));
+    for csv in [&a, &b] {
+        assert!(
+            hand_render(&[
+                &scene,
+                Path::new("--no-render"),
+                Path::new("-q"),
+                Path::new("--telemetry"),
+                csv
+            ])
+            .status
+            .success()
+        );
+    }
+    assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+}
+
+#[test]
+fn a_rejected_scene_leaves_existing_output_alone() {
+    let dir = Scratch::new("untouched");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 1.0\nactivations:\n  nope: [[0, 1]]\n",
+    );
+    let csv = dir.file("t.csv", "precious");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &csv,
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "precious");
+}
