@@ -63,7 +63,7 @@ impl Progress {
             }
             Style::Log => {
                 let step = (self.total / 10).max(1);
-                if self.done % step == 0 || self.done == self.total {
+                if self.done.is_multiple_of(step) || self.done == self.total {
                     let _ = writeln!(
                         err,
                         "{} frame {}/{} ({elapsed:.1} s, ETA {eta:.1} s)",
