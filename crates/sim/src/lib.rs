@@ -16,6 +16,7 @@ mod snapshot;
 pub mod timeline;
 pub mod virtual_work;
 
+pub use collision::collision_shape_points;
 pub use hand::{HandSim, SimOptions, hill_params};
 pub use params::SimParams;
 pub use snapshot::{MuscleState, PoseSnapshot};
