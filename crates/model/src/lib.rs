@@ -16,6 +16,7 @@
 
 pub mod diagnostic;
 mod embedded;
+pub mod frame;
 pub mod mass;
 pub mod mesh;
 mod model;

@@ -8,6 +8,7 @@
 //! elliptical, flatter in the dorsal-palmar direction, as phalanges and metacarpals are.
 
 use glam::Vec3;
+use hand_model::frame::HandFrame;
 use hand_model::{Mesh, Model};
 
 use crate::anatomy::{DISTAL_FRACTION, THUMB_DISTAL_FRACTION};
@@ -94,39 +95,10 @@ impl BoneShape {
     }
 }
 
-/// The hand's frame at the wrist: centre, long (towards the middle MCP), dorsal, radial.
-struct WristFrame {
-    centre: Vec3,
-    long: Vec3,
-    dorsal: Vec3,
-    radial: Vec3,
-}
-
 /// One shape per bone of `model`, in bone order, or an error naming what the model lacks.
 pub fn bone_shapes(model: &Model) -> Result<Vec<BoneShape>, String> {
-    let joint_pos = |name: &str| {
-        model
-            .joint(name)
-            .map(|(_, j)| j.position)
-            .ok_or(format!("the model has no joint {name}"))
-    };
-    let frame = {
-        let (_, flex) = model
-            .joint("wrist.flexion")
-            .ok_or("the model has no joint wrist.flexion")?;
-        let centre = flex.position;
-        let long = (joint_pos("middle.mcp")? - centre).normalize();
-        // The flexion axis is dorsal x long, so dorsal = long x axis.
-        let dorsal = long.cross(flex.axis).normalize();
-        let radial = joint_pos("index.mcp")? - joint_pos("little.mcp")?;
-        let radial = (radial - long * radial.dot(long) - dorsal * radial.dot(dorsal)).normalize();
-        WristFrame {
-            centre,
-            long,
-            dorsal,
-            radial,
-        }
-    };
+    let joint_pos = |name: &str| model.joint(name).map(|(_, j)| j.position).ok_or(format!("the model has no joint {name}"));
+    let frame = HandFrame::of(model)?;
     model
         .bones
         .iter()
@@ -208,7 +180,7 @@ fn phalanx(
     model: &Model,
     bone: usize,
     pivot: Vec3,
-    frame: &WristFrame,
+    frame: &HandFrame,
 ) -> Result<BoneShape, String> {
     let body = model.bones[bone].body;
     let child = model.bodies.iter().find(|b| b.parent == Some(body));
@@ -243,7 +215,7 @@ fn metacarpal(
     model: &Model,
     bone: usize,
     part: &str,
-    frame: &WristFrame,
+    frame: &HandFrame,
 ) -> Result<BoneShape, String> {
     let digit = ["thumb", "index", "middle", "ring", "little"]
         .into_iter()
@@ -260,7 +232,7 @@ fn metacarpal(
 }
 
 /// The eight carpals in two rows of four across the wrist, in table order (lsul005-012).
-fn carpal(model: &Model, bone: usize, frame: &WristFrame) -> BoneShape {
+fn carpal(model: &Model, bone: usize, frame: &HandFrame) -> BoneShape {
     let carpals: Vec<usize> = model
         .bones
         .iter()
@@ -283,7 +255,7 @@ fn carpal(model: &Model, bone: usize, frame: &WristFrame) -> BoneShape {
 }
 
 /// Radius (thumb side) or ulna, from the elbow pivot of Table B.1 to the wrist.
-fn forearm_bone(elbow: Vec3, radius: bool, frame: &WristFrame) -> BoneShape {
+fn forearm_bone(elbow: Vec3, radius: bool, frame: &HandFrame) -> BoneShape {
     let side = if radius { 1.0 } else { -1.0 };
     let distal = frame.centre - frame.long * 4.0 + frame.radial * (side * 9.0);
     let proximal =
