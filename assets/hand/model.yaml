@@ -26,7 +26,7 @@
 # from forearm to palm is [761.920, -1574.090, 115.820]; fitting the centre (across the flexion axis;
 # along it lengths do not change) and the two pose angles to Table 5.6's fully flexed and
 # fully extended lengths of the six wrist muscles, with the axes below, gives
-# [772.699, -1574.314, 113.408] (flexed 31.7 deg, extended -30.7 deg, rms 0.96 mm over 12 lengths),
+# [772.689, -1574.314, 113.410] (flexed 31.7 deg, extended -30.7 deg, rms 0.96 mm over 12 lengths),
 # used here. Table 5.6's abduction and adduction rows fit no 2-axis wrist and are not used.
 # Hinge axes: axis = dorsal x long, with `long` the bone's direction to the next pivot (the
 # fingertip is extended from the last pivot) and `dorsal` the direction from the joint's
@@ -79,9 +79,9 @@ bodies:
     parent: forearm
     joints:
       # axis = dorsal x long at the fitted wrist centre
-      - {name: wrist.flexion, position: [772.699, -1574.314, 113.408], axis: [0.033757, 0.997745, 0.058014], range: [-70, 80]}
+      - {name: wrist.flexion, position: [772.689, -1574.314, 113.410], axis: [0.033757, 0.997745, 0.058014], range: [-70, 80]}
       # axis = long x radial (positive = radial deviation)
-      - {name: wrist.abduction, position: [772.699, -1574.314, 113.408], axis: [0.022609, 0.057270, -0.998103], range: [-30, 20]}
+      - {name: wrist.abduction, position: [772.689, -1574.314, 113.410], axis: [0.022609, 0.057270, -0.998103], range: [-30, 20]}
   - name: thumb.proximal
     parent: palm
     joints:
