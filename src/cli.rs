@@ -42,8 +42,33 @@ pub struct RunArgs {
     /// Show no progress.
     #[arg(short, long)]
     pub quiet: bool,
+    /// The graphics API: auto (Vulkan, else GL through EGL), vulkan or gl.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
     #[command(flatten)]
     pub model: ModelArgs,
+}
+
+/// `--backend`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// Vulkan (lavapipe without a GPU), else GL.
+    #[default]
+    Auto,
+    /// Vulkan only.
+    Vulkan,
+    /// OpenGL through EGL only.
+    Gl,
+}
+
+impl From<Backend> for hand_render_gpu::BackendChoice {
+    fn from(b: Backend) -> Self {
+        match b {
+            Backend::Auto => Self::Auto,
+            Backend::Vulkan => Self::Vulkan,
+            Backend::Gl => Self::Gl,
+        }
+    }
 }
 
 /// Subcommands.
@@ -56,6 +81,21 @@ pub enum Command {
         json: bool,
         #[command(flatten)]
         model: ModelArgs,
+    },
+    /// List the graphics adapters wgpu finds: name, backend, device type.
+    Adapters,
+    /// Compare two PNGs, or two frame directories, with the FLIP perceptual metric.
+    Compare {
+        /// The reference image or directory.
+        reference: PathBuf,
+        /// The image or directory to test.
+        test: PathBuf,
+        /// Fail (exit 1) when a frame's mean FLIP error exceeds this.
+        #[arg(long, default_value_t = 0.01)]
+        max_mean: f32,
+        /// Write a heat map of the differences (for directories: of the worst frame).
+        #[arg(long, value_name = "OUT.png")]
+        diff: Option<PathBuf>,
     },
     /// Print the rigid bodies and joints of the model.
     Model {

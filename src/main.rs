@@ -3,10 +3,12 @@
 
 mod cli;
 mod commands;
+mod frame_writer;
 mod model_source;
 mod output;
 mod progress;
 mod scene;
+mod scene_render;
 mod telemetry;
 
 use std::io::Write;
@@ -41,6 +43,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Some(Command::Model { json, model }) => {
             commands::model::run(&model_source::load(&model)?, json, stdout)?
+        }
+        Some(Command::Adapters) => commands::adapters::run(stdout)?,
+        Some(Command::Compare {
+            reference,
+            test,
+            max_mean,
+            diff,
+        }) => {
+            return commands::compare::run(&reference, &test, max_mean, diff.as_deref(), stdout);
         }
         None => commands::run::run(&cli.run)?,
     }

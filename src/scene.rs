@@ -11,6 +11,8 @@ use hand_sim::{SimOptions, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
+use crate::scene_render::{CameraEntry, RenderEntries, RenderPlan};
+
 /// Keyframes of one muscle or group: `[[time s, activation], ...]`.
 type Keyframes = Spanned<Vec<Spanned<[f32; 2]>>>;
 
@@ -31,6 +33,14 @@ struct SceneFile {
     activation_dynamics: bool,
     #[serde(default)]
     collisions: bool,
+    #[serde(default)]
+    resolution: Option<Spanned<[u32; 2]>>,
+    #[serde(default)]
+    msaa: Option<Spanned<u32>>,
+    #[serde(default)]
+    background: Option<Spanned<String>>,
+    #[serde(default)]
+    camera: Option<Spanned<CameraEntry>>,
 }
 
 /// A validated scene.
@@ -42,6 +52,8 @@ pub struct Scene {
     pub timeline: Timeline,
     /// How the hand is simulated.
     pub options: SimOptions,
+    /// How it is drawn.
+    pub render: RenderPlan,
 }
 
 impl Scene {
@@ -137,7 +149,15 @@ impl Scene {
             }
             locked.push(joint.value.clone());
         }
+        let render = RenderEntries {
+            resolution: raw.resolution,
+            msaa: raw.msaa,
+            background: raw.background,
+            camera: raw.camera,
+        }
+        .plan(duration, &|at, field, message| err(at, field, message))?;
         Ok(Scene {
+            render,
             duration,
             timeline,
             options: SimOptions {

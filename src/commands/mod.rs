@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod adapters;
+pub mod compare;
 pub mod model;
 pub mod muscles;
 pub mod run;

@@ -21,7 +21,12 @@ pub struct HandFrame {
 impl HandFrame {
     /// The frame of `model`, or a message naming the joint it lacks.
     pub fn of(model: &Model) -> Result<Self, String> {
-        let joint = |name: &str| model.joint(name).map(|(_, j)| j).ok_or(format!("the model has no joint {name}"));
+        let joint = |name: &str| {
+            model
+                .joint(name)
+                .map(|(_, j)| j)
+                .ok_or(format!("the model has no joint {name}"))
+        };
         let flex = joint("wrist.flexion")?;
         let centre = flex.position;
         let long = (joint("middle.mcp")?.position - centre).normalize();
@@ -29,6 +34,11 @@ impl HandFrame {
         let dorsal = long.cross(flex.axis).normalize();
         let radial = joint("index.mcp")?.position - joint("little.mcp")?.position;
         let radial = (radial - long * radial.dot(long) - dorsal * radial.dot(dorsal)).normalize();
-        Ok(Self { centre, long, dorsal, radial })
+        Ok(Self {
+            centre,
+            long,
+            dorsal,
+            radial,
+        })
     }
 }

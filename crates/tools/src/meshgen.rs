@@ -97,7 +97,12 @@ impl BoneShape {
 
 /// One shape per bone of `model`, in bone order, or an error naming what the model lacks.
 pub fn bone_shapes(model: &Model) -> Result<Vec<BoneShape>, String> {
-    let joint_pos = |name: &str| model.joint(name).map(|(_, j)| j.position).ok_or(format!("the model has no joint {name}"));
+    let joint_pos = |name: &str| {
+        model
+            .joint(name)
+            .map(|(_, j)| j.position)
+            .ok_or(format!("the model has no joint {name}"))
+    };
     let frame = HandFrame::of(model)?;
     model
         .bones

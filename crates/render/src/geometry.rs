@@ -1,0 +1,189 @@
+//! What is drawn, as one world-space triangle list per frame: every bone mesh moved by its
+//! body's pose, and every muscle as a tube swept along its B-spline, coloured by activation.
+
+use glam::{Quat, Vec3};
+use hand_model::pose::{RigidTransform, muscle_points};
+use hand_model::{Mesh, Model};
+
+/// One vertex: world position, normal and linear colour.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Vertex {
+    /// Position (mm).
+    pub position: [f32; 3],
+    /// Unit normal.
+    pub normal: [f32; 3],
+    /// Linear RGB.
+    pub color: [f32; 3],
+}
+
+/// Bone colour (linear RGB): an ivory.
+const BONE: Vec3 = Vec3::new(0.78, 0.72, 0.58);
+/// A relaxed muscle (linear RGB): a calm slate blue.
+const MUSCLE_REST: Vec3 = Vec3::new(0.20, 0.30, 0.50);
+/// A fully active muscle (linear RGB): a saturated red.
+const MUSCLE_ACTIVE: Vec3 = Vec3::new(0.90, 0.02, 0.01);
+/// Tube radius (mm): about a tendon's.
+const TUBE_RADIUS: f32 = 1.4;
+/// Vertices around a tube.
+const TUBE_SIDES: usize = 10;
+/// Tube rings per knot interval (the thesis draws cylinders at t steps of 0.1 per interval;
+/// 4 rings per interval already follow the curve closely at this radius).
+const TUBE_STEPS: usize = 4;
+
+/// The triangle topology of the hand, fixed for a model, and the per-frame vertex fill.
+pub struct HandGeometry {
+    model: Model,
+    meshes: Vec<Mesh>,
+    indices: Vec<u32>,
+    vertex_count: usize,
+    /// Scratch: control points and samples of the muscle being swept.
+    points: Vec<Vec3>,
+    samples: Vec<Vec3>,
+}
+
+impl HandGeometry {
+    /// The geometry of `model` with its bone `meshes` (bone order).
+    pub fn new(model: &Model, meshes: Vec<Mesh>) -> Self {
+        let mut indices = Vec::new();
+        let mut base = 0u32;
+        for mesh in &meshes {
+            indices.extend(mesh.indices.iter().map(|i| base + i));
+            base += mesh.positions.len() as u32;
+        }
+        for muscle in &model.muscles {
+            let rings = muscle.path.interval_count() * TUBE_STEPS + 1;
+            for r in 0..rings - 1 {
+                for s in 0..TUBE_SIDES {
+                    let ring = |r: usize, s: usize| base + (r * TUBE_SIDES + s % TUBE_SIDES) as u32;
+                    let (a, b, c, d) = (
+                        ring(r, s),
+                        ring(r, s + 1),
+                        ring(r + 1, s),
+                        ring(r + 1, s + 1),
+                    );
+                    indices.extend([a, c, b, b, c, d]);
+                }
+            }
+            base += (rings * TUBE_SIDES) as u32;
+        }
+        Self {
+            model: model.clone(),
+            meshes,
+            indices,
+            vertex_count: base as usize,
+            points: Vec::new(),
+            samples: Vec::new(),
+        }
+    }
+
+    /// The triangle list's indices (the same every frame).
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+
+    /// How many vertices [`HandGeometry::fill`] writes.
+    pub fn vertex_count(&self) -> usize {
+        self.vertex_count
+    }
+
+    /// The box (lowest, highest corner) around every bone and muscle control point at rest.
+    pub fn rest_bounds(&self) -> (Vec3, Vec3) {
+        let bones = self.meshes.iter().flat_map(|m| m.positions.iter().copied());
+        let muscles = self
+            .model
+            .muscles
+            .iter()
+            .flat_map(|m| m.points.iter().map(|p| p.rest));
+        bones.chain(muscles).fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), p| (lo.min(p), hi.max(p)),
+        )
+    }
+
+    /// Writes every vertex for bodies at `bodies` (each body's motion from rest) and muscles at
+    /// `activations` (model order, 0..1).
+    pub fn fill(&mut self, bodies: &[RigidTransform], activations: &[f32], out: &mut Vec<Vertex>) {
+        out.clear();
+        out.reserve(self.vertex_count);
+        for (bone, mesh) in self.model.bones.iter().zip(&self.meshes) {
+            let t = bodies[bone.body];
+            out.extend(
+                mesh.positions
+                    .iter()
+                    .zip(&mesh.normals)
+                    .map(|(p, n)| Vertex {
+                        position: t.apply(*p).to_array(),
+                        normal: (t.rotation * *n).to_array(),
+                        color: BONE.to_array(),
+                    }),
+            );
+        }
+        for (i, muscle) in self.model.muscles.iter().enumerate() {
+            muscle_points(muscle, bodies, &mut self.points);
+            muscle
+                .path
+                .sample(&self.points, TUBE_STEPS, &mut self.samples);
+            let a = activations.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+            let color = MUSCLE_REST.lerp(MUSCLE_ACTIVE, a).to_array();
+            sweep_tube(&self.samples, color, out);
+        }
+    }
+}
+
+/// Rings of [`TUBE_SIDES`] vertices around each sample, framed by rotation-minimising
+/// (parallel-transported) normals so the tube does not twist.
+fn sweep_tube(samples: &[Vec3], color: [f32; 3], out: &mut Vec<Vertex>) {
+    let n = samples.len();
+    let tangent = |i: usize| {
+        let (a, b) = (samples[i.saturating_sub(1)], samples[(i + 1).min(n - 1)]);
+        (b - a).try_normalize().unwrap_or(Vec3::X)
+    };
+    let mut previous = tangent(0);
+    let mut normal = previous.any_orthonormal_vector();
+    for (i, p) in samples.iter().enumerate() {
+        let t = tangent(i);
+        normal = Quat::from_rotation_arc(previous, t) * normal;
+        normal = (normal - t * normal.dot(t))
+            .try_normalize()
+            .unwrap_or_else(|| t.any_orthonormal_vector());
+        let binormal = t.cross(normal);
+        previous = t;
+        for s in 0..TUBE_SIDES {
+            let angle = std::f32::consts::TAU * s as f32 / TUBE_SIDES as f32;
+            let radial = normal * angle.cos() + binormal * angle.sin();
+            out.push(Vertex {
+                position: (*p + radial * TUBE_RADIUS).to_array(),
+                normal: radial.to_array(),
+                color,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fills_exactly_the_vertices_its_indices_use() {
+        let model = hand_model::default_model().unwrap();
+        let meshes = hand_model::load_meshes(&model).unwrap();
+        let mut g = HandGeometry::new(&model, meshes);
+        let bodies = vec![RigidTransform::IDENTITY; model.bodies.len()];
+        let mut v = Vec::new();
+        g.fill(&bodies, &vec![0.0; model.muscles.len()], &mut v);
+        assert_eq!(v.len(), g.vertex_count());
+        assert!(g.indices().iter().all(|&i| (i as usize) < v.len()));
+        assert!(
+            g.indices().len() / 3 > 50_000,
+            "bones and tubes: {} triangles",
+            g.indices().len() / 3
+        );
+        let (lo, hi) = g.rest_bounds();
+        assert!(
+            hi.x - lo.x > 450.0 && hi.x - lo.x < 600.0,
+            "wrist to fingertip plus forearm: {lo} {hi}"
+        );
+    }
+}

@@ -1,0 +1,142 @@
+//! `hand-render compare`: FLIP perceptual differences between two PNGs or two frame
+//! directories, for golden-image checks in CI.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+
+use crate::frame_writer::write_png;
+
+/// FLIP's viewing condition: a 0.7 m distance from a 0.7 m wide 3840-pixel monitor, the
+/// metric's default (about 67 pixels per degree).
+const PIXELS_PER_DEGREE: f32 = nv_flip::DEFAULT_PIXELS_PER_DEGREE;
+
+/// The FLIP error of one pair of images.
+pub struct FlipResult {
+    /// Mean error over the image (0 = identical, 1 = as different as can be).
+    pub mean: f32,
+    /// The 99th percentile of the per-pixel error.
+    pub p99: f32,
+    /// The error map as a heat map (RGB8).
+    pub heat_map: image::RgbImage,
+}
+
+/// Compares two images of the same size with FLIP; alpha is composited over black first.
+pub fn flip(reference: &image::RgbaImage, test: &image::RgbaImage) -> Result<FlipResult> {
+    if reference.dimensions() != test.dimensions() {
+        bail!(
+            "the images differ in size: {}x{} against {}x{}",
+            reference.width(),
+            reference.height(),
+            test.width(),
+            test.height()
+        );
+    }
+    let rgb = |img: &image::RgbaImage| -> Vec<u8> {
+        img.pixels()
+            .flat_map(|p| {
+                let a = u16::from(p[3]);
+                [0, 1, 2].map(|c| (u16::from(p[c]) * a / 255) as u8)
+            })
+            .collect()
+    };
+    let (w, h) = reference.dimensions();
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference)),
+        nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test)),
+        PIXELS_PER_DEGREE,
+    );
+    let mut pool = nv_flip::FlipPool::from_image(&error);
+    let heat = error.apply_color_lut(&nv_flip::magma_lut());
+    Ok(FlipResult {
+        mean: pool.mean(),
+        p99: pool.get_percentile(0.99, true),
+        heat_map: image::RgbImage::from_raw(w, h, heat.to_vec()).context("heat map size")?,
+    })
+}
+
+fn load(path: &Path) -> Result<image::RgbaImage> {
+    Ok(image::open(path)
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .to_rgba8())
+}
+
+/// The PNG pairs to compare: the two files, or the files of the same name in two directories.
+fn pairs(reference: &Path, test: &Path) -> Result<Vec<(PathBuf, PathBuf)>> {
+    if reference.is_dir() != test.is_dir() {
+        bail!("compare two PNG files or two directories, not one of each");
+    }
+    if !reference.is_dir() {
+        return Ok(vec![(reference.to_path_buf(), test.to_path_buf())]);
+    }
+    let mut names: Vec<_> = std::fs::read_dir(reference)
+        .with_context(|| format!("cannot read {}", reference.display()))?
+        .filter_map(|e| e.ok().map(|e| e.file_name()))
+        .filter(|n| n.to_string_lossy().ends_with(".png"))
+        .collect();
+    names.sort();
+    if names.is_empty() {
+        bail!("{} holds no PNG frames", reference.display());
+    }
+    let mut out = Vec::with_capacity(names.len());
+    for name in names {
+        let t = test.join(&name);
+        if !t.is_file() {
+            bail!("{} has no {}", test.display(), name.to_string_lossy());
+        }
+        out.push((reference.join(&name), t));
+    }
+    Ok(out)
+}
+
+/// Runs the comparison: exit 0 within `max_mean`, 1 beyond it; bad input is an error (exit 2).
+pub fn run(
+    reference: &Path,
+    test: &Path,
+    max_mean: f32,
+    diff: Option<&Path>,
+    out: &mut impl Write,
+) -> Result<ExitCode> {
+    let mut worst: Option<(f32, image::RgbImage)> = None;
+    let mut failed = 0;
+    let pairs = pairs(reference, test)?;
+    for (r, t) in &pairs {
+        let result = flip(&load(r)?, &load(t)?)
+            .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
+        let verdict = if result.mean <= max_mean {
+            "ok"
+        } else {
+            "DIFFERS"
+        };
+        failed += usize::from(result.mean > max_mean);
+        let name = r.file_name().map_or_else(
+            || r.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        writeln!(
+            out,
+            "{name}: mean {:.5} p99 {:.5} {verdict}",
+            result.mean, result.p99
+        )?;
+        if worst.as_ref().is_none_or(|(m, _)| result.mean > *m) {
+            worst = Some((result.mean, result.heat_map));
+        }
+    }
+    if let (Some(path), Some((_, heat))) = (diff, worst) {
+        let rgba = image::DynamicImage::ImageRgb8(heat).to_rgba8();
+        write_png(path, rgba.as_raw(), rgba.width(), rgba.height())?;
+    }
+    writeln!(
+        out,
+        "{} of {} frames within mean {max_mean}",
+        pairs.len() - failed,
+        pairs.len()
+    )?;
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

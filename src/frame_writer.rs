@@ -1,0 +1,77 @@
+//! PNG frames written on a thread of their own, so encoding overlaps drawing the next frame.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
+
+use anyhow::{Context, Result, anyhow};
+use image::ImageEncoder;
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+
+use crate::output::AtomicFile;
+
+/// One frame to write: RGBA8 rows, top first.
+struct Job {
+    path: PathBuf,
+    pixels: Vec<u8>,
+}
+
+/// The writer thread and the queue feeding it.
+pub struct FrameWriter {
+    sender: Option<SyncSender<Job>>,
+    thread: Option<JoinHandle<Result<()>>>,
+}
+
+/// The name of frame `index` (`frame_0000.png`, as ffmpeg's `frame_%04d.png` reads).
+pub fn frame_name(index: usize) -> String {
+    format!("frame_{index:04}.png")
+}
+
+/// Writes `pixels` (RGBA8, `width` x `height`) as a PNG at fast compression.
+pub fn write_png(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<()> {
+    let mut file = AtomicFile::create(path)?;
+    PngEncoder::new_with_quality(file.writer(), CompressionType::Fast, FilterType::Sub)
+        .write_image(pixels, width, height, image::ExtendedColorType::Rgba8)
+        .with_context(|| format!("cannot encode {}", path.display()))?;
+    file.commit()
+}
+
+impl FrameWriter {
+    /// A writer of `width` x `height` frames; at most two wait in the queue, so memory stays flat.
+    pub fn new(width: u32, height: u32) -> Self {
+        let (sender, receiver): (SyncSender<Job>, Receiver<Job>) = sync_channel(2);
+        let thread = std::thread::spawn(move || -> Result<()> {
+            for job in receiver {
+                write_png(&job.path, &job.pixels, width, height)?;
+            }
+            Ok(())
+        });
+        Self {
+            sender: Some(sender),
+            thread: Some(thread),
+        }
+    }
+
+    /// Queues a frame; fails early if the writer has already failed.
+    pub fn write(&mut self, path: PathBuf, pixels: Vec<u8>) -> Result<()> {
+        let sender = self
+            .sender
+            .as_ref()
+            .ok_or_else(|| anyhow!("the frame writer is closed"))?;
+        if sender.send(Job { path, pixels }).is_err() {
+            return self.finish();
+        }
+        Ok(())
+    }
+
+    /// Waits for every queued frame to be written.
+    pub fn finish(&mut self) -> Result<()> {
+        self.sender = None;
+        match self.thread.take() {
+            Some(t) => t
+                .join()
+                .map_err(|_| anyhow!("the frame writer thread panicked"))?,
+            None => Ok(()),
+        }
+    }
+}

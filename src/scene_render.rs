@@ -1,0 +1,276 @@
+//! The render part of a scene file: image size, samples, background and camera.
+
+use glam::Vec3;
+use hand_model::diagnostic::{InputError, SourcePos, quoted_list};
+use hand_render_gpu::{Background, Camera, CameraTrack, Framing, Preset, RenderSettings};
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+/// `camera:` as written: a preset name, an explicit camera, or keyframes of either.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub enum CameraEntry {
+    /// `camera: dorsal`
+    Preset(String),
+    /// `camera: [{t: 0, preset: radial}, {t: 2, eye: [...], target: [...]}]`
+    Keys(Vec<CameraKey>),
+    /// `camera: {eye: [...], target: [...], up: [...], fov: 30}`
+    Explicit(ExplicitCamera),
+}
+
+/// An explicit camera.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplicitCamera {
+    eye: [f32; 3],
+    target: [f32; 3],
+    #[serde(default)]
+    up: Option<[f32; 3]>,
+    #[serde(default)]
+    fov: Option<f32>,
+}
+
+/// One camera keyframe: a time and a preset or an explicit camera.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraKey {
+    t: f32,
+    #[serde(default)]
+    preset: Option<String>,
+    #[serde(default)]
+    eye: Option<[f32; 3]>,
+    #[serde(default)]
+    target: Option<[f32; 3]>,
+    #[serde(default)]
+    up: Option<[f32; 3]>,
+    #[serde(default)]
+    fov: Option<f32>,
+}
+
+/// A camera before the model's framing is known.
+#[derive(Clone, Debug, PartialEq)]
+enum CameraChoice {
+    Preset(Preset),
+    Explicit(Camera),
+}
+
+/// The validated render settings of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderPlan {
+    /// Image size, samples, background.
+    pub settings: RenderSettings,
+    /// Where `resolution` was written (for limits only the adapter knows).
+    pub resolution_at: SourcePos,
+    cameras: Vec<(f32, CameraChoice)>,
+}
+
+/// The render keys of a scene file, as written.
+#[derive(Debug, Default)]
+pub struct RenderEntries {
+    /// `resolution: [w, h]`
+    pub resolution: Option<Spanned<[u32; 2]>>,
+    /// `msaa: 1 | 4`
+    pub msaa: Option<Spanned<u32>>,
+    /// `background: "#rrggbb" | transparent`
+    pub background: Option<Spanned<String>>,
+    /// `camera: ...`
+    pub camera: Option<Spanned<CameraEntry>>,
+}
+
+/// The default background: a dark slate, sRGB.
+const DEFAULT_BACKGROUND: [u8; 3] = [0x1e, 0x22, 0x28];
+
+impl RenderEntries {
+    /// Validates the render keys; `err` builds an error at a position for a field.
+    pub fn plan(
+        self,
+        duration: f32,
+        err: &dyn Fn(SourcePos, &str, String) -> InputError,
+    ) -> Result<RenderPlan, InputError> {
+        let (resolution_at, [width, height]) = match &self.resolution {
+            Some(r) => (SourcePos::of(r), r.value),
+            None => (SourcePos::default(), [1280, 720]),
+        };
+        if width == 0 || height == 0 {
+            return Err(err(
+                resolution_at,
+                "resolution",
+                format!(
+                    "[{width}, {height}] has a zero side: give [width, height] in pixels, e.g. [1280, 720]"
+                ),
+            ));
+        }
+        let msaa = match &self.msaa {
+            Some(m) if m.value != 1 && m.value != 4 => {
+                return Err(err(
+                    SourcePos::of(m),
+                    "msaa",
+                    format!("{} samples are not offered: use 1 or 4", m.value),
+                ));
+            }
+            Some(m) => m.value,
+            None => 4,
+        };
+        let background = match &self.background {
+            Some(b) => parse_background(&b.value).ok_or_else(|| {
+                err(
+                    SourcePos::of(b),
+                    "background",
+                    format!(
+                        "`{}` is not a colour: use \"#rrggbb\" (quoted) or transparent",
+                        b.value
+                    ),
+                )
+            })?,
+            None => Background::Color(DEFAULT_BACKGROUND),
+        };
+        let cameras = match self.camera {
+            None => vec![(0.0, CameraChoice::Preset(Preset::ThreeQuarter))],
+            Some(c) => {
+                let at = SourcePos::of(&c);
+                cameras(c.value, duration).map_err(|(field, message)| err(at, &field, message))?
+            }
+        };
+        Ok(RenderPlan {
+            settings: RenderSettings {
+                width,
+                height,
+                msaa,
+                background,
+            },
+            resolution_at,
+            cameras,
+        })
+    }
+}
+
+impl RenderPlan {
+    /// The camera track once the model's framing is known.
+    pub fn camera_track(&self, framing: &Framing) -> CameraTrack {
+        let aspect = self.settings.width as f32 / self.settings.height as f32;
+        CameraTrack::new(
+            self.cameras
+                .iter()
+                .map(|(t, c)| {
+                    let camera = match c {
+                        CameraChoice::Preset(p) => framing.camera(*p, aspect),
+                        CameraChoice::Explicit(c) => *c,
+                    };
+                    (*t, camera)
+                })
+                .collect(),
+        )
+    }
+}
+
+fn parse_background(text: &str) -> Option<Background> {
+    if text == "transparent" {
+        return Some(Background::Transparent);
+    }
+    let hex = text.strip_prefix('#')?;
+    if hex.len() != 6 || !hex.is_ascii() {
+        return None;
+    }
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
+    Some(Background::Color([byte(0)?, byte(2)?, byte(4)?]))
+}
+
+fn preset(name: &str, field: &str) -> Result<Preset, (String, String)> {
+    Preset::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Preset::ALL.iter().map(|(n, _)| *n).collect();
+        (
+            field.to_string(),
+            format!(
+                "unknown camera preset `{name}`: use {}",
+                quoted_list(&names)
+            ),
+        )
+    })
+}
+
+fn explicit(
+    eye: [f32; 3],
+    target: [f32; 3],
+    up: Option<[f32; 3]>,
+    fov: Option<f32>,
+    field: &str,
+) -> Result<Camera, (String, String)> {
+    let (eye, target) = (Vec3::from(eye), Vec3::from(target));
+    let up = up.map_or(Vec3::Z, Vec3::from);
+    let fov_deg = fov.unwrap_or(hand_render_gpu::camera::PRESET_FOV_DEG);
+    if !(eye.is_finite() && target.is_finite() && eye.distance(target) > 1e-3) {
+        return Err((
+            field.into(),
+            "eye and target must be two different points".into(),
+        ));
+    }
+    if !(up.is_finite() && up.cross(target - eye).length() > 1e-6) {
+        return Err((
+            field.into(),
+            "up must be a direction not along the line of sight".into(),
+        ));
+    }
+    if !(fov_deg > 1.0 && fov_deg < 170.0) {
+        return Err((
+            format!("{field}.fov"),
+            format!("{fov_deg} is not a field of view: give degrees between 1 and 170"),
+        ));
+    }
+    Ok(Camera {
+        eye,
+        target,
+        up: up.normalize(),
+        fov_deg,
+    })
+}
+
+fn cameras(
+    entry: CameraEntry,
+    duration: f32,
+) -> Result<Vec<(f32, CameraChoice)>, (String, String)> {
+    Ok(match entry {
+        CameraEntry::Preset(name) => vec![(0.0, CameraChoice::Preset(preset(&name, "camera")?))],
+        CameraEntry::Explicit(c) => vec![(
+            0.0,
+            CameraChoice::Explicit(explicit(c.eye, c.target, c.up, c.fov, "camera")?),
+        )],
+        CameraEntry::Keys(keys) => {
+            if keys.is_empty() {
+                return Err(("camera".into(), "needs at least one keyframe".into()));
+            }
+            let mut out: Vec<(f32, CameraChoice)> = Vec::with_capacity(keys.len());
+            for (i, k) in keys.into_iter().enumerate() {
+                let field = format!("camera[{i}]");
+                if !(k.t.is_finite() && (0.0..=duration).contains(&k.t)) {
+                    return Err((
+                        format!("{field}.t"),
+                        format!(
+                            "time {} is outside the scene: give seconds in [0, {duration}]",
+                            k.t
+                        ),
+                    ));
+                }
+                if out.last().is_some_and(|(t, _)| k.t < *t) {
+                    return Err((
+                        format!("{field}.t"),
+                        "keyframes must be in time order".into(),
+                    ));
+                }
+                let choice = match (k.preset, k.eye, k.target) {
+                    (Some(name), None, None) => CameraChoice::Preset(preset(&name, &field)?),
+                    (None, Some(eye), Some(target)) => {
+                        CameraChoice::Explicit(explicit(eye, target, k.up, k.fov, &field)?)
+                    }
+                    _ => {
+                        return Err((
+                            field,
+                            "give either `preset` or both `eye` and `target`".into(),
+                        ));
+                    }
+                };
+                out.push((k.t, choice));
+            }
+            out
+        }
+    })
+}
