@@ -84,6 +84,14 @@ pub enum Command {
     },
     /// List the graphics adapters wgpu finds: name, backend, device type.
     Adapters,
+    /// Measure the whole pipeline on the demo scene at 1280x720 MSAA 4 and 640x480 without MSAA.
+    Bench {
+        /// The graphics API.
+        #[arg(long, value_enum, default_value_t = Backend::Auto)]
+        backend: Backend,
+        #[command(flatten)]
+        model: ModelArgs,
+    },
     /// Compare two PNGs, or two frame directories, with the FLIP perceptual metric.
     Compare {
         /// The reference image or directory.

@@ -19,7 +19,7 @@ struct Job {
 /// The writer thread and the queue feeding it.
 pub struct FrameWriter {
     sender: Option<SyncSender<Job>>,
-    thread: Option<JoinHandle<Result<()>>>,
+    thread: Option<JoinHandle<Result<f64>>>,
 }
 
 /// The name of frame `index` (`frame_0000.png`, as ffmpeg's `frame_%04d.png` reads).
@@ -40,11 +40,14 @@ impl FrameWriter {
     /// A writer of `width` x `height` frames; at most two wait in the queue, so memory stays flat.
     pub fn new(width: u32, height: u32) -> Self {
         let (sender, receiver): (SyncSender<Job>, Receiver<Job>) = sync_channel(2);
-        let thread = std::thread::spawn(move || -> Result<()> {
+        let thread = std::thread::spawn(move || -> Result<f64> {
+            let mut busy = 0.0;
             for job in receiver {
+                let started = std::time::Instant::now();
                 write_png(&job.path, &job.pixels, width, height)?;
+                busy += started.elapsed().as_secs_f64();
             }
-            Ok(())
+            Ok(busy)
         });
         Self {
             sender: Some(sender),
@@ -59,19 +62,20 @@ impl FrameWriter {
             .as_ref()
             .ok_or_else(|| anyhow!("the frame writer is closed"))?;
         if sender.send(Job { path, pixels }).is_err() {
-            return self.finish();
+            // The thread has stopped: its result says why.
+            return self.finish().map(|_| ());
         }
         Ok(())
     }
 
-    /// Waits for every queued frame to be written.
-    pub fn finish(&mut self) -> Result<()> {
+    /// Waits for every queued frame to be written; returns the seconds spent encoding.
+    pub fn finish(&mut self) -> Result<f64> {
         self.sender = None;
         match self.thread.take() {
             Some(t) => t
                 .join()
                 .map_err(|_| anyhow!("the frame writer thread panicked"))?,
-            None => Ok(()),
+            None => Ok(0.0),
         }
     }
 }

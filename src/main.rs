@@ -45,6 +45,9 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             commands::model::run(&model_source::load(&model)?, json, stdout)?
         }
         Some(Command::Adapters) => commands::adapters::run(stdout)?,
+        Some(Command::Bench { backend, model }) => {
+            commands::bench::run(&model_source::load(&model)?, backend.into(), stdout)?
+        }
         Some(Command::Compare {
             reference,
             test,

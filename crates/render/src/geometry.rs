@@ -62,7 +62,8 @@ impl HandGeometry {
                         ring(r + 1, s),
                         ring(r + 1, s + 1),
                     );
-                    indices.extend([a, c, b, b, c, d]);
+                    // Counter-clockwise seen from outside, like the bone meshes.
+                    indices.extend([a, b, c, b, d, c]);
                 }
             }
             base += (rings * TUBE_SIDES) as u32;

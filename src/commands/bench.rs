@@ -1,0 +1,63 @@
+//! `hand-render bench`: end-to-end speed and memory of the whole pipeline (simulation,
+//! drawing, readback, PNG writing) on the demo scene, at the two reference settings.
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use hand_model::Model;
+use hand_render_gpu::{BackendChoice, Background};
+
+use crate::commands::run::{Outputs, execute};
+use crate::scene::Scene;
+
+/// The benchmark's scene: the demo clip (2 s, 49 frames, a fist and a camera swing).
+const BENCH_SCENE: &str = include_str!("../../scenes/demo.yaml");
+
+/// The settings measured: (width, height, msaa).
+const SETTINGS: [(u32, u32, u32); 2] = [(1280, 720, 4), (640, 480, 1)];
+
+/// Peak resident memory of this process so far (MB), from /proc (Linux only).
+fn peak_memory_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Runs the benchmark and prints its figures.
+pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Result<()> {
+    let dir = std::env::temp_dir().join(format!("hand-render-bench-{}", std::process::id()));
+    let label = Path::new("<bench scene: scenes/demo.yaml>");
+    for (width, height, msaa) in SETTINGS {
+        let mut scene = Scene::parse(label, BENCH_SCENE, model)?;
+        scene.render.settings.width = width;
+        scene.render.settings.height = height;
+        scene.render.settings.msaa = msaa;
+        scene.render.settings.background = Background::Color([0x1e, 0x22, 0x28]);
+        let outputs = Outputs {
+            scene_path: label,
+            frames_dir: Some(&dir),
+            telemetry: None,
+            backend,
+            quiet: true,
+        };
+        let t = execute(&scene, model, &outputs).context("running the benchmark scene")?;
+        let per = |s: f64| 1000.0 * s / t.frames as f64;
+        writeln!(
+            out,
+            "{width}x{height} msaa {msaa}: {:.1} frames/s end to end ({} frames in {:.2} s); per frame: simulate {:.2} ms, draw+readback {:.1} ms, PNG {:.1} ms (overlapped)",
+            t.frames as f64 / t.total,
+            t.frames,
+            t.total,
+            per(t.simulate),
+            per(t.draw),
+            per(t.encode),
+        )?;
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    if let Some(mb) = peak_memory_mb() {
+        writeln!(out, "peak memory: {mb:.0} MB")?;
+    }
+    Ok(())
+}
