@@ -1,39 +1,11 @@
 //! Scene files through the binary: bad input is named precisely, telemetry is complete and
 //! repeatable.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod util;
 
-/// A scratch directory removed at the end of the test.
-struct Scratch(PathBuf);
+use std::path::Path;
 
-impl Scratch {
-    fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("hand-render-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Self(dir)
-    }
-
-    fn file(&self, name: &str, text: &str) -> PathBuf {
-        let path = self.0.join(name);
-        std::fs::write(&path, text).unwrap();
-        path
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn hand_render(args: &[&Path]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hand-render"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use util::{Scratch, hand_render};
 
 /// Runs a bad scene and returns stderr, checking the exit code and the file:line prefix.
 fn rejected(name: &str, text: &str, line: usize) -> String {

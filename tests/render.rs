@@ -1,0 +1,93 @@
+//! End to end: a scene rendered to PNG frames on the software adapter.
+
+mod util;
+
+use std::path::Path;
+
+use util::{Scratch, render};
+
+fn scene(extra: &str) -> String {
+    format!(
+        "duration: 0.5\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
+         activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n{extra}"
+    )
+}
+
+fn open(path: &Path) -> image::RgbaImage {
+    image::open(path).unwrap().to_rgba8()
+}
+
+#[test]
+fn a_clip_has_every_frame_with_the_hand_in_view_and_a_moving_finger() {
+    let dir = Scratch::new("render-e2e");
+    let frames = render(&dir, "clip", &scene("background: \"#000000\"\n"));
+    let names: Vec<String> = frames
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        (0..7)
+            .map(|i| format!("frame_{i:04}.png"))
+            .collect::<Vec<_>>(),
+        "0.5 s at 12 fps + frame 0"
+    );
+    let first = open(&frames[0]);
+    let last = open(&frames[6]);
+    assert_eq!(first.dimensions(), (320, 180));
+    // The non-background pixels lie inside the image, not against its edges.
+    let (mut lo, mut hi) = ((u32::MAX, u32::MAX), (0, 0));
+    for (x, y, p) in first.enumerate_pixels() {
+        if p[0] > 8 || p[1] > 8 || p[2] > 8 {
+            lo = (lo.0.min(x), lo.1.min(y));
+            hi = (hi.0.max(x), hi.1.max(y));
+        }
+    }
+    assert!(
+        lo.0 > 0 && lo.1 > 0 && hi.0 < 319 && hi.1 < 179,
+        "clipped: {lo:?}..{hi:?}"
+    );
+    assert!(
+        hi.0 - lo.0 > 160,
+        "the hand spans the frame: {lo:?}..{hi:?}"
+    );
+    // The flexing finger moves: many pixels change between first and last frame.
+    let changed = first
+        .pixels()
+        .zip(last.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 40))
+        .count();
+    assert!(changed > 300, "only {changed} pixels changed");
+}
+
+#[test]
+fn the_same_scene_renders_byte_identically() {
+    let dir = Scratch::new("render-determinism");
+    let a = render(&dir, "a", &scene(""));
+    let b = render(&dir, "b", &scene(""));
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(
+            std::fs::read(x).unwrap(),
+            std::fs::read(y).unwrap(),
+            "{} differs",
+            x.display()
+        );
+    }
+}
+
+#[test]
+fn a_transparent_background_has_zero_alpha_outside_the_hand() {
+    let dir = Scratch::new("render-alpha");
+    let frames = render(&dir, "t", &scene("background: transparent\n"));
+    let img = open(&frames[0]);
+    for (x, y) in [(0, 0), (319, 0), (0, 179), (319, 179)] {
+        assert_eq!(img.get_pixel(x, y)[3], 0, "corner {x},{y}");
+    }
+    let clear = img.pixels().filter(|p| p[3] == 0).count();
+    let solid = img.pixels().filter(|p| p[3] == 255).count();
+    assert!(
+        clear > (img.width() * img.height() / 2) as usize,
+        "most of the frame is background: {clear}"
+    );
+    assert!(solid > 1000, "the hand is opaque: {solid}");
+}

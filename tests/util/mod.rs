@@ -1,0 +1,69 @@
+//! Helpers for the end-to-end tests: a scratch directory and the built binary.
+#![allow(dead_code)] // each test binary uses a different subset
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A scratch directory removed at the end of the test.
+pub struct Scratch(pub PathBuf);
+
+impl Scratch {
+    /// A fresh, empty directory named after the test.
+    pub fn new(name: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("hand-render-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    /// Writes `text` to `name` in the directory.
+    pub fn file(&self, name: &str, text: &str) -> PathBuf {
+        let path = self.0.join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    /// A path in the directory.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs `hand-render` with `args`.
+pub fn hand_render(args: &[&Path]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hand-render"))
+        .args(args)
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap()
+}
+
+/// Runs `hand-render` and panics with its stderr unless it succeeded.
+pub fn hand_render_ok(args: &[&Path]) -> Output {
+    let out = hand_render(args);
+    assert!(
+        out.status.success(),
+        "hand-render failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Renders `scene` into `dir/frames` and returns the sorted frame paths.
+pub fn render(dir: &Scratch, name: &str, scene: &str) -> Vec<PathBuf> {
+    let scene_path = dir.file(&format!("{name}.yaml"), scene);
+    let frames = dir.path(name);
+    hand_render_ok(&[&scene_path, Path::new("-o"), &frames, Path::new("-q")]);
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(&frames)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    paths.sort();
+    paths
+}
