@@ -175,13 +175,22 @@ fn a_rejected_scene_leaves_existing_output_alone() {
 #[test]
 fn bad_render_settings() {
     let err = rejected("background", "duration: 1.0\nbackground: \"#12345\"\n", 2);
-    assert!(err.contains("`background`") && err.contains("#rrggbb"), "{err}");
+    assert!(
+        err.contains("`background`") && err.contains("#rrggbb"),
+        "{err}"
+    );
     let err = rejected("preset", "duration: 1.0\ncamera: dorsl\n", 2);
-    assert!(err.contains("`camera`") && err.contains("`dorsal`"), "{err}");
+    assert!(
+        err.contains("`camera`") && err.contains("`dorsal`"),
+        "{err}"
+    );
     let err = rejected("msaa", "duration: 1.0\nmsaa: 2\n", 2);
     assert!(err.contains("`msaa`") && err.contains("1 or 4"), "{err}");
     let err = rejected("zero", "duration: 1.0\nresolution: [0, 720]\n", 2);
-    assert!(err.contains("`resolution`") && err.contains("zero"), "{err}");
+    assert!(
+        err.contains("`resolution`") && err.contains("zero"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -192,6 +201,9 @@ fn a_resolution_beyond_the_adapter_names_its_line() {
     let out = hand_render(&[&scene, Path::new("-o"), &frames, Path::new("-q")]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("scene.yaml:2:") && err.contains("texture limit"), "{err}");
+    assert!(
+        err.contains("scene.yaml:2:") && err.contains("texture limit"),
+        "{err}"
+    );
     assert!(!frames.exists(), "nothing is written");
 }

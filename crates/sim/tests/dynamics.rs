@@ -266,3 +266,34 @@ fn activation_dynamics_lag_excitation() {
         "falls with 40 ms: {a2}"
     );
 }
+
+/// Hill parameters set in the model file replace the defaults: with `k_max: 0` a flexor at
+/// full activation pulls nothing and its finger stays put.
+#[test]
+fn model_file_hill_parameters_override_the_defaults() {
+    let (base, meshes) = hand();
+    let mut model = base.clone();
+    for &m in &model.group("index.flexors").unwrap().muscles.clone() {
+        model.muscles[m].hill.k_max = Some(0.0);
+    }
+    let m = model.muscle("mla011d").unwrap();
+    assert_eq!(hand_sim::hill_params(&model.muscles[m]).k_max, 0.0);
+    let options = hand_sim::SimOptions {
+        locked: WRIST.iter().map(|s| s.to_string()).collect(),
+        ..Default::default()
+    };
+    let mut sim =
+        hand_sim::HandSim::new(&model, meshes, &hand_sim::SimParams::default(), &options).unwrap();
+    let tl = timeline(&model, &[("index.flexors", vec![(0.0, 1.0)])]);
+    for _ in 0..12 {
+        sim.step_frame(&tl);
+    }
+    let s = sim.snapshot();
+    assert_eq!(s.muscles[m].tension, 0.0);
+    assert!(
+        s.joint_angles[joint(&model, "index.mcp")]
+            .to_degrees()
+            .abs()
+            < 0.5
+    );
+}
