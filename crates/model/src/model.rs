@@ -94,11 +94,6 @@ impl Muscle {
     pub fn insertion_body(&self) -> BodyId {
         self.points[0].body
     }
-
-    /// Rest positions of the control points.
-    pub fn rest_points(&self) -> Vec<Vec3> {
-        self.points.iter().map(|p| p.rest).collect()
-    }
 }
 
 /// A named set of muscles.

@@ -133,11 +133,6 @@ impl Gpu {
         Err(RenderError::NoAdapter(choice))
     }
 
-    /// What the adapter is.
-    pub fn summary(&self) -> AdapterSummary {
-        summary(&self.adapter)
-    }
-
     /// The largest texture side the device takes (pixels).
     pub fn max_texture_size(&self) -> u32 {
         self.device.limits().max_texture_dimension_2d

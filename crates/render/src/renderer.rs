@@ -261,11 +261,6 @@ impl Renderer {
         })
     }
 
-    /// The settings this renderer draws at.
-    pub fn settings(&self) -> RenderSettings {
-        self.settings
-    }
-
     /// Draws the hand with bodies at `bodies` (motion from rest), muscles at `activations`,
     /// seen by `camera`, and returns the image as tightly packed RGBA8 rows, top row first.
     pub fn render(

@@ -76,11 +76,6 @@ impl Timeline {
         }
     }
 
-    /// The number of muscles.
-    pub fn muscle_count(&self) -> usize {
-        self.drives.len()
-    }
-
     /// Writes every muscle's excitation at time `t` into `out`, each in [0, 1].
     pub fn excitations_at(&self, t: f32, out: &mut [f32]) {
         for (o, d) in out.iter_mut().zip(&self.drives) {
