@@ -91,3 +91,22 @@ fn a_transparent_background_has_zero_alpha_outside_the_hand() {
     );
     assert!(solid > 1000, "the hand is opaque: {solid}");
 }
+
+#[test]
+fn older_frames_past_the_clip_are_kept_and_reported() {
+    let dir = Scratch::new("render-stale");
+    let scene_path = dir.file("s.yaml", "duration: 0.1\nfps: 10\nresolution: [64, 36]\n");
+    let frames = dir.path("frames");
+    std::fs::create_dir_all(&frames).unwrap();
+    std::fs::write(frames.join("frame_0002.png"), "old").unwrap();
+    let out = util::hand_render_ok(&[&scene_path, Path::new("-o"), &frames, Path::new("-q")]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("1 older frames"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(frames.join("frame_0002.png")).unwrap(),
+        "old"
+    );
+}

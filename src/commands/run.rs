@@ -120,6 +120,7 @@ pub fn execute(scene: &Scene, model: &Model, outputs: &Outputs) -> Result<Timing
     }
     if let Some(sink) = &mut sink {
         timings.encode = sink.writer.finish()?;
+        warn_of_stale_frames(&sink.dir, frames);
     }
     if let Some(file) = telemetry {
         file.commit()?;
@@ -127,6 +128,21 @@ pub fn execute(scene: &Scene, model: &Model, outputs: &Outputs) -> Result<Timing
     timings.total = started.elapsed().as_secs_f64();
     progress.finish();
     Ok(timings)
+}
+
+/// A longer clip rendered into the same directory before leaves frames past this one's end,
+/// which `frame_%04d.png` readers would append. They are not ours to delete: say so.
+fn warn_of_stale_frames(dir: &Path, frames: usize) {
+    let stale = (frames..)
+        .take_while(|&i| dir.join(frame_name(i)).exists())
+        .count();
+    if stale > 0 {
+        eprintln!(
+            "hand-render: warning: {} holds {stale} older frames after this clip ({} on); remove them before encoding a video",
+            dir.display(),
+            frame_name(frames)
+        );
+    }
 }
 
 /// The renderer, the camera track and the PNG writer of one run.
