@@ -23,8 +23,11 @@ const BONE: Vec3 = Vec3::new(0.78, 0.72, 0.58);
 const MUSCLE_REST: Vec3 = Vec3::new(0.20, 0.30, 0.50);
 /// A fully active muscle (linear RGB): a saturated red.
 const MUSCLE_ACTIVE: Vec3 = Vec3::new(0.90, 0.02, 0.01);
-/// Tube radius (mm): about a tendon's.
-const TUBE_RADIUS: f32 = 1.4;
+/// Tube radius where the muscle rides on the hand (mm): about a tendon's.
+const TENDON_RADIUS: f32 = 1.3;
+/// Tube radius where it rides on the forearm, its belly (mm). Real bellies are thicker; this
+/// keeps the 25 overlapping tubes apart while showing where each muscle pulls from.
+const BELLY_RADIUS: f32 = 2.6;
 /// Vertices around a tube (8: at a 1.4 mm radius the facets are under a pixel wide in a
 /// 1280x720 frame of the whole arm).
 const TUBE_SIDES: usize = 8;
@@ -39,9 +42,13 @@ pub struct HandGeometry {
     meshes: Vec<Mesh>,
     indices: Vec<u32>,
     vertex_count: usize,
+    /// Per muscle, each control point's tube radius as a point `(r, 0, 0)`, so that the radius
+    /// is blended along the curve by the same B-spline as the position.
+    radii: Vec<Vec<Vec3>>,
     /// Scratch: control points and samples of the muscle being swept.
     points: Vec<Vec3>,
     samples: Vec<Vec3>,
+    sampled_radii: Vec<Vec3>,
 }
 
 impl HandGeometry {
@@ -70,13 +77,36 @@ impl HandGeometry {
             }
             base += (rings * TUBE_SIDES) as u32;
         }
+        let radii = model
+            .muscles
+            .iter()
+            .map(|m| {
+                m.points
+                    .iter()
+                    .map(|p| {
+                        let on_forearm = model.bodies[p.body].parent.is_none();
+                        Vec3::new(
+                            if on_forearm {
+                                BELLY_RADIUS
+                            } else {
+                                TENDON_RADIUS
+                            },
+                            0.0,
+                            0.0,
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
         Self {
             model: model.clone(),
             meshes,
             indices,
             vertex_count: base as usize,
+            radii,
             points: Vec::new(),
             samples: Vec::new(),
+            sampled_radii: Vec::new(),
         }
     }
 
@@ -127,16 +157,19 @@ impl HandGeometry {
             muscle
                 .path
                 .sample(&self.points, TUBE_STEPS, &mut self.samples);
+            muscle
+                .path
+                .sample(&self.radii[i], TUBE_STEPS, &mut self.sampled_radii);
             let a = activations.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
             let color = MUSCLE_REST.lerp(MUSCLE_ACTIVE, a).to_array();
-            sweep_tube(&self.samples, color, out);
+            sweep_tube(&self.samples, &self.sampled_radii, color, out);
         }
     }
 }
 
-/// Rings of [`TUBE_SIDES`] vertices around each sample, framed by rotation-minimising
-/// (parallel-transported) normals so the tube does not twist.
-fn sweep_tube(samples: &[Vec3], color: [f32; 3], out: &mut Vec<Vertex>) {
+/// Rings of [`TUBE_SIDES`] vertices around each sample (radius in `radii[k].x`), framed by
+/// rotation-minimising (parallel-transported) normals so the tube does not twist.
+fn sweep_tube(samples: &[Vec3], radii: &[Vec3], color: [f32; 3], out: &mut Vec<Vertex>) {
     let n = samples.len();
     let tangent = |i: usize| {
         let (a, b) = (samples[i.saturating_sub(1)], samples[(i + 1).min(n - 1)]);
@@ -144,7 +177,7 @@ fn sweep_tube(samples: &[Vec3], color: [f32; 3], out: &mut Vec<Vertex>) {
     };
     let mut previous = tangent(0);
     let mut normal = previous.any_orthonormal_vector();
-    for (i, p) in samples.iter().enumerate() {
+    for (i, (p, radius)) in samples.iter().zip(radii).enumerate() {
         let t = tangent(i);
         normal = Quat::from_rotation_arc(previous, t) * normal;
         normal = (normal - t * normal.dot(t))
@@ -156,7 +189,7 @@ fn sweep_tube(samples: &[Vec3], color: [f32; 3], out: &mut Vec<Vertex>) {
             let angle = std::f32::consts::TAU * s as f32 / TUBE_SIDES as f32;
             let radial = normal * angle.cos() + binormal * angle.sin();
             out.push(Vertex {
-                position: (*p + radial * TUBE_RADIUS).to_array(),
+                position: (*p + radial * radius.x).to_array(),
                 normal: radial.to_array(),
                 color,
             });
