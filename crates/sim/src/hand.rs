@@ -13,9 +13,7 @@ use crate::params::SimParams;
 use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
 use crate::timeline::Timeline;
-
-/// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
-const NEWTON: f32 = 1000.0;
+use crate::world::{HingeReadout, NEWTON, World};
 
 /// How a scene sets the hand up.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,29 +59,6 @@ struct Scratch {
     grad: Vec<Vec3>,
     /// Force and torque (about the body's centre of mass) per model body.
     wrench: Vec<(Vec3, Vec3)>,
-}
-
-/// The physics world: bodies, joints and the pipeline that steps them.
-struct World {
-    pipeline: PhysicsPipeline,
-    params: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: DefaultBroadPhase,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
-    gravity: Vec3,
-}
-
-/// A hinge as the simulator reads it back: the two bodies it connects and its axis.
-struct HingeReadout {
-    parent: RigidBodyHandle,
-    child: RigidBodyHandle,
-    axis: Vec3,
 }
 
 /// The simulated hand.
@@ -137,130 +112,19 @@ impl HandSim {
             .map_or(Vec3::ZERO, |(_, j)| j.position);
         let substeps = params.substeps.max(1);
         let frame_dt = 1.0 / options.fps;
-        let mut integration = IntegrationParameters {
-            dt: frame_dt / substeps as f32,
-            // Millimetres: 1 m is 1000 units; rapier scales its tolerances by this.
-            length_unit: 1000.0,
-            ..IntegrationParameters::default()
-        };
-        // One solver iteration per substep: with the springs implicit, more iterations only
-        // re-apply the explicit muscle forces in rapier's internal substeps, and under full
-        // co-activation they let the wrist overshoot its stops by 3-15 degrees (measured).
-        integration.num_solver_iterations = 1;
-        let mut world = World {
-            pipeline: PhysicsPipeline::new(),
-            params: integration,
-            islands: IslandManager::new(),
-            broad_phase: DefaultBroadPhase::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-            gravity: options.gravity,
-        };
+        let mut world = World::new(frame_dt / substeps as f32, options.gravity);
         let rest_centres: Vec<Vec3> = masses.iter().map(|m| m.centre - origin).collect();
-        let mut handles = Vec::with_capacity(model.bodies.len());
-        for (i, body) in model.bodies.iter().enumerate() {
-            let builder = if body.parent.is_none() {
-                RigidBodyBuilder::fixed()
-            } else {
-                RigidBodyBuilder::dynamic()
-            };
-            let m = &masses[i];
-            let rb = builder
-                .translation(rest_centres[i])
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::with_inertia_matrix(
-                    Vec3::ZERO,
-                    m.mass.max(1e-6),
-                    m.inertia,
-                ))
-                .build();
-            handles.push(world.bodies.insert(rb));
-        }
-
-        let mut hinges = Vec::new();
-        // (child body, stiffness) of every free hinge, set once the multibody is complete.
-        let mut springs = Vec::new();
-        for (i, body) in model.bodies.iter().enumerate() {
-            let Some(parent) = body.parent else { continue };
-            let mut parent_handle = handles[parent];
-            let mut parent_centre = rest_centres[parent];
-            for (k, joint) in body.joints.iter().enumerate() {
-                let last = k + 1 == body.joints.len();
-                // All but the last axis end on a light link body at the pivot (the wrist).
-                let (child_handle, child_centre) = if last {
-                    (handles[i], rest_centres[i])
-                } else {
-                    let pivot = joint.position - origin;
-                    let link = RigidBodyBuilder::dynamic()
-                        .translation(pivot)
-                        .can_sleep(false)
-                        .additional_mass_properties(MassProperties::new(
-                            Vec3::ZERO,
-                            params.wrist_link_mass,
-                            Vec3::splat(0.4 * params.wrist_link_mass * 25.0),
-                        ))
-                        .build();
-                    (world.bodies.insert(link), pivot)
-                };
-                let pivot = joint.position - origin;
-                let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
-                let data: GenericJoint = if options.locked.contains(&joint.name) {
-                    FixedJointBuilder::new()
-                        .local_anchor1(a1)
-                        .local_anchor2(a2)
-                        .contacts_enabled(false)
-                        .into()
-                } else {
-                    let [lo, hi] = joint.range_deg.map(f32::to_radians);
-                    springs.push((
-                        child_handle,
-                        params.stiffness.for_joint(&joint.name) * NEWTON,
-                    ));
-                    RevoluteJointBuilder::new(joint.axis)
-                        .local_anchor1(a1)
-                        .local_anchor2(a2)
-                        .limits([lo, hi])
-                        .contacts_enabled(false)
-                        .into()
-                };
-                world
-                    .multibody_joints
-                    .insert(parent_handle, child_handle, data, true)
-                    .ok_or_else(|| {
-                        SimError::Invalid(format!("joint `{}` would close a loop", joint.name))
-                    })?;
-                hinges.push(HingeReadout {
-                    parent: parent_handle,
-                    child: child_handle,
-                    axis: joint.axis,
-                });
-                parent_handle = child_handle;
-                parent_centre = child_centre;
-            }
-        }
-        for (child, k) in springs {
-            set_passive_spring(
-                &mut world.multibody_joints,
-                child,
-                k,
-                k * params.damping_time,
-            );
-        }
+        let handles = world.add_bodies(model, &masses, &rest_centres);
+        let hinges = world.add_hinges(
+            model,
+            &handles,
+            &rest_centres,
+            origin,
+            params,
+            &options.locked,
+        )?;
         if options.collisions {
-            crate::collision::add_colliders(
-                model,
-                meshes,
-                &handles,
-                &rest_centres,
-                origin,
-                &mut world.colliders,
-                &mut world.bodies,
-            );
+            world.add_colliders(model, meshes, &handles, &rest_centres, origin);
         }
 
         let muscles = model
@@ -453,51 +317,5 @@ pub fn hill_params(m: &Muscle) -> HillParams {
         k_c: m.hill.k_c.unwrap_or(defaults.k_c),
         k_d: m.hill.k_d.unwrap_or(defaults.k_d),
         k_max: m.hill.k_max.unwrap_or(defaults.k_max),
-    }
-}
-
-/// The passive spring and damper of the hinge that moves `child`: the multibody's own
-/// implicit joint spring (backward Euler in generalized coordinates) and joint damping. A joint
-/// motor would do the same explicitly through the velocity solver, which injects energy into
-/// the gram-scale phalanges and went unstable.
-fn set_passive_spring(
-    joints: &mut MultibodyJointSet,
-    child: RigidBodyHandle,
-    stiffness: f32,
-    damping: f32,
-) {
-    /// A revolute joint's free coordinate is its angular X axis.
-    const REVOLUTE_DOF: usize = 3;
-    let Some(&link_id) = joints.rigid_body_link(child) else {
-        return;
-    };
-    let Some(multibody) = joints.get_multibody_mut(link_id.multibody) else {
-        return;
-    };
-    let Some(link) = multibody.link_mut(link_id.id) else {
-        return;
-    };
-    link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
-    let dof = link.assembly_id();
-    multibody.damping_mut()[dof] = damping;
-}
-
-impl World {
-    fn step(&mut self) {
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
     }
 }

@@ -15,6 +15,7 @@ pub mod peak_forces;
 mod snapshot;
 pub mod timeline;
 pub mod virtual_work;
+mod world;
 
 pub use collision::collision_shape_points;
 pub use hand::{HandSim, SimOptions, hill_params};

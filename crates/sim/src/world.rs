@@ -1,0 +1,251 @@
+//! The rapier side of the hand: the physics world, its bodies and hinges, and the pipeline
+//! that steps them.
+
+use glam::Vec3;
+use hand_model::mass::BodyMass;
+use hand_model::{Mesh, Model};
+use rapier3d::prelude::*;
+
+use crate::SimError;
+use crate::params::SimParams;
+
+/// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
+pub const NEWTON: f32 = 1000.0;
+
+/// Radius of the sphere whose inertia the light wrist link gets (mm).
+const WRIST_LINK_RADIUS: f32 = 5.0;
+
+/// The physics world: bodies, joints and the pipeline that steps them.
+pub struct World {
+    pipeline: PhysicsPipeline,
+    /// Step size and solver settings.
+    pub params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    /// Every body, the wrist link included.
+    pub bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    gravity: Vec3,
+}
+
+/// A hinge as the simulator reads it back: the two bodies it connects and its axis.
+pub struct HingeReadout {
+    /// The parent side.
+    pub parent: RigidBodyHandle,
+    /// The child side.
+    pub child: RigidBodyHandle,
+    /// The hinge axis (rest-pose, the same in both bodies' frames).
+    pub axis: Vec3,
+}
+
+impl World {
+    /// An empty world stepping `dt` seconds at a time under `gravity` (mm/s^2).
+    pub fn new(dt: f32, gravity: Vec3) -> Self {
+        let mut params = IntegrationParameters {
+            dt,
+            // Millimetres: 1 m is 1000 units; rapier scales its tolerances by this.
+            length_unit: 1000.0,
+            ..IntegrationParameters::default()
+        };
+        // One solver iteration per substep: with the springs implicit, more iterations only
+        // re-apply the explicit muscle forces in rapier's internal substeps, and under full
+        // co-activation they let the wrist overshoot its stops by 3-15 degrees (measured).
+        params.num_solver_iterations = 1;
+        Self {
+            pipeline: PhysicsPipeline::new(),
+            params,
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            gravity,
+        }
+    }
+
+    /// One rapier body per model body at its rest centre of mass (the root fixed), returning
+    /// their handles in body order.
+    pub fn add_bodies(
+        &mut self,
+        model: &Model,
+        masses: &[BodyMass],
+        centres: &[Vec3],
+    ) -> Vec<RigidBodyHandle> {
+        model
+            .bodies
+            .iter()
+            .zip(masses.iter().zip(centres))
+            .map(|(body, (m, centre))| {
+                let builder = if body.parent.is_none() {
+                    RigidBodyBuilder::fixed()
+                } else {
+                    RigidBodyBuilder::dynamic()
+                };
+                let rb = builder
+                    .translation(*centre)
+                    .can_sleep(false)
+                    .additional_mass_properties(MassProperties::with_inertia_matrix(
+                        Vec3::ZERO,
+                        m.mass.max(1e-6),
+                        m.inertia,
+                    ))
+                    .build();
+                self.bodies.insert(rb)
+            })
+            .collect()
+    }
+
+    /// The model's hinges as multibody joints, in `Model::joints` order: revolute with limits
+    /// and a passive spring-damper, or fixed where `locked` names them. A body with two axes
+    /// (the wrist) gets a light link body between them.
+    pub fn add_hinges(
+        &mut self,
+        model: &Model,
+        handles: &[RigidBodyHandle],
+        centres: &[Vec3],
+        origin: Vec3,
+        params: &SimParams,
+        locked: &[String],
+    ) -> Result<Vec<HingeReadout>, SimError> {
+        let mut hinges = Vec::new();
+        // (child body, stiffness) of every free hinge, set once the multibody is complete.
+        let mut springs = Vec::new();
+        for (i, body) in model.bodies.iter().enumerate() {
+            let Some(parent) = body.parent else { continue };
+            let (mut parent_handle, mut parent_centre) = (handles[parent], centres[parent]);
+            for (k, joint) in body.joints.iter().enumerate() {
+                let pivot = joint.position - origin;
+                let (child_handle, child_centre) = if k + 1 == body.joints.len() {
+                    (handles[i], centres[i])
+                } else {
+                    (self.add_link(pivot, params.wrist_link_mass), pivot)
+                };
+                let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
+                let data: GenericJoint = if locked.contains(&joint.name) {
+                    FixedJointBuilder::new()
+                        .local_anchor1(a1)
+                        .local_anchor2(a2)
+                        .contacts_enabled(false)
+                        .into()
+                } else {
+                    let [lo, hi] = joint.range_deg.map(f32::to_radians);
+                    springs.push((
+                        child_handle,
+                        params.stiffness.for_joint(&joint.name) * NEWTON,
+                    ));
+                    RevoluteJointBuilder::new(joint.axis)
+                        .local_anchor1(a1)
+                        .local_anchor2(a2)
+                        .limits([lo, hi])
+                        .contacts_enabled(false)
+                        .into()
+                };
+                self.multibody_joints
+                    .insert(parent_handle, child_handle, data, true)
+                    .ok_or_else(|| {
+                        SimError::Invalid(format!("joint `{}` would close a loop", joint.name))
+                    })?;
+                hinges.push(HingeReadout {
+                    parent: parent_handle,
+                    child: child_handle,
+                    axis: joint.axis,
+                });
+                (parent_handle, parent_centre) = (child_handle, child_centre);
+            }
+        }
+        for (child, k) in springs {
+            set_passive_spring(
+                &mut self.multibody_joints,
+                child,
+                k,
+                k * params.damping_time,
+            );
+        }
+        Ok(hinges)
+    }
+
+    /// A light link body at `pivot` between two hinge axes.
+    fn add_link(&mut self, pivot: Vec3, mass: f32) -> RigidBodyHandle {
+        let inertia = 0.4 * mass * WRIST_LINK_RADIUS * WRIST_LINK_RADIUS;
+        let link = RigidBodyBuilder::dynamic()
+            .translation(pivot)
+            .can_sleep(false)
+            .additional_mass_properties(MassProperties::new(Vec3::ZERO, mass, Vec3::splat(inertia)))
+            .build();
+        self.bodies.insert(link)
+    }
+
+    /// Attaches the collision hulls (see [`crate::collision`]).
+    pub fn add_colliders(
+        &mut self,
+        model: &Model,
+        meshes: &[Mesh],
+        handles: &[RigidBodyHandle],
+        centres: &[Vec3],
+        origin: Vec3,
+    ) {
+        crate::collision::add_colliders(
+            model,
+            meshes,
+            handles,
+            centres,
+            origin,
+            &mut self.colliders,
+            &mut self.bodies,
+        );
+    }
+
+    /// Advances one substep.
+    pub fn step(&mut self) {
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+}
+
+/// The passive spring and damper of the hinge that moves `child`: the multibody's own
+/// implicit joint spring (backward Euler in generalized coordinates) and joint damping. A joint
+/// motor would do the same explicitly through the velocity solver, which injects energy into
+/// the gram-scale phalanges and went unstable.
+fn set_passive_spring(
+    joints: &mut MultibodyJointSet,
+    child: RigidBodyHandle,
+    stiffness: f32,
+    damping: f32,
+) {
+    /// A revolute joint's free coordinate is its angular X axis.
+    const REVOLUTE_DOF: usize = 3;
+    let Some(&link_id) = joints.rigid_body_link(child) else {
+        return;
+    };
+    let Some(multibody) = joints.get_multibody_mut(link_id.multibody) else {
+        return;
+    };
+    let Some(link) = multibody.link_mut(link_id.id) else {
+        return;
+    };
+    link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
+    let dof = link.assembly_id();
+    multibody.damping_mut()[dof] = damping;
+}
