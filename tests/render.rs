@@ -110,3 +110,29 @@ fn older_frames_past_the_clip_are_kept_and_reported() {
         "old"
     );
 }
+
+#[test]
+fn rendering_logs_plain_progress_and_writes_telemetry_too() {
+    let dir = Scratch::new("render-progress");
+    let scene_path = dir.file("s.yaml", "duration: 0.5\nfps: 10\nresolution: [64, 36]\n");
+    let (frames, csv) = (dir.path("frames"), dir.path("t.csv"));
+    let out = util::hand_render_ok(&[
+        &scene_path,
+        Path::new("-o"),
+        &frames,
+        Path::new("--telemetry"),
+        &csv,
+    ]);
+    let log = String::from_utf8_lossy(&out.stderr);
+    // Not a terminal: plain lines, no carriage returns, ending with the total.
+    assert!(
+        log.contains("rendering frame 6/6") && log.contains("rendering done: 6 frames"),
+        "{log}"
+    );
+    assert!(!log.contains('\r'));
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        1 + 6
+    );
+    assert_eq!(std::fs::read_dir(&frames).unwrap().count(), 6);
+}
