@@ -60,6 +60,7 @@ pub struct Renderer {
     index_count: u32,
     multisampled: Option<wgpu::TextureView>,
     resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
     depth: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
@@ -253,6 +254,7 @@ impl Renderer {
             vertex_buffer,
             index_buffer,
             multisampled,
+            resolved_view: resolved.create_view(&Default::default()),
             resolved,
             depth,
             readback,
@@ -285,11 +287,10 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        let resolved = self.resolved.create_view(&Default::default());
         {
             let (view, resolve_target) = match &self.multisampled {
-                Some(ms) => (ms, Some(&resolved)),
-                None => (&resolved, None),
+                Some(ms) => (ms, Some(&self.resolved_view)),
+                None => (&self.resolved_view, None),
             };
             let clear = match s.background {
                 Background::Color([r, g, b]) => wgpu::Color {
