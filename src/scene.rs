@@ -28,7 +28,7 @@ struct SceneFile {
     #[serde(default)]
     locked: Option<Vec<Spanned<String>>>,
     #[serde(default)]
-    gravity: Option<[f32; 3]>,
+    gravity: Option<Spanned<[f32; 3]>>,
     #[serde(default)]
     activation_dynamics: bool,
     #[serde(default)]
@@ -149,6 +149,17 @@ impl Scene {
             }
             locked.push(joint.value.clone());
         }
+        let gravity = match &raw.gravity {
+            Some(g) if !Vec3::from(g.value).is_finite() => {
+                return Err(err(
+                    SourcePos::of(g),
+                    "gravity",
+                    "give an acceleration [x, y, z] in mm/s^2 of finite numbers".into(),
+                ));
+            }
+            Some(g) => Vec3::from(g.value),
+            None => Vec3::ZERO,
+        };
         let render = RenderEntries {
             resolution: raw.resolution,
             msaa: raw.msaa,
@@ -162,7 +173,7 @@ impl Scene {
             timeline,
             options: SimOptions {
                 fps,
-                gravity: raw.gravity.map_or(Vec3::ZERO, Vec3::from),
+                gravity,
                 activation_dynamics: raw.activation_dynamics,
                 locked,
                 collisions: raw.collisions,

@@ -207,3 +207,9 @@ fn a_resolution_beyond_the_adapter_names_its_line() {
     );
     assert!(!frames.exists(), "nothing is written");
 }
+
+#[test]
+fn gravity_must_be_finite() {
+    let err = rejected("gravity", "duration: 1.0\ngravity: [0, 0, .nan]\n", 2);
+    assert!(err.contains("`gravity`") && err.contains("mm/s^2"), "{err}");
+}
