@@ -467,6 +467,21 @@ impl Builder<'_> {
                     rest: Vec3::from(p.at),
                 });
             }
+            let hill = entry.hill.unwrap_or_default();
+            for (name, value) in [
+                ("k_s", hill.k_s),
+                ("k_c", hill.k_c),
+                ("k_d", hill.k_d),
+                ("k_max", hill.k_max),
+            ] {
+                if let Some(v) = value.filter(|v| !(v.is_finite() && *v >= 0.0)) {
+                    return Err(self.err(
+                        &entry.id,
+                        format!("muscles[{i}].hill.{name}"),
+                        format!("{v} is not a Hill parameter of muscle `{id}`: give a finite number >= 0"),
+                    ));
+                }
+            }
             let rest: Vec<Vec3> = points.iter().map(|p| p.rest).collect();
             let rest_length = path.length(&rest);
             muscles.push(Muscle {
@@ -474,7 +489,7 @@ impl Builder<'_> {
                 points,
                 path,
                 rest_length,
-                hill: entry.hill.unwrap_or_default(),
+                hill,
             });
         }
         Ok(muscles)

@@ -102,3 +102,14 @@ fn bad_range() {
         "{e}"
     );
 }
+
+#[test]
+fn negative_hill_parameter() {
+    let text = edited(
+        "  - id: mla007\n",
+        "  - id: mla007\n    hill: {k_max: -1}\n",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "muscles[0].hill.k_max");
+    assert!(e.message.contains(">= 0"), "{e}");
+}
