@@ -337,6 +337,13 @@ impl Builder<'_> {
                         format!("duplicate joint name `{}`", j.name.value),
                     ));
                 }
+                if !Vec3::from(j.position).is_finite() {
+                    return Err(self.err(
+                        &j.name,
+                        format!("{field}.position"),
+                        "must be a point [x, y, z] of finite numbers (mm)",
+                    ));
+                }
                 let axis = Vec3::from(j.axis.value);
                 if !axis.is_finite() || axis.length() < 1e-6 {
                     return Err(self.err(
@@ -405,6 +412,13 @@ impl Builder<'_> {
                     ),
                 ));
             };
+            if !Vec3::from(entry.pivot).is_finite() {
+                return Err(self.err(
+                    &entry.name,
+                    format!("bones[{i}].pivot"),
+                    "must be a point [x, y, z] of finite numbers (mm)",
+                ));
+            }
             if entry.mesh.value.trim().is_empty() {
                 return Err(self.err(
                     &entry.mesh,
@@ -461,6 +475,13 @@ impl Builder<'_> {
                         ),
                     ));
                 };
+                if !Vec3::from(p.at).is_finite() {
+                    return Err(self.err(
+                        &p.bone,
+                        format!("muscles[{i}].points[{k}].at"),
+                        "must be a point [x, y, z] of finite numbers (mm)",
+                    ));
+                }
                 points.push(ControlPoint {
                     bone,
                     body: bones[bone].body,

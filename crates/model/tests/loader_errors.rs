@@ -113,3 +113,11 @@ fn negative_hill_parameter() {
     assert_eq!(e.field, "muscles[0].hill.k_max");
     assert!(e.message.contains(">= 0"), "{e}");
 }
+
+#[test]
+fn non_finite_control_point() {
+    let text = edited("{bone: lsul027, at: [866.56", "{bone: lsul027, at: [.nan");
+    let e = load(&text);
+    assert_eq!(e.field, "muscles[0].points[0].at");
+    assert_eq!(e.pos.line, line_of(&text, ".nan"));
+}
