@@ -88,3 +88,24 @@ fn a_bad_model_file_names_file_line_and_field() {
     );
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_mesh_that_encloses_no_volume_is_rejected() {
+    let dir = std::env::temp_dir().join(format!("hand-render-flat-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let text = hand_model::default_model_yaml().replacen(
+        "mesh: ../bones/lsul018.obj",
+        "mesh: flat.obj",
+        1,
+    );
+    std::fs::write(dir.join("model.yaml"), text).unwrap();
+    let out = hand_render(&["model", "--model", dir.join("model.yaml").to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bones[15].mesh") && err.contains("flat.obj") && err.contains("volume"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -56,14 +56,23 @@ pub fn load_meshes(model: &Model) -> Result<Vec<Mesh>, InputError> {
                     }
                 },
             };
-            Mesh::from_obj(&mut text.as_bytes()).map_err(|e| {
-                InputError::new(
-                    &model.source,
-                    SourcePos::default(),
-                    field,
-                    format!("mesh of bone `{}`: {e}", bone.name),
-                )
-            })
+            Mesh::from_obj(&mut text.as_bytes())
+                .and_then(|mesh| {
+                    // Masses come from the enclosed volume, so the mesh must enclose one.
+                    let solid = mesh.solid_properties();
+                    if !mesh.positions.iter().all(|p| p.is_finite()) || !solid.volume.is_finite() || solid.volume <= 0.0 {
+                        return Err("must be a closed, outward-facing surface of finite points (its volume gives the mass)".to_string());
+                    }
+                    Ok(mesh)
+                })
+                .map_err(|e| {
+                    InputError::new(
+                        &model.source,
+                        SourcePos::default(),
+                        field,
+                        format!("mesh of bone `{}` ({}): {e}", bone.name, bone.mesh),
+                    )
+                })
         })
         .collect()
 }
