@@ -6,9 +6,10 @@ use hand_render_gpu::{Background, Camera, CameraTrack, Framing, Preset, RenderSe
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
-/// `camera:` as written: a preset name, an explicit camera, or keyframes of either.
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
+/// `camera:` as written: a preset name, an explicit camera, or keyframes of either. Told apart
+/// by the YAML node's kind (scalar, list, mapping), so that an error inside one names its field
+/// instead of "no variant matched".
+#[derive(Debug)]
 pub enum CameraEntry {
     /// `camera: dorsal`
     Preset(String),
@@ -16,6 +17,42 @@ pub enum CameraEntry {
     Keys(Vec<CameraKey>),
     /// `camera: {eye: [...], target: [...], up: [...], fov: 30}`
     Explicit(ExplicitCamera),
+}
+
+impl<'de> Deserialize<'de> for CameraEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct EntryVisitor;
+
+        impl<'de> serde::de::Visitor<'de> for EntryVisitor {
+            type Value = CameraEntry;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a camera preset name, an explicit camera {eye, target, up, fov}, or a list of keyframes")
+            }
+
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CameraEntry, E> {
+                Ok(CameraEntry::Preset(v.to_string()))
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<CameraEntry, A::Error> {
+                Deserialize::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+                    .map(CameraEntry::Keys)
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<CameraEntry, A::Error> {
+                Deserialize::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(CameraEntry::Explicit)
+            }
+        }
+
+        deserializer.deserialize_any(EntryVisitor)
+    }
 }
 
 /// An explicit camera.

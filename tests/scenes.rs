@@ -213,3 +213,24 @@ fn gravity_must_be_finite() {
     let err = rejected("gravity", "duration: 1.0\ngravity: [0, 0, .nan]\n", 2);
     assert!(err.contains("`gravity`") && err.contains("mm/s^2"), "{err}");
 }
+
+#[test]
+fn camera_errors_name_the_field_inside() {
+    let err = rejected(
+        "camera-key",
+        "duration: 1.0\ncamera: {eye: [0, 0, 0], targt: [1, 1, 1]}\n",
+        2,
+    );
+    assert!(err.contains("`targt`") && err.contains("`target`"), "{err}");
+    let err = rejected(
+        "camera-keys",
+        "duration: 1.0\ncamera:\n  - {t: 0, preset: radial}\n  - {t: 2, preset: dorsal}\n",
+        3,
+    );
+    assert!(
+        err.contains("camera[1].t") && err.contains("outside the scene"),
+        "{err}"
+    );
+    let err = rejected("camera-kind", "duration: 1.0\ncamera: 5\n", 2);
+    assert!(err.contains("camera preset name"), "{err}");
+}
