@@ -74,7 +74,8 @@ impl From<Backend> for hand_render_gpu::BackendChoice {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// List the muscles: id, group, control points, origin and insertion body, rest length.
+    /// List the muscles, one line each: id, groups, control points, origin body, insertion
+    /// body, rest length (mm).
     Muscles {
         /// Print a JSON array instead of a table.
         #[arg(long)]

@@ -46,7 +46,7 @@ fn muscles_json_lists_every_muscle_with_exactly_the_documented_keys() {
 fn muscles_table_has_a_line_per_muscle() {
     let out = hand_render(&["muscles"]);
     let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(text.lines().count(), 26, "header and 25 muscles");
+    assert_eq!(text.lines().count(), 25, "one line per muscle");
     assert!(
         text.lines()
             .any(|l| l.starts_with("mla008_wrist") && l.contains("wrist.flexors"))

@@ -42,11 +42,8 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
         writeln!(out)?;
         return Ok(());
     }
-    writeln!(
-        out,
-        "{:<13} {:<33} {:>6} {:<9} {:<19} {:>11}",
-        "id", "group", "points", "origin", "insertion", "rest_length"
-    )?;
+    // Exactly one line per muscle, so `wc -l` and `grep` count muscles; the columns are
+    // id, groups, control points, origin body, insertion body, rest length (mm).
     for r in rows {
         writeln!(
             out,
