@@ -133,8 +133,6 @@ pub struct Anatomy {
     pub groups: Vec<(String, Vec<String>)>,
     /// The wrist derivation.
     pub wrist: WristFit,
-    /// Fingertip estimates, by distal bone name.
-    pub tips: Vec<(String, Vec3)>,
     /// Each wrist muscle's rest moment arms (flexion, radial deviation), mm/rad.
     pub wrist_arms: Vec<(String, f32, f32)>,
 }
@@ -204,7 +202,6 @@ impl Deriver<'_> {
             parent: Some("forearm".into()),
             joints: self.wrist_joints(&wrist)?,
         });
-        let mut tips = Vec::new();
 
         let thumb = (
             "thumb",
@@ -231,7 +228,6 @@ impl Deriver<'_> {
             let n = pivots.len();
             // Table B.1 has no fingertip: extend the last segment by the anatomical ratio.
             let tip = pivots[n - 1] + (pivots[n - 1] - pivots[n - 2]) * tip_fraction;
-            tips.push((bones[n - 1].to_string(), tip));
             for k in 0..n {
                 let end = if k + 1 < n { pivots[k + 1] } else { tip };
                 // A muscle crosses joint k when it inserts on bone k or a more distal one.
@@ -284,7 +280,6 @@ impl Deriver<'_> {
             bone_body,
             groups,
             wrist,
-            tips,
             wrist_arms,
         })
     }
