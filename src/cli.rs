@@ -109,8 +109,12 @@ pub enum Command {
     /// Print the rigid bodies and joints of the model.
     Model {
         /// Print JSON (the default is a readable summary).
-        #[arg(long)]
+        #[arg(long, conflicts_with = "yaml")]
         json: bool,
+        /// Print the model file itself, to start an edited copy from
+        /// (`hand-render model --yaml > my-hand.yaml`, then `--model my-hand.yaml`).
+        #[arg(long)]
+        yaml: bool,
         #[command(flatten)]
         model: ModelArgs,
     },

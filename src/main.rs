@@ -41,7 +41,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Muscles { json, model }) => {
             commands::muscles::run(&model_source::load(&model)?, json, stdout)?
         }
-        Some(Command::Model { json, model }) => {
+        Some(Command::Model {
+            yaml: true, model, ..
+        }) => stdout.write_all(model_source::text(&model)?.as_bytes())?,
+        Some(Command::Model { json, model, .. }) => {
             commands::model::run(&model_source::load(&model)?, json, stdout)?
         }
         Some(Command::Adapters) => commands::adapters::run(stdout)?,

@@ -109,3 +109,34 @@ fn a_mesh_that_encloses_no_volume_is_rejected() {
     );
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn the_dumped_model_file_loads_as_an_edited_copy_would() {
+    let out = hand_render(&["model", "--yaml"]);
+    assert!(out.status.success());
+    let dir = std::env::temp_dir().join(format!("hand-render-dump-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("my-hand.yaml");
+    // An edit: a stronger index flexor.
+    let text = String::from_utf8(out.stdout).unwrap().replacen(
+        "  - id: mla011d\n",
+        "  - id: mla011d\n    hill: {k_max: 1.0}\n",
+        1,
+    );
+    std::fs::write(&path, text).unwrap();
+    // Its meshes (../bones/...) are not beside the copy: the built-in ones are used.
+    let out = hand_render(&["muscles", "--json", "--model", path.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(rows.len(), 25);
+    assert!(
+        hand_render(&["model", "--model", path.to_str().unwrap()])
+            .status
+            .success()
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
