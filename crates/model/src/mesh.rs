@@ -172,6 +172,24 @@ impl Mesh {
     }
 }
 
+/// Appends the triangles joining `rings` consecutive rings of `sides` vertices each, the first
+/// vertex at index `first`, ring after ring. They face outward when each ring runs
+/// counter-clockwise about the direction from one ring to the next.
+pub fn ring_strip_indices(first: u32, rings: usize, sides: usize, out: &mut Vec<u32>) {
+    let ring = |r: usize, s: usize| first + (r * sides + s % sides) as u32;
+    for r in 0..rings.saturating_sub(1) {
+        for s in 0..sides {
+            let (a, b, c, d) = (
+                ring(r, s),
+                ring(r, s + 1),
+                ring(r + 1, s),
+                ring(r + 1, s + 1),
+            );
+            out.extend([a, b, c, b, d, c]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,6 +2,7 @@
 //! body's pose, and every muscle as a tube swept along its B-spline, coloured by activation.
 
 use glam::{Quat, Vec3};
+use hand_model::mesh::ring_strip_indices;
 use hand_model::pose::{RigidTransform, muscle_points};
 use hand_model::{Mesh, Model};
 
@@ -62,19 +63,8 @@ impl HandGeometry {
         }
         for muscle in &model.muscles {
             let rings = muscle.path.interval_count() * TUBE_STEPS + 1;
-            for r in 0..rings - 1 {
-                for s in 0..TUBE_SIDES {
-                    let ring = |r: usize, s: usize| base + (r * TUBE_SIDES + s % TUBE_SIDES) as u32;
-                    let (a, b, c, d) = (
-                        ring(r, s),
-                        ring(r, s + 1),
-                        ring(r + 1, s),
-                        ring(r + 1, s + 1),
-                    );
-                    // Counter-clockwise seen from outside, like the bone meshes.
-                    indices.extend([a, b, c, b, d, c]);
-                }
-            }
+            // The rings run counter-clockwise about the tangent (see `sweep_tube`).
+            ring_strip_indices(base, rings, TUBE_SIDES, &mut indices);
             base += (rings * TUBE_SIDES) as u32;
         }
         let radii = model

@@ -9,6 +9,7 @@
 
 use glam::Vec3;
 use hand_model::frame::HandFrame;
+use hand_model::mesh::ring_strip_indices;
 use hand_model::{Mesh, Model};
 
 use crate::anatomy::{DISTAL_FRACTION, THUMB_DISTAL_FRACTION};
@@ -45,7 +46,8 @@ impl BoneShape {
         let axis = self.end - self.start;
         let along = axis.normalize();
         let dorsal = (self.dorsal - along * self.dorsal.dot(along)).normalize();
-        let side = along.cross(dorsal);
+        // Rings run counter-clockwise about `along`: from `side` towards `dorsal`.
+        let side = dorsal.cross(along);
         let mut positions = vec![self.start];
         for k in 1..ALONG - 1 {
             let u = (1.0 - (std::f32::consts::PI * k as f32 / (ALONG - 1) as f32).cos()) / 2.0;
@@ -61,20 +63,10 @@ impl BoneShape {
         let ring = |k: usize, i: usize| (1 + (k - 1) * AROUND + i % AROUND) as u32;
         let mut indices = Vec::new();
         for i in 0..AROUND {
-            indices.extend([0, ring(1, i), ring(1, i + 1)]);
-            indices.extend([last, ring(ALONG - 2, i + 1), ring(ALONG - 2, i)]);
+            indices.extend([0, ring(1, i + 1), ring(1, i)]);
+            indices.extend([last, ring(ALONG - 2, i), ring(ALONG - 2, i + 1)]);
         }
-        for k in 1..ALONG - 2 {
-            for i in 0..AROUND {
-                let (a, b, c, d) = (
-                    ring(k, i),
-                    ring(k, i + 1),
-                    ring(k + 1, i),
-                    ring(k + 1, i + 1),
-                );
-                indices.extend([a, d, b, a, c, d]);
-            }
-        }
+        ring_strip_indices(1, ALONG - 2, AROUND, &mut indices);
         let mut mesh = Mesh {
             positions,
             normals: Vec::new(),
