@@ -8,7 +8,7 @@ use rapier3d::prelude::*;
 
 use crate::SimError;
 use crate::activation::ActivationState;
-use crate::hill::{HillParams, Tension};
+use crate::hill::HillParams;
 use crate::params::SimParams;
 use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
@@ -52,11 +52,24 @@ struct MuscleDrive {
     local: Vec<Vec3>,
 }
 
+/// One muscle's path as last measured: derived from the pose, kept until the pose changes.
+#[derive(Default)]
+struct PathMeasure {
+    /// Control points in the sim frame.
+    points: Vec<Vec3>,
+    /// `dL/dP` per control point.
+    grad: Vec<Vec3>,
+    /// Length (mm).
+    length: f32,
+    /// Lengthening rate (mm/s).
+    rate: f32,
+}
+
 /// Per-substep buffers, kept apart from the state and reused to avoid allocation.
 #[derive(Default)]
 struct Scratch {
-    points: Vec<Vec3>,
-    grad: Vec<Vec3>,
+    /// Every muscle's measured path.
+    paths: Vec<PathMeasure>,
     /// Force and torque (about the body's centre of mass) per model body.
     wrench: Vec<(Vec3, Vec3)>,
 }
@@ -146,14 +159,18 @@ impl HandSim {
                 params.activation_fall,
             ),
             state: vec![MuscleState::default(); count],
-            scratch: Scratch::default(),
+            scratch: Scratch {
+                paths: (0..count).map(|_| PathMeasure::default()).collect(),
+                wrench: Vec::new(),
+            },
             origin,
             substeps,
             frames: 0,
             frame_dt,
             excitation: vec![0.0; count],
         };
-        sim.update_muscles(false);
+        sim.measure_muscles();
+        sim.pull_muscles(false);
         Ok(sim)
     }
 
@@ -170,7 +187,11 @@ impl HandSim {
         for s in 0..self.substeps {
             timeline.excitations_at(start + s as f32 * dt, &mut self.excitation);
             self.activation.advance(&self.excitation, dt);
-            self.update_muscles(true);
+            // The first substep's pose is the last frame's final pose, measured already.
+            if s > 0 {
+                self.measure_muscles();
+            }
+            self.pull_muscles(true);
             self.world.step();
             for &h in &self.handles {
                 let rb = &mut self.world.bodies[h];
@@ -180,54 +201,59 @@ impl HandSim {
         }
         self.frames += 1;
         // Report lengths and tensions at the frame's final pose.
-        self.update_muscles(false);
+        self.measure_muscles();
+        self.pull_muscles(false);
     }
 
-    /// Computes every muscle's length, rate and tension at the current pose; with `apply`,
-    /// also pushes the tension onto the bodies along the whole path.
-    fn update_muscles(&mut self, apply: bool) {
+    /// Measures every muscle's path at the current pose: control points, length, its gradient
+    /// and its rate of change.
+    fn measure_muscles(&mut self) {
+        let bodies = &self.world.bodies;
+        let handles = &self.handles;
+        let rb_of = |b: &Option<usize>| b.map(|b| &bodies[handles[b]]);
+        for (m, g) in self.muscles.iter().zip(&mut self.scratch.paths) {
+            g.points.clear();
+            for (body, local) in m.bodies.iter().zip(&m.local) {
+                g.points
+                    .push(rb_of(body).map_or(*local, |rb| rb.position().transform_point(*local)));
+            }
+            g.grad.resize(m.local.len(), Vec3::ZERO);
+            g.length = m.path.length_and_gradient(&g.points, &mut g.grad);
+            // dL/dt = sum of dL/dP_j . dP_j/dt.
+            g.rate = m
+                .bodies
+                .iter()
+                .zip(g.points.iter().zip(&g.grad))
+                .filter_map(|(body, (p, grad))| {
+                    rb_of(body).map(|rb| grad.dot(rb.velocity_at_point(*p)))
+                })
+                .sum();
+        }
+    }
+
+    /// Every muscle's tension from its measured path and current activation; with `apply`,
+    /// the tension also pushes on the bodies along the whole path.
+    fn pull_muscles(&mut self, apply: bool) {
         let scratch = &mut self.scratch;
         scratch.wrench.clear();
         scratch
             .wrench
             .resize(self.handles.len(), (Vec3::ZERO, Vec3::ZERO));
-        for (i, m) in self.muscles.iter().enumerate() {
-            scratch.points.clear();
-            let mut rate = 0.0;
-            scratch.grad.resize(m.local.len(), Vec3::ZERO);
-            let bodies = &self.world.bodies;
-            let handles = &self.handles;
-            let rb_of = |b: &Option<usize>| b.map(|b| &bodies[handles[b]]);
-            for (body, local) in m.bodies.iter().zip(&m.local) {
-                scratch
-                    .points
-                    .push(rb_of(body).map_or(*local, |rb| rb.position().transform_point(*local)));
-            }
-            let length = m
-                .path
-                .length_and_gradient(&scratch.points, &mut scratch.grad);
-            // dL/dt = sum of dL/dP_j . dP_j/dt.
-            for ((body, p), g) in m.bodies.iter().zip(&scratch.points).zip(&scratch.grad) {
-                if let Some(rb) = rb_of(body) {
-                    rate += g.dot(rb.velocity_at_point(*p));
-                }
-            }
+        for (i, (m, g)) in self.muscles.iter().zip(&scratch.paths).enumerate() {
             let a = self.activation.activation(i);
-            let tension: Tension = m.hill.tension(a, length, rate);
-            let t = tension.total();
+            let t = m.hill.tension(a, g.length, g.rate).total();
             self.state[i] = MuscleState {
-                length,
+                length: g.length,
                 activation: a,
                 tension: t,
             };
             if apply && t > 0.0 {
                 // The tension pulls every control point along -dL/dP: the whole path, not
                 // just the insertion, so each body it crosses feels its share.
-                for ((body, p), g) in m.bodies.iter().zip(&scratch.points).zip(&scratch.grad) {
-                    let (Some(b), Some(rb)) = (*body, rb_of(body)) else {
-                        continue;
-                    };
-                    let force = -t * NEWTON * *g;
+                for (body, (p, grad)) in m.bodies.iter().zip(g.points.iter().zip(&g.grad)) {
+                    let Some(b) = *body else { continue };
+                    let rb = &self.world.bodies[self.handles[b]];
+                    let force = -t * NEWTON * *grad;
                     let w = &mut scratch.wrench[b];
                     w.0 += force;
                     w.1 += (*p - rb.center_of_mass()).cross(force);
