@@ -119,10 +119,9 @@ pub fn closest<'a>(unknown: &str, candidates: impl IntoIterator<Item = &'a str>)
         .collect();
     scored.sort();
     let best = scored.first().map_or(0, |s| s.0);
-    let limit = best.max(1) + 1;
     scored
         .into_iter()
-        .take_while(|(d, _)| *d <= limit.min(best + 1))
+        .take_while(|(d, _)| *d <= best + 1)
         .take(3)
         .map(|(_, c)| c)
         .collect()

@@ -1,6 +1,6 @@
 //! Triangle meshes of bones: OBJ reading and writing, watertightness, volume and inertia.
 
-use std::collections::HashMap;
+use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::io::BufRead;
 
@@ -99,23 +99,16 @@ impl Mesh {
     /// Whether every edge is shared by exactly two triangles that traverse it in opposite
     /// directions: the mesh then bounds a solid and its volume is meaningful.
     pub fn is_watertight(&self) -> bool {
-        let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+        // Equivalently: every directed edge occurs once, and so does its reverse.
+        let mut edges = HashSet::new();
         for t in self.indices.chunks_exact(3) {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                if a == b {
+            for edge in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if edge.0 == edge.1 || !edges.insert(edge) {
                     return false;
                 }
-                let (key, dir) = if a < b { ((a, b), 1) } else { ((b, a), -1) };
-                *edges.entry(key).or_default() += dir;
             }
         }
-        let mut uses: HashMap<(u32, u32), u32> = HashMap::new();
-        for t in self.indices.chunks_exact(3) {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *uses.entry((a.min(b), a.max(b))).or_default() += 1;
-            }
-        }
-        edges.values().all(|&d| d == 0) && uses.values().all(|&u| u == 2)
+        edges.iter().all(|&(a, b)| edges.contains(&(b, a)))
     }
 
     /// Volume, centroid and inertia of the enclosed solid at unit density, by summing signed

@@ -1,6 +1,6 @@
 //! The validated anatomy: bones, rigid bodies, joints, muscles and muscle groups.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -260,7 +260,7 @@ impl Builder<'_> {
 
     fn bodies(&self, raw: &ModelFile) -> Result<Vec<Body>, InputError> {
         let mut index: HashMap<&str, BodyId> = HashMap::new();
-        let mut joint_names: HashMap<&str, ()> = HashMap::new();
+        let mut joint_names: HashSet<&str> = HashSet::new();
         let mut bodies = Vec::with_capacity(raw.bodies.len());
         for (i, entry) in raw.bodies.iter().enumerate() {
             let name = entry.name.value.as_str();
@@ -330,7 +330,7 @@ impl Builder<'_> {
             let mut built = Vec::with_capacity(joints.len());
             for (k, j) in joints.iter().enumerate() {
                 let field = format!("bodies[{i}].joints[{k}]");
-                if joint_names.insert(j.name.value.as_str(), ()).is_some() {
+                if !joint_names.insert(j.name.value.as_str()) {
                     return Err(self.err(
                         &j.name,
                         format!("{field}.name"),
@@ -390,11 +390,11 @@ impl Builder<'_> {
         raw: &ModelFile,
         body_index: &HashMap<&str, BodyId>,
     ) -> Result<Vec<Bone>, InputError> {
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen: HashSet<&str> = HashSet::new();
         let mut bones = Vec::with_capacity(raw.bones.len());
         for (i, entry) in raw.bones.iter().enumerate() {
             let name = entry.name.value.as_str();
-            if seen.insert(name, ()).is_some() {
+            if !seen.insert(name) {
                 return Err(self.err(
                     &entry.name,
                     format!("bones[{i}].name"),
@@ -443,11 +443,11 @@ impl Builder<'_> {
             .enumerate()
             .map(|(i, b)| (b.name.as_str(), i))
             .collect();
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen: HashSet<&str> = HashSet::new();
         let mut muscles = Vec::with_capacity(raw.muscles.value.len());
         for (i, entry) in raw.muscles.value.iter().enumerate() {
             let id = entry.id.value.as_str();
-            if seen.insert(id, ()).is_some() {
+            if !seen.insert(id) {
                 return Err(self.err(
                     &entry.id,
                     format!("muscles[{i}].id"),
@@ -522,11 +522,11 @@ impl Builder<'_> {
             .enumerate()
             .map(|(i, m)| (m.id.as_str(), i))
             .collect();
-        let mut seen: HashMap<&str, ()> = HashMap::new();
+        let mut seen: HashSet<&str> = HashSet::new();
         let mut groups = Vec::with_capacity(raw.groups.len());
         for (i, entry) in raw.groups.iter().enumerate() {
             let name = entry.name.value.as_str();
-            if seen.insert(name, ()).is_some() || muscle_index.contains_key(name) {
+            if !seen.insert(name) || muscle_index.contains_key(name) {
                 return Err(self.err(
                     &entry.name,
                     format!("groups[{i}].name"),
