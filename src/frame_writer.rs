@@ -8,7 +8,7 @@ use anyhow::{Context, Result, anyhow};
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 
-use crate::output::AtomicFile;
+use crate::output::OutputFile;
 
 /// One frame to write: RGBA8 rows, top first.
 struct Job {
@@ -27,12 +27,20 @@ pub fn frame_name(index: usize) -> String {
     format!("frame_{index:04}.png")
 }
 
+/// Whether `name` is a frame's file name (`frame_` digits `.png`).
+pub fn is_frame_name(name: &str) -> bool {
+    name.strip_prefix("frame_")
+        .and_then(|n| n.strip_suffix(".png"))
+        .is_some_and(|d| d.len() >= 4 && d.bytes().all(|b| b.is_ascii_digit()))
+}
+
 /// Writes `pixels` (RGBA8, `width` x `height`) as a PNG at fast compression.
 pub fn write_png(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<()> {
-    let mut file = AtomicFile::create(path)?;
+    let mut file = OutputFile::create(path)?;
+    let writing = file.writing().to_path_buf();
     PngEncoder::new_with_quality(file.writer(), CompressionType::Fast, FilterType::Sub)
         .write_image(pixels, width, height, image::ExtendedColorType::Rgba8)
-        .with_context(|| format!("cannot encode {}", path.display()))?;
+        .with_context(|| format!("cannot write {}", writing.display()))?;
     file.commit()
 }
 

@@ -6,9 +6,11 @@ mod commands;
 mod frame_writer;
 mod model_source;
 mod output;
+mod plan;
 mod progress;
 mod scene;
 mod scene_render;
+mod signals;
 mod telemetry;
 
 use std::io::Write;
@@ -19,6 +21,7 @@ use clap::Parser;
 use cli::{Cli, Command};
 
 fn main() -> ExitCode {
+    quiet_mesa_runtime_dir();
     match run(Cli::parse()) {
         Ok(code) => code,
         // A reader that stops early (`hand-render muscles | head`) is not an error.
@@ -32,6 +35,28 @@ fn main() -> ExitCode {
             let _ = writeln!(std::io::stderr(), "hand-render: error: {e:#}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Mesa's Vulkan driver prints "error: XDG_RUNTIME_DIR is invalid or not set" when the
+/// variable is missing (as in CI and containers), which reads like a failure. Point it at a
+/// private directory of ours instead; an existing setting is left alone.
+fn quiet_mesa_runtime_dir() {
+    use std::os::unix::fs::{DirBuilderExt, MetadataExt};
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some() {
+        return;
+    }
+    // Our own user id, read off our own /proc entry.
+    let Ok(uid) = std::fs::metadata("/proc/self").map(|m| m.uid()) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("hand-render-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    let ours = std::fs::symlink_metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.uid() == uid && m.mode() & 0o077 == 0);
+    if ours {
+        // SAFETY: called first thing in `main`, before any other thread exists.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
     }
 }
 
@@ -59,7 +84,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }) => {
             return commands::compare::run(&reference, &test, max_mean, diff.as_deref(), stdout);
         }
-        None => commands::run::run(&cli.run)?,
+        None => return commands::run::run(&cli.run),
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,61 +1,154 @@
-//! Files written so that a reader never sees a partial one: into a temporary name beside the
-//! target, renamed over it only once complete.
+//! Output files that never destroy what is not ours and never leave debris.
+//!
+//! A regular file (or a new one) is written under a temporary name beside it,
+//! `NAME.partial`, and renamed over it only once complete, so a reader never sees half a
+//! file and an interrupted run leaves the old one intact. A symlink is followed to its
+//! target. Anything else (a FIFO, a terminal, `/dev/stdout`, a device node) is written
+//! directly, since renaming over it would replace the node itself.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 
-/// A file being written under a temporary name.
-pub struct AtomicFile {
+/// The suffix of a file being written.
+pub const PARTIAL_SUFFIX: &str = ".partial";
+
+/// How many symlinks are followed before giving up (the kernel's own limit is 40).
+const MAX_SYMLINK_HOPS: usize = 40;
+
+/// An output file being written.
+pub struct OutputFile {
+    /// Where the content ends up (symlinks resolved).
     target: PathBuf,
-    temporary: PathBuf,
+    /// The temporary name while writing, when the target is replaced by renaming.
+    temporary: Option<PathBuf>,
     writer: BufWriter<File>,
 }
 
-impl AtomicFile {
-    /// Starts writing `target` (as `target.partial` until [`AtomicFile::commit`]).
+/// `path` with `.partial` appended to its file name.
+pub fn partial_name(path: &Path) -> PathBuf {
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(PARTIAL_SUFFIX);
+    path.with_file_name(name)
+}
+
+/// Follows `path` through any symlinks to the path they finally name (which may not exist).
+fn resolve_symlinks(path: &Path) -> Result<PathBuf> {
+    let mut current = path.to_path_buf();
+    for _ in 0..MAX_SYMLINK_HOPS {
+        match std::fs::symlink_metadata(&current) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&current)
+                    .with_context(|| format!("cannot read the symlink {}", current.display()))?;
+                current = match current.parent() {
+                    Some(parent) if link.is_relative() => parent.join(link),
+                    _ => link,
+                };
+            }
+            _ => return Ok(current),
+        }
+    }
+    bail!(
+        "{} is a chain of more than {MAX_SYMLINK_HOPS} symlinks",
+        path.display()
+    )
+}
+
+impl OutputFile {
+    /// Starts writing `target`: through `target.partial` for a regular or new file,
+    /// directly into anything else.
     pub fn create(target: &Path) -> Result<Self> {
-        let mut name = target
-            .file_name()
-            .map(|n| n.to_os_string())
-            .unwrap_or_default();
-        name.push(".partial");
-        let temporary = target.with_file_name(name);
-        let file = File::create(&temporary)
-            .with_context(|| format!("cannot create {}", temporary.display()))?;
+        let resolved = resolve_symlinks(target)?;
+        let (file, temporary) = match std::fs::metadata(&resolved) {
+            Ok(m) if m.is_dir() => bail!("{} is a directory, not a file", target.display()),
+            Ok(m) if !m.is_file() => {
+                let file = File::options()
+                    .write(true)
+                    .open(&resolved)
+                    .with_context(|| format!("cannot open {}", target.display()))?;
+                (file, None)
+            }
+            _ => {
+                let temporary = partial_name(&resolved);
+                let file = File::create(&temporary)
+                    .with_context(|| format!("cannot create {}", temporary.display()))?;
+                (file, Some(temporary))
+            }
+        };
         Ok(Self {
-            target: target.to_path_buf(),
+            target: resolved,
             temporary,
             writer: BufWriter::new(file),
         })
     }
 
-    /// The writer.
+    /// The path being written now (the temporary name while there is one).
+    pub fn writing(&self) -> &Path {
+        self.temporary.as_deref().unwrap_or(&self.target)
+    }
+
+    /// The writer, for encoders that take one; its errors carry no file name, so wrap
+    /// them with [`OutputFile::writing`].
     pub fn writer(&mut self) -> &mut BufWriter<File> {
         &mut self.writer
     }
 
-    /// Flushes and renames the file to its target name.
+    /// Writes `bytes`; an error names the file.
+    pub fn write_all(&mut self, bytes: &[u8]) -> Result<()> {
+        let path = self.writing().to_path_buf();
+        self.writer
+            .write_all(bytes)
+            .with_context(|| format!("cannot write {}", path.display()))
+    }
+
+    /// Flushes and, for a replaced file, renames it to its target name.
     pub fn commit(mut self) -> Result<()> {
+        let path = self.writing().to_path_buf();
         self.writer
             .flush()
-            .with_context(|| format!("cannot write {}", self.temporary.display()))?;
-        std::fs::rename(&self.temporary, &self.target).with_context(|| {
-            format!(
-                "cannot rename {} to {}",
-                self.temporary.display(),
-                self.target.display()
-            )
-        })
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        if let Some(temporary) = self.temporary.take() {
+            std::fs::rename(&temporary, &self.target).with_context(|| {
+                format!(
+                    "cannot rename {} to {}",
+                    temporary.display(),
+                    self.target.display()
+                )
+            })?;
+        }
+        Ok(())
     }
 }
 
-impl Drop for AtomicFile {
-    /// An uncommitted file leaves nothing behind; a committed one was renamed away already, so
-    /// this finds nothing to remove.
+impl Drop for OutputFile {
+    /// An uncommitted file leaves nothing behind (a committed one has no temporary name).
     fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.temporary);
+        if let Some(temporary) = &self.temporary {
+            let _ = std::fs::remove_file(temporary);
+        }
     }
+}
+
+/// Removes the `.partial` files that `is_ours` recognises (by their final name) from `dir`:
+/// debris of a run that was killed before it could clean up. Returns how many went.
+pub fn remove_stale_partials(dir: &Path, is_ours: impl Fn(&str) -> bool) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter(|e| {
+            e.file_name()
+                .to_str()
+                .and_then(|n| n.strip_suffix(PARTIAL_SUFFIX))
+                .is_some_and(&is_ours)
+        })
+        .filter(|e| std::fs::remove_file(e.path()).is_ok())
+        .count()
 }

@@ -74,6 +74,20 @@ impl Progress {
         }
     }
 
+    /// A line of its own (the adapter in use ...), unless quiet.
+    pub fn note(&self, line: &str) {
+        if !matches!(self.style, Style::Quiet) {
+            let _ = writeln!(std::io::stderr(), "{line}");
+        }
+    }
+
+    /// Ends the live line without a summary (the run stopped early and says why itself).
+    pub fn abandon(self) {
+        if matches!(self.style, Style::Live) {
+            let _ = writeln!(std::io::stderr());
+        }
+    }
+
     /// Ends the live line and reports the total time.
     pub fn finish(self) {
         let elapsed = self.started.elapsed().as_secs_f64();

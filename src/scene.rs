@@ -6,7 +6,9 @@ use std::path::Path;
 
 use glam::Vec3;
 use hand_model::Model;
-use hand_model::diagnostic::{InputError, SourcePos, parse_yaml, suggestion};
+use hand_model::diagnostic::{
+    InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
+};
 use hand_sim::{SimOptions, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
@@ -20,9 +22,9 @@ type Keyframes = Spanned<Vec<Spanned<[f32; 2]>>>;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SceneFile {
-    duration: Spanned<f32>,
+    duration: Spanned<f64>,
     #[serde(default)]
-    fps: Option<Spanned<f32>>,
+    fps: Option<Spanned<f64>>,
     #[serde(default)]
     activations: Option<HashMap<Spanned<String>, Keyframes>>,
     #[serde(default)]
@@ -43,11 +45,27 @@ struct SceneFile {
     camera: Option<Spanned<CameraEntry>>,
 }
 
+/// The most frames one scene may ask for: a million (11.6 hours at 24 fps), so a typo in
+/// `duration` or `fps` fails at once instead of starting a render that never ends.
+pub const MAX_FRAMES: u64 = 1_000_000;
+
+/// The longest scene (s): one hour of simulated time, about a minute of simulation (144
+/// physics steps a second at about 0.12 ms each).
+pub const MAX_DURATION_S: f64 = 3600.0;
+
+/// The strongest gravity a scene may set: 100 g (mm/s^2). Well past anything a hand meets
+/// (a fighter pilot's 9 g, a crash's tens of g), and below the accelerations that overwhelm
+/// the muscles' and joints' forces and make the simulation meaningless.
+pub const MAX_GRAVITY_MM_S2: f32 = 100.0 * 9806.65;
+
+/// The highest frame rate a scene may set (frames/s).
+pub const MAX_FPS: f64 = 1000.0;
+
 /// A validated scene.
 #[derive(Debug)]
 pub struct Scene {
     /// Length of the clip (s).
-    pub duration: f32,
+    pub duration: f64,
     /// Every muscle's excitation over time.
     pub timeline: Timeline,
     /// How the hand is simulated.
@@ -57,22 +75,15 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The number of frames: one at t = 0 and one per 1/fps up to the duration.
+    /// The number of frames: one at t = 0 and one per 1/fps up to the duration (at most
+    /// [`MAX_FRAMES`], checked on loading).
     pub fn frame_count(&self) -> usize {
-        (self.duration * self.options.fps).round() as usize + 1
+        frame_count(self.duration, self.options.fps) as usize
     }
 
     /// Reads and validates a scene file against `model`.
     pub fn load(path: &Path, model: &Model) -> Result<Self, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            InputError::new(
-                path,
-                SourcePos::default(),
-                "",
-                format!("cannot read the scene file: {e}"),
-            )
-        })?;
-        Self::parse(path, &text, model)
+        Self::parse(path, &read_text(path, "scene file")?, model)
     }
 
     /// Validates scene `text` (read from `path`) against `model`.
@@ -81,35 +92,52 @@ impl Scene {
         let err =
             |at: SourcePos, field: &str, message: String| InputError::new(path, at, field, message);
         let duration = raw.duration.value;
-        if !(duration.is_finite() && duration > 0.0) {
+        if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION_S) {
             return Err(err(
                 SourcePos::of(&raw.duration),
                 "duration",
-                format!("{duration} is not a duration: give a positive number of seconds"),
-            ));
+                format!(
+                    "{duration} is not a duration: give a number of seconds in (0, {MAX_DURATION_S}]"
+                ),
+            )
+            .kind(InputErrorKind::OutOfRange));
         }
         let fps = match &raw.fps {
-            Some(f) if !(f.value.is_finite() && f.value > 0.0 && f.value <= 1000.0) => {
+            Some(f) if !(f.value.is_finite() && f.value > 0.0 && f.value <= MAX_FPS) => {
                 return Err(err(
                     SourcePos::of(f),
                     "fps",
                     format!(
-                        "{} is not a frame rate: give frames per second in (0, 1000]",
+                        "{} is not a frame rate: give frames per second in (0, {MAX_FPS}]",
                         f.value
                     ),
-                ));
+                )
+                .kind(InputErrorKind::OutOfRange));
             }
             Some(f) => f.value,
             None => 24.0,
         };
+        let frames = frame_count(duration, fps);
+        if frames > MAX_FRAMES {
+            let at = raw.fps.as_ref().map_or(SourcePos::of(&raw.duration), SourcePos::of);
+            return Err(err(
+                at,
+                "duration",
+                format!(
+                    "duration {duration} s at {fps} fps asks for {frames} frames; at most {MAX_FRAMES} are allowed: shorten the clip or lower fps"
+                ),
+            )
+            .kind(InputErrorKind::Limit));
+        }
+        let duration_f32 = duration as f32;
         let mut timeline = Timeline::new(model.muscles.len());
         let mut entries: Vec<_> = raw.activations.iter().flatten().collect();
         // File order, so the first error reported is the first in the file. A muscle named
         // directly overrides its groups whatever the order (see `Timeline`).
         entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
         for (name, keys) in entries {
-            let field = format!("activations.{}", name.value);
-            let track = track(path, &field, keys, duration)?;
+            let field = format!("activations.{}", quote(&name.value));
+            let track = track(path, &field, keys, duration_f32)?;
             if let Some(m) = model.muscle(&name.value) {
                 timeline.set_direct(m, track);
             } else if let Some(g) = model.group(&name.value) {
@@ -127,10 +155,11 @@ impl Scene {
                     &field,
                     format!(
                         "unknown muscle or group `{}`{}; `hand-render muscles` lists them",
-                        name.value,
+                        quote(&name.value),
                         suggestion(&name.value, names)
                     ),
-                ));
+                )
+                .kind(InputErrorKind::UnknownName));
             }
         }
         let mut locked = Vec::new();
@@ -142,22 +171,29 @@ impl Scene {
                     &format!("locked[{i}]"),
                     format!(
                         "unknown joint `{}`{}",
-                        joint.value,
+                        quote(&joint.value),
                         suggestion(&joint.value, names)
                     ),
-                ));
+                )
+                .kind(InputErrorKind::UnknownName));
             }
             locked.push(joint.value.clone());
         }
         let gravity = match &raw.gravity {
-            Some(g) if !Vec3::from(g.value).is_finite() => {
-                return Err(err(
-                    SourcePos::of(g),
-                    "gravity",
-                    "give an acceleration [x, y, z] in mm/s^2 of finite numbers".into(),
-                ));
+            Some(g) => {
+                let v = Vec3::from(g.value);
+                if !(v.is_finite() && v.length() <= MAX_GRAVITY_MM_S2) {
+                    return Err(err(
+                        SourcePos::of(g),
+                        "gravity",
+                        format!(
+                            "give an acceleration [x, y, z] in mm/s^2 of at most {MAX_GRAVITY_MM_S2} (100 g) in magnitude; Earth's is [0, 0, -9810]"
+                        ),
+                    )
+                    .kind(InputErrorKind::OutOfRange));
+                }
+                v
             }
-            Some(g) => Vec3::from(g.value),
             None => Vec3::ZERO,
         };
         let render = RenderEntries {
@@ -166,7 +202,7 @@ impl Scene {
             background: raw.background,
             camera: raw.camera,
         }
-        .plan(duration, &|at, field, message| err(at, field, message))?;
+        .plan(duration_f32, &|at, field, message| err(at, field, message))?;
         Ok(Scene {
             render,
             duration,
@@ -180,6 +216,12 @@ impl Scene {
             },
         })
     }
+}
+
+/// One frame at t = 0 and one per 1/fps up to `duration`, counted without overflow.
+fn frame_count(duration: f64, fps: f64) -> u64 {
+    // Saturates for huge products (f64 to u64 casts clamp).
+    (duration * fps).round() as u64 + 1
 }
 
 /// One keyframe list, checked: non-empty, times in [0, duration] and not decreasing,

@@ -1,7 +1,7 @@
 //! The render part of a scene file: image size, samples, background and camera.
 
 use glam::Vec3;
-use hand_model::diagnostic::{InputError, SourcePos, quoted_list};
+use hand_model::diagnostic::{InputError, SourcePos, quote, quoted_list};
 use hand_render_gpu::{Background, Camera, CameraTrack, Framing, Preset, RenderSettings};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
@@ -155,7 +155,7 @@ impl RenderEntries {
                     "background",
                     format!(
                         "`{}` is not a colour: use \"#rrggbb\" (quoted) or transparent",
-                        b.value
+                        quote(&b.value)
                     ),
                 )
             })?,
@@ -218,7 +218,8 @@ fn preset(name: &str, field: &str) -> Result<Preset, (String, String)> {
         (
             field.to_string(),
             format!(
-                "unknown camera preset `{name}`: use {}",
+                "unknown camera preset `{}`: use {}",
+                quote(name),
                 quoted_list(&names)
             ),
         )

@@ -1,35 +1,66 @@
 //! Telemetry: one CSV row per frame with joint angles and muscle states.
 
 use std::io::Write;
+use std::path::Path;
 
+use anyhow::Result;
 use hand_model::Model;
 use hand_sim::PoseSnapshot;
 
-/// Writes the header: `frame`, `t`, `q.<joint>` (degrees, positive = flexion or radial
-/// deviation), then `l.<id>` (mm), `a.<id>`, `f.<id>` (N) for each muscle.
-pub fn write_header(out: &mut impl Write, model: &Model) -> std::io::Result<()> {
-    write!(out, "frame,t")?;
-    for (_, j) in model.joints() {
-        write!(out, ",q.{}", j.name)?;
-    }
-    for m in &model.muscles {
-        write!(out, ",l.{id},a.{id},f.{id}", id = m.id)?;
-    }
-    writeln!(out)
+use crate::output::OutputFile;
+
+/// A telemetry CSV being written.
+pub struct Telemetry {
+    file: OutputFile,
+    /// Scratch: one formatted row.
+    line: Vec<u8>,
 }
 
-/// Writes the row of frame `frame`.
-pub fn write_row(
-    out: &mut impl Write,
-    frame: usize,
-    snapshot: &PoseSnapshot,
-) -> std::io::Result<()> {
-    write!(out, "{frame},{:.6}", snapshot.time)?;
+impl Telemetry {
+    /// Starts `path` with the header: `frame`, `t`, `q.<joint>` (degrees, positive =
+    /// flexion or radial deviation), then `l.<id>` (mm), `a.<id>`, `f.<id>` (N) per muscle.
+    pub fn create(path: &Path, model: &Model) -> Result<Self> {
+        let mut line = Vec::new();
+        write_header(&mut line, model);
+        let mut file = OutputFile::create(path)?;
+        file.write_all(&line)?;
+        Ok(Self { file, line })
+    }
+
+    /// Writes the row of frame `frame`.
+    pub fn row(&mut self, frame: usize, snapshot: &PoseSnapshot) -> Result<()> {
+        self.line.clear();
+        write_row(&mut self.line, frame, snapshot);
+        self.file.write_all(&self.line)
+    }
+
+    /// Completes the file (an uncommitted one is removed when dropped).
+    pub fn commit(self) -> Result<()> {
+        self.file.commit()
+    }
+}
+
+/// The header line.
+fn write_header(out: &mut Vec<u8>, model: &Model) {
+    // Writing into memory cannot fail.
+    let _ = write!(out, "frame,t");
+    for (_, j) in model.joints() {
+        let _ = write!(out, ",q.{}", j.name);
+    }
+    for m in &model.muscles {
+        let _ = write!(out, ",l.{id},a.{id},f.{id}", id = m.id);
+    }
+    let _ = writeln!(out);
+}
+
+/// The row of one frame.
+fn write_row(out: &mut Vec<u8>, frame: usize, snapshot: &PoseSnapshot) {
+    let _ = write!(out, "{frame},{:.6}", snapshot.time);
     for q in &snapshot.joint_angles {
-        write!(out, ",{:.4}", q.to_degrees())?;
+        let _ = write!(out, ",{:.4}", q.to_degrees());
     }
     for m in &snapshot.muscles {
-        write!(out, ",{:.4},{:.4},{:.4}", m.length, m.activation, m.tension)?;
+        let _ = write!(out, ",{:.4},{:.4},{:.4}", m.length, m.activation, m.tension);
     }
-    writeln!(out)
+    let _ = writeln!(out);
 }

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use hand_model::Model;
 use hand_render_gpu::{BackendChoice, Background};
 
-use crate::commands::run::{Outputs, execute};
+use crate::commands::run::{Outcome, Outputs, execute};
 use crate::scene::Scene;
 
 /// The benchmark's scene: the demo clip (2 s, 49 frames, a fist and a camera swing).
@@ -42,7 +42,11 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
             backend,
             quiet: true,
         };
-        let t = execute(&scene, model, &outputs).context("running the benchmark scene")?;
+        let Outcome::Complete(t) =
+            execute(&scene, model, &outputs, None).context("running the benchmark scene")?
+        else {
+            unreachable!("no stop request is listened for");
+        };
         let per = |s: f64| 1000.0 * s / t.frames as f64;
         writeln!(
             out,

@@ -4,22 +4,20 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use hand_model::frame::HandFrame;
-use hand_model::pose::RigidTransform;
-use hand_model::{Mesh, Model};
-use hand_render_gpu::{BackendChoice, CameraTrack, Framing, Gpu, HandGeometry, Renderer};
-use hand_sim::{HandSim, SimParams};
+use hand_model::InputError;
+use hand_model::diagnostic::InputErrorKind;
+use hand_render_gpu::{BackendChoice, CameraTrack, Gpu, HandGeometry, Renderer};
+use hand_sim::{PoseSnapshot, SimFault};
 
 use crate::cli::RunArgs;
-use crate::frame_writer::{FrameWriter, frame_name};
+use crate::frame_writer::{FrameWriter, frame_name, is_frame_name};
 use crate::model_source;
-use crate::output::AtomicFile;
+use crate::output::remove_stale_partials;
+use crate::plan::RunPlan;
 use crate::progress::Progress;
 use crate::scene::Scene;
-use crate::telemetry;
-
-/// Room around the rest-pose bounding box for the fingers and wrist to move (mm each side).
-const FRAMING_MARGIN: f32 = 40.0;
+use crate::signals::{Signal, StopRequest};
+use crate::telemetry::Telemetry;
 
 /// Where a run's results go.
 pub struct Outputs<'a> {
@@ -50,8 +48,21 @@ pub struct Timings {
     pub encode: f64,
 }
 
-/// Runs a scene as the arguments say.
-pub fn run(args: &RunArgs) -> Result<()> {
+/// How a run ended, short of an error.
+pub enum Outcome {
+    /// Every frame was produced.
+    Complete(Timings),
+    /// A signal stopped it after `frames` complete frames.
+    Interrupted {
+        /// The signal.
+        signal: Signal,
+        /// Frames written (or simulated) before it.
+        frames: usize,
+    },
+}
+
+/// Runs a scene as the arguments say; returns the exit code.
+pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
     let Some(scene_path) = &args.scene else {
         bail!("no scene given: run `hand-render SCENE.yaml -o DIR`, or see `hand-render --help`");
     };
@@ -69,51 +80,101 @@ pub fn run(args: &RunArgs) -> Result<()> {
         backend: args.backend.into(),
         quiet: args.quiet,
     };
-    execute(&scene, &model, &outputs).map(|_| ())
+    let stop = StopRequest::listen()?;
+    match execute(&scene, &model, &outputs, Some(&stop))? {
+        Outcome::Complete(_) => Ok(std::process::ExitCode::SUCCESS),
+        Outcome::Interrupted { signal, frames } => {
+            let written = match frames_dir {
+                Some(dir) if frames > 0 => format!(
+                    "frames {} to {} are complete in {}",
+                    frame_name(0),
+                    frame_name(frames - 1),
+                    dir.display()
+                ),
+                Some(_) => "no frame was complete".to_string(),
+                None => format!("{frames} frames were simulated"),
+            };
+            let telemetry = match outputs.telemetry {
+                Some(path) => format!("; {} was left as it was", path.display()),
+                None => String::new(),
+            };
+            eprintln!(
+                "hand-render: stopped by {} after {frames} of {} frames: {written}{telemetry}",
+                signal.name(),
+                scene.frame_count()
+            );
+            Ok(std::process::ExitCode::from(signal.exit_code()))
+        }
+    }
 }
 
-/// Simulates `scene` (and renders it, as `outputs` says), returning the time of each stage.
-pub fn execute(scene: &Scene, model: &Model, outputs: &Outputs) -> Result<Timings> {
-    let meshes = hand_model::load_meshes(model)?;
-    let mut sim = HandSim::new(model, &meshes, &SimParams::default(), &scene.options)?;
+/// Simulates `scene` (and renders it, as `outputs` says). Every check that can fail
+/// before the first frame runs before any output is touched; a simulation fault stops the
+/// run with an error after the last good frame, with the telemetry up to that frame kept.
+pub fn execute(
+    scene: &Scene,
+    model: &hand_model::Model,
+    outputs: &Outputs,
+    stop: Option<&StopRequest>,
+) -> Result<Outcome> {
+    let mut plan = RunPlan::new(scene, model)?;
     let mut sink = match outputs.frames_dir {
-        Some(dir) => Some(FrameSink::new(dir, outputs, scene, model, meshes)?),
+        Some(dir) => Some(FrameSink::new(dir, outputs, &mut plan)?),
         None => None,
     };
+    // A telemetry `.partial` left by a killed run is truncated by the new one and removed
+    // with it.
     let mut telemetry = match outputs.telemetry {
-        Some(path) => {
-            let mut file = AtomicFile::create(path)?;
-            telemetry::write_header(file.writer(), model)?;
-            Some(file)
-        }
+        Some(path) => Some(Telemetry::create(path, model)?),
         None => None,
     };
-    let frames = scene.frame_count();
+    let frames = plan.frames;
     let what = if sink.is_some() {
         "rendering"
     } else {
         "simulating"
     };
     let mut progress = Progress::new(frames, outputs.quiet, what);
+    if let Some(sink) = &sink {
+        progress.note(&format!("adapter: {}", sink.adapter));
+    }
     let mut timings = Timings {
         frames,
         ..Timings::default()
     };
     let started = Instant::now();
     for frame in 0..frames {
-        let t0 = Instant::now();
-        if frame > 0 {
-            sim.step_frame(&scene.timeline);
+        if let Some(signal) = stop.and_then(StopRequest::received) {
+            if let Some(sink) = &mut sink {
+                sink.writer.finish()?;
+            }
+            progress.abandon();
+            return Ok(Outcome::Interrupted {
+                signal,
+                frames: frame,
+            });
         }
-        let snapshot = sim.snapshot();
+        let t0 = Instant::now();
+        if frame > 0
+            && let Err(fault) = plan.sim.step_frame()
+        {
+            if let Some(sink) = &mut sink {
+                sink.writer.finish()?;
+            }
+            if let Some(file) = telemetry {
+                file.commit()?;
+            }
+            progress.abandon();
+            return Err(unstable(outputs, model, frame, &fault));
+        }
+        let snapshot = plan.sim.snapshot();
         timings.simulate += t0.elapsed().as_secs_f64();
         if let Some(file) = &mut telemetry {
-            telemetry::write_row(file.writer(), frame, &snapshot)?;
+            file.row(frame, &snapshot)?;
         }
         if let Some(sink) = &mut sink {
             let t1 = Instant::now();
-            let activations: Vec<f32> = snapshot.muscles.iter().map(|m| m.activation).collect();
-            sink.draw(frame, snapshot.time, &snapshot.bodies, &activations)?;
+            sink.draw(frame, &snapshot)?;
             timings.draw += t1.elapsed().as_secs_f64();
         }
         progress.tick();
@@ -127,7 +188,31 @@ pub fn execute(scene: &Scene, model: &Model, outputs: &Outputs) -> Result<Timing
     }
     timings.total = started.elapsed().as_secs_f64();
     progress.finish();
-    Ok(timings)
+    Ok(Outcome::Complete(timings))
+}
+
+/// The error for a simulation that went unstable while stepping to `frame`.
+fn unstable(outputs: &Outputs, model: &hand_model::Model, frame: usize, fault: &SimFault) -> anyhow::Error {
+    let last = frame - 1;
+    let kept = match outputs.frames_dir {
+        Some(dir) => format!(
+            "the last good frame written is {}",
+            dir.join(frame_name(last)).display()
+        ),
+        None => format!("the last good frame is {last}"),
+    };
+    let telemetry = if outputs.telemetry.is_some() {
+        format!("; the telemetry ends at frame {last}")
+    } else {
+        String::new()
+    };
+    anyhow::anyhow!(
+        "{}: the simulation went unstable in frame {frame} (t = {:.4} s): {}; {kept}{telemetry}. \
+         Lower the activations, gravity or Hill parameters that drive it",
+        outputs.scene_path.display(),
+        fault.time,
+        fault.what.describe(model),
+    )
 }
 
 /// A longer clip rendered into the same directory before leaves frames past this one's end,
@@ -151,55 +236,51 @@ struct FrameSink {
     cameras: CameraTrack,
     writer: FrameWriter,
     dir: PathBuf,
+    /// The adapter's name and backend.
+    adapter: String,
 }
 
 impl FrameSink {
-    fn new(
-        dir: &Path,
-        outputs: &Outputs,
-        scene: &Scene,
-        model: &Model,
-        meshes: Vec<Mesh>,
-    ) -> Result<Self> {
+    /// Opens the adapter, checks the frame size against it, builds the renderer, and only
+    /// then creates the output directory (clearing debris a killed run left there).
+    fn new(dir: &Path, outputs: &Outputs, plan: &mut RunPlan) -> Result<Self> {
+        let scene = plan.scene;
         let gpu = Gpu::open(outputs.backend)?;
-        let max = gpu.max_texture_size();
         let s = scene.render.settings;
-        if s.width > max || s.height > max {
-            return Err(hand_model::InputError::new(
+        if let Err(e) = gpu.check_frame_size(s.width, s.height) {
+            return Err(InputError::new(
                 outputs.scene_path,
                 scene.render.resolution_at,
                 "resolution",
-                format!("[{}, {}] is beyond this adapter's texture limit: each side at most {max} pixels", s.width, s.height),
+                e.to_string(),
             )
+            .kind(InputErrorKind::Limit)
             .into());
         }
-        let geometry = HandGeometry::new(model, meshes);
-        let (min, max) = geometry.rest_bounds();
-        let framing = Framing {
-            min: min - glam::Vec3::splat(FRAMING_MARGIN),
-            max: max + glam::Vec3::splat(FRAMING_MARGIN),
-            hand: HandFrame::of(model).map_err(anyhow::Error::msg)?,
-        };
+        let info = gpu.summary();
+        let adapter = format!("{} ({})", info.name, info.backend);
+        let geometry = HandGeometry::new(plan.model, std::mem::take(&mut plan.meshes));
+        let framing = plan.framing(geometry.rest_bounds());
         let renderer = Renderer::new(gpu, geometry, s)?;
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
+        remove_stale_partials(dir, is_frame_name);
         Ok(Self {
             renderer,
             cameras: scene.render.camera_track(&framing),
             writer: FrameWriter::new(s.width, s.height),
             dir: dir.to_path_buf(),
+            adapter,
         })
     }
 
-    fn draw(
-        &mut self,
-        frame: usize,
-        time: f32,
-        bodies: &[RigidTransform],
-        activations: &[f32],
-    ) -> Result<()> {
-        let camera = self.cameras.at(time);
-        let pixels = self.renderer.render(bodies, activations, &camera)?;
+    fn draw(&mut self, frame: usize, snapshot: &PoseSnapshot) -> Result<()> {
+        let camera = self.cameras.at(snapshot.time);
+        let activations: Vec<f32> = snapshot.muscles.iter().map(|m| m.activation).collect();
+        let pixels = self
+            .renderer
+            .render(&snapshot.bodies, &activations, &camera)
+            .with_context(|| format!("drawing frame {frame}"))?;
         self.writer.write(self.dir.join(frame_name(frame)), pixels)
     }
 }

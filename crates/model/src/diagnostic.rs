@@ -2,6 +2,7 @@
 
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde::de::DeserializeOwned;
 use serde_saphyr::{Location, Spanned};
@@ -29,9 +30,39 @@ impl SourcePos {
     }
 }
 
-/// An error in a YAML input file, naming the file, the position and the field.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// What kind of problem an [`InputError`] reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InputErrorKind {
+    /// The file could not be read.
+    Io,
+    /// Not well-formed YAML.
+    Syntax,
+    /// A value of the wrong type or shape (a list where a number belongs ...).
+    Type,
+    /// A key the format does not have.
+    UnknownField,
+    /// A required key is missing.
+    MissingField,
+    /// A key given twice.
+    DuplicateField,
+    /// A name that does not refer to anything (a muscle, joint, bone ...).
+    UnknownName,
+    /// A name defined twice.
+    DuplicateName,
+    /// A number outside its valid range.
+    OutOfRange,
+    /// The input exceeds a size limit (frames, nesting, length).
+    Limit,
+    /// Any other invalid value.
+    Invalid,
+}
+
+/// An error in an input file, naming the file, the position and the field.
+#[derive(Clone, Debug)]
 pub struct InputError {
+    /// What kind of problem it is.
+    pub kind: InputErrorKind,
     /// The file the input came from (a label such as `<embedded model>` for built-in data).
     pub file: PathBuf,
     /// Where in the file, when known.
@@ -40,10 +71,12 @@ pub struct InputError {
     pub field: String,
     /// What is wrong and what would be valid.
     pub message: String,
+    /// The underlying error, if another library's error caused this one.
+    source: Option<Arc<dyn std::error::Error + Send + Sync>>,
 }
 
 impl InputError {
-    /// An error at `pos` in `file`, about `field`.
+    /// An error of kind [`InputErrorKind::Invalid`] at `pos` in `file`, about `field`.
     pub fn new(
         file: &Path,
         pos: SourcePos,
@@ -51,11 +84,37 @@ impl InputError {
         message: impl Into<String>,
     ) -> Self {
         Self {
+            kind: InputErrorKind::Invalid,
             file: file.to_path_buf(),
             pos,
             field: field.into(),
             message: message.into(),
+            source: None,
         }
+    }
+
+    /// The same error, of `kind`.
+    pub fn kind(mut self, kind: InputErrorKind) -> Self {
+        self.kind = kind;
+        self
+    }
+
+    /// The same error, caused by `source`.
+    pub fn caused_by(mut self, source: impl std::error::Error + Send + Sync + 'static) -> Self {
+        self.source = Some(Arc::new(source));
+        self
+    }
+
+    /// A file that could not be read, as an error naming it.
+    pub fn unreadable(file: &Path, what: &str, e: std::io::Error) -> Self {
+        Self::new(
+            file,
+            SourcePos::default(),
+            "",
+            format!("cannot read the {what}: {e}"),
+        )
+        .kind(InputErrorKind::Io)
+        .caused_by(e)
     }
 }
 
@@ -72,10 +131,70 @@ impl fmt::Display for InputError {
     }
 }
 
-impl std::error::Error for InputError {}
+impl std::error::Error for InputError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
+
+/// A value as quoted in a message: at most [`QUOTE_LIMIT`] characters, with an ellipsis
+/// and the full length when cut, so a huge input is not echoed whole.
+pub fn quote(value: &str) -> String {
+    let count = value.chars().count();
+    if count <= QUOTE_LIMIT {
+        return value.to_string();
+    }
+    let head: String = value.chars().take(QUOTE_LIMIT - 3).collect();
+    format!("{head}... ({count} characters)")
+}
+
+/// The most characters of an input value that a message quotes.
+pub const QUOTE_LIMIT: usize = 80;
+
+/// The largest input file read (bytes): a scene is a few kilobytes, the thesis model about
+/// 200 KB, so anything this large is the wrong file, and reading stops here.
+pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
+
+/// Reads a UTF-8 text file of at most [`MAX_INPUT_BYTES`]; `what` names it in errors
+/// ("scene file", "model file").
+pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| InputError::unreadable(path, what, e))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| InputError::unreadable(path, what, e))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(InputError::new(
+            path,
+            SourcePos::default(),
+            "",
+            format!(
+                "the {what} is larger than {} MB: is this the right file?",
+                MAX_INPUT_BYTES / (1024 * 1024)
+            ),
+        )
+        .kind(InputErrorKind::Limit));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        InputError::new(
+            path,
+            SourcePos::default(),
+            "",
+            format!(
+                "the {what} is not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+        .kind(InputErrorKind::Syntax)
+    })
+}
 
 /// Deserializes YAML `text` read from `file`, turning syntax and type errors into an
-/// [`InputError`] with line, column and (where the parser knows it) field.
+/// [`InputError`] with line, column, field and what would be valid, in the program's own
+/// words rather than the parser's.
 pub fn parse_yaml<T: DeserializeOwned>(file: &Path, text: &str) -> Result<T, InputError> {
     // The default options carry serde-saphyr's budgets against hostile input.
     serde_saphyr::from_str_with_options(text, serde_saphyr::Options::default()).map_err(|e| {
@@ -83,23 +202,260 @@ pub fn parse_yaml<T: DeserializeOwned>(file: &Path, text: &str) -> Result<T, Inp
             .location()
             .map(|l| SourcePos::from_location(&l))
             .unwrap_or_default();
-        let message = e.without_snippet().to_string();
-        InputError::new(file, pos, field_from_message(&message), tidy(&message))
+        let (kind, field, message) = explain(&e, text, pos);
+        let field = if field.is_empty() {
+            field_at(text, pos)
+        } else {
+            field
+        };
+        InputError::new(file, pos, field, message).kind(kind)
     })
 }
 
-/// serde names the offending field in its messages as "missing field `x`" or
-/// "unknown field `x`"; pull it out so every error names its field the same way.
-fn field_from_message(message: &str) -> String {
-    for marker in ["missing field `", "unknown field `", "duplicate field `"] {
-        if let Some(start) = message.find(marker) {
-            let rest = &message[start + marker.len()..];
-            if let Some(end) = rest.find('`') {
-                return rest[..end].to_string();
+/// A parser error as (kind, field if known, message).
+fn explain(
+    e: &serde_saphyr::Error,
+    text: &str,
+    pos: SourcePos,
+) -> (InputErrorKind, String, String) {
+    use InputErrorKind as K;
+    use serde_saphyr::Error as E;
+    let found = || quote(&token_at(text, pos));
+    let none = String::new;
+    match e {
+        E::AliasError { error, .. } => explain(error, text, pos),
+        E::SerdeMissingField { field, .. } => (
+            K::MissingField,
+            field.to_string(),
+            format!("missing field `{field}`: it is required"),
+        ),
+        E::SerdeUnknownField {
+            field, expected, ..
+        } => (
+            K::UnknownField,
+            quote(field),
+            format!(
+                "unknown field `{}`{}; valid here: {}",
+                quote(field),
+                suggestion(field, expected.iter().copied()),
+                quoted_list(expected)
+            ),
+        ),
+        E::SerdeUnknownVariant {
+            variant, expected, ..
+        } => (
+            K::Invalid,
+            none(),
+            format!(
+                "`{}` is not one of {}",
+                quote(variant),
+                quoted_list(expected)
+            ),
+        ),
+        E::DuplicateMappingKey { key, .. } => (
+            K::DuplicateField,
+            key.as_deref().map(quote).unwrap_or_default(),
+            match key {
+                Some(k) => format!("`{}` is given twice: each key may appear once", quote(k)),
+                None => "a key is given twice: each key may appear once".into(),
+            },
+        ),
+        E::InvalidScalar { ty, .. } => (
+            K::Type,
+            none(),
+            format!("`{}` is not {}", found(), describe_type(ty)),
+        ),
+        E::NonFiniteFloat { value, .. } => (
+            K::OutOfRange,
+            none(),
+            format!("`{}` is not a finite number", quote(value)),
+        ),
+        E::SerdeInvalidType {
+            unexpected,
+            expected,
+            ..
+        }
+        | E::SerdeInvalidValue {
+            unexpected,
+            expected,
+            ..
+        } => (
+            K::Type,
+            none(),
+            format!(
+                "found {}, expected {}",
+                quote(unexpected),
+                plain_expected(expected)
+            ),
+        ),
+        E::SerdeInvalidLength { len, expected, .. } => (
+            K::Type,
+            none(),
+            format!("has {len} items, expected {}", plain_expected(expected)),
+        ),
+        E::Unexpected { expected, .. } => (
+            K::Type,
+            none(),
+            format!(
+                "found {}, expected {}",
+                found_kind(text, pos),
+                plain_expected(expected)
+            ),
+        ),
+        E::MultipleDocuments { .. } => (
+            K::Syntax,
+            none(),
+            "the file holds more than one YAML document (`---`): give exactly one".into(),
+        ),
+        E::Eof { .. } => (
+            K::Syntax,
+            none(),
+            "the file ends in the middle of a value".into(),
+        ),
+        E::InvalidUtf8Input => (K::Syntax, none(), "the file is not UTF-8 text".into()),
+        E::UnknownAnchor { .. } => (
+            K::Syntax,
+            none(),
+            "an alias (`*name`) refers to an anchor (`&name`) defined nowhere before it".into(),
+        ),
+        E::Budget { breach, .. } => (
+            K::Limit,
+            none(),
+            format!(
+                "the file is too large or too deeply nested to be a scene or model ({}); is this the right file?",
+                describe_breach(breach)
+            ),
+        ),
+        E::AliasReplayLimitExceeded { .. }
+        | E::AliasExpansionLimitExceeded { .. }
+        | E::AliasReplayStackDepthExceeded { .. }
+        | E::AliasReplayCounterOverflow { .. } => (
+            K::Limit,
+            none(),
+            "aliases expand to too much data (an alias bomb?): write the values out".into(),
+        ),
+        other => (
+            K::Syntax,
+            none(),
+            format!(
+                "not valid YAML here: {}",
+                quote(&tidy(&other.without_snippet().to_string()))
+            ),
+        ),
+    }
+}
+
+/// A Rust type name as the user knows it.
+fn describe_type(ty: &str) -> &'static str {
+    match ty {
+        "f32" | "f64" => "a number (finite, within about ±3.4e38)",
+        "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number >= 0",
+        "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number",
+        "bool" => "true or false",
+        "char" => "a single character",
+        _ => "a valid value here",
+    }
+}
+
+/// serde's and the parser's descriptions of what they wanted, in plain words.
+fn plain_expected(expected: &str) -> String {
+    match expected {
+        "mapping start" | "struct" | "a map" => "a mapping (`key: value` entries)".into(),
+        "sequence start" | "a sequence" => "a list".into(),
+        "string scalar" | "scalar" | "a string" => "a single value (a number or a word)".into(),
+        e if e.starts_with("struct ") => "a mapping (`key: value` entries)".into(),
+        e => quote(e),
+    }
+}
+
+/// What kind of YAML node starts at `pos`, in words.
+fn found_kind(text: &str, pos: SourcePos) -> String {
+    let token = token_at(text, pos);
+    match token.chars().next() {
+        Some('[' | '-') => "a list".into(),
+        Some('{') => "a mapping".into(),
+        None => "nothing".into(),
+        _ if token.contains(": ") || token.ends_with(':') => "a mapping".into(),
+        _ => format!("`{}`", quote(&token)),
+    }
+}
+
+/// The text of the line at `pos` from its column on, up to the end of a scalar (empty when
+/// unknown).
+fn token_at(text: &str, pos: SourcePos) -> String {
+    if pos.line == 0 {
+        return String::new();
+    }
+    let Some(line) = text.lines().nth(pos.line as usize - 1) else {
+        return String::new();
+    };
+    let rest: String = line
+        .chars()
+        .skip(pos.column.saturating_sub(1) as usize)
+        .collect();
+    let rest = rest.trim();
+    // A scalar ends at a flow separator or a comment.
+    let end = rest
+        .find([',', ']', '}', '#'])
+        .filter(|_| !rest.starts_with(['[', '{']))
+        .unwrap_or(rest.len());
+    rest[..end].trim().to_string()
+}
+
+/// The dotted key path leading to `pos` in block-style YAML (`activations.index.flexors`),
+/// read off the indentation; empty when it cannot be told.
+fn field_at(text: &str, pos: SourcePos) -> String {
+    if pos.line == 0 {
+        return String::new();
+    }
+    let lines: Vec<&str> = text.lines().take(pos.line as usize).collect();
+    let mut keys = Vec::new();
+    let mut indent = usize::MAX;
+    for (i, line) in lines.iter().enumerate().rev() {
+        let trimmed = line.trim_start_matches([' ', '-']);
+        let depth = line.len() - trimmed.len();
+        if trimmed.is_empty() || trimmed.starts_with('#') {
+            continue;
+        }
+        let is_error_line = i + 1 == lines.len();
+        if !is_error_line && depth >= indent {
+            continue;
+        }
+        if let Some((key, _)) = trimmed.split_once(':') {
+            let key = key.trim().trim_matches(['"', '\'']);
+            // On the error line itself, only a key before the error's column counts.
+            let before = !is_error_line || depth + key.len() < pos.column as usize;
+            if !key.is_empty() && !key.starts_with(['[', '{']) && before {
+                keys.push(quote(key));
             }
         }
+        indent = depth;
+        if depth == 0 {
+            break;
+        }
     }
-    String::new()
+    keys.reverse();
+    keys.join(".")
+}
+
+/// A budget breach in words.
+fn describe_breach(breach: &serde_saphyr::budget::BudgetBreach) -> String {
+    // The variants carry one count each; their Debug form is `Kind { field: n }`.
+    let debug = format!("{breach:?}");
+    let kind = debug.split([' ', '{']).next().unwrap_or("");
+    let count: String = debug.chars().filter(char::is_ascii_digit).collect();
+    let what = match kind {
+        "Events" => "parser events",
+        "Nodes" => "values",
+        "Depth" => "levels of nesting",
+        "Aliases" => "aliases",
+        "Anchors" => "anchors",
+        "Documents" => "documents",
+        "ScalarBytes" => "bytes of text",
+        "MergeKeys" => "merge keys",
+        _ => "units of input",
+    };
+    format!("{count} {what}")
 }
 
 /// The parser's message without its own location suffix, on one line.

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use crate::diagnostic::{InputError, SourcePos};
+use crate::diagnostic::{InputError, InputErrorKind, SourcePos};
 use crate::mesh::Mesh;
-use crate::model::Model;
+use crate::model::{MAX_COORDINATE_MM, Model, within_bounds};
 
 include!(concat!(env!("OUT_DIR"), "/embedded_meshes.rs"));
 
@@ -56,23 +56,30 @@ pub fn load_meshes(model: &Model) -> Result<Vec<Mesh>, InputError> {
                     }
                 },
             };
-            Mesh::from_obj(&mut text.as_bytes())
-                .and_then(|mesh| {
-                    // Masses come from the enclosed volume, so the mesh must enclose one.
-                    let solid = mesh.solid_properties();
-                    if !mesh.positions.iter().all(|p| p.is_finite()) || !solid.volume.is_finite() || solid.volume <= 0.0 {
-                        return Err("must be a closed, outward-facing surface of finite points (its volume gives the mass)".to_string());
-                    }
-                    Ok(mesh)
-                })
-                .map_err(|e| {
-                    InputError::new(
-                        &model.source,
-                        SourcePos::default(),
-                        field,
-                        format!("mesh of bone `{}` ({}): {e}", bone.name, bone.mesh),
-                    )
-                })
+            let invalid = |message: String| {
+                InputError::new(
+                    &model.source,
+                    SourcePos::default(),
+                    field.clone(),
+                    format!("mesh of bone `{}` ({}): {message}", bone.name, bone.mesh),
+                )
+            };
+            let mesh = Mesh::from_obj(&mut text.as_bytes())
+                .map_err(|e| invalid(e.to_string()).caused_by(e))?;
+            // Masses come from the enclosed volume, so the mesh must enclose one.
+            let volume = mesh.solid_properties().volume;
+            if !mesh.positions.iter().all(|p| within_bounds(*p)) {
+                return Err(invalid(format!(
+                    "every vertex must be finite and within ±{MAX_COORDINATE_MM} mm"
+                ))
+                .kind(InputErrorKind::OutOfRange));
+            }
+            if !(volume.is_finite() && volume > 0.0) {
+                return Err(invalid(
+                    "must be a closed, outward-facing surface (its volume gives the mass)".into(),
+                ));
+            }
+            Ok(mesh)
         })
         .collect()
 }

@@ -24,10 +24,11 @@ pub mod pose;
 pub mod schema;
 pub mod spline;
 
-pub use diagnostic::InputError;
+pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes};
-pub use mesh::Mesh;
+pub use mesh::{Mesh, MeshError};
 pub use model::{
-    Body, BodyId, Bone, BoneId, ControlPoint, Joint, JointRef, Model, Muscle, MuscleGroup, MuscleId,
+    Body, BodyId, Bone, BoneId, ControlPoint, Joint, JointRef, MAX_COORDINATE_MM, Model, Muscle,
+    MuscleGroup, MuscleId, within_bounds,
 };
 pub use spline::SplinePath;

@@ -28,9 +28,21 @@ pub struct SolidProperties {
     pub inertia: Mat3,
 }
 
+/// Why an OBJ file is not a usable mesh.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// The OBJ reader rejected it.
+    #[error("not a readable OBJ mesh")]
+    Obj(#[source] tobj::LoadError),
+    /// It has no triangles.
+    #[error("the OBJ file has no triangles")]
+    NoTriangles,
+}
+
 impl Mesh {
-    /// Reads the first object of an OBJ file (positions, normals and triangles).
-    pub fn from_obj(reader: &mut impl BufRead) -> Result<Self, String> {
+    /// Reads every object of an OBJ file (positions, normals and triangles) as one mesh.
+    pub fn from_obj(reader: &mut impl BufRead) -> Result<Self, MeshError> {
         let options = tobj::LoadOptions {
             single_index: true,
             triangulate: true,
@@ -39,7 +51,7 @@ impl Mesh {
         let (models, _) = tobj::load_obj_buf(reader, &options, |_| {
             Err(tobj::LoadError::MaterialParseError)
         })
-        .map_err(|e| format!("not a readable OBJ mesh: {e}"))?;
+        .map_err(MeshError::Obj)?;
         let mut mesh = Mesh::default();
         for model in models {
             let m = model.mesh;
@@ -56,7 +68,7 @@ impl Mesh {
             }
         }
         if mesh.indices.is_empty() {
-            return Err("the OBJ file has no triangles".into());
+            return Err(MeshError::NoTriangles);
         }
         if mesh.normals.len() != mesh.positions.len() {
             mesh.normals = mesh.smooth_normals();

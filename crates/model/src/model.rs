@@ -6,9 +6,19 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use serde_saphyr::Spanned;
 
-use crate::diagnostic::{InputError, SourcePos, parse_yaml, suggestion};
+use crate::diagnostic::{InputError, InputErrorKind, SourcePos, parse_yaml, read_text, suggestion};
 use crate::schema::{HillEntry, ModelFile};
 use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
+
+/// The largest coordinate a model may use (mm, each axis, either sign): 10 m. The thesis's
+/// coordinates lie within 2 m of the origin; beyond this bound f32 positions lose sub-0.01 mm
+/// precision and the simulation would be meaningless.
+pub const MAX_COORDINATE_MM: f32 = 10_000.0;
+
+/// Whether every component of `p` is finite and within [`MAX_COORDINATE_MM`].
+pub fn within_bounds(p: Vec3) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_MM
+}
 
 /// Index of a bone in [`Model::bones`].
 pub type BoneId = usize;
@@ -43,6 +53,8 @@ pub struct Joint {
     pub axis: Vec3,
     /// Lower and upper limit, degrees from the rest pose.
     pub range_deg: [f32; 2],
+    /// Passive rotational stiffness set in the model file (N mm/rad).
+    pub stiffness: Option<f32>,
 }
 
 /// A rigid body: a set of bones moving together.
@@ -80,6 +92,8 @@ pub struct Muscle {
     pub path: SplinePath,
     /// Length in the rest pose (mm).
     pub rest_length: f32,
+    /// Peak isometric force set in the model file (N).
+    pub peak_force: Option<f32>,
     /// Hill parameters set in the model file, overriding the simulator's defaults.
     pub hill: HillEntry,
 }
@@ -142,15 +156,7 @@ impl Model {
 
     /// Reads and validates a model file.
     pub fn load(path: &Path) -> Result<Self, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            InputError::new(
-                path,
-                SourcePos::default(),
-                "",
-                format!("cannot read the model file: {e}"),
-            )
-        })?;
-        Self::from_yaml(path, &text)
+        Self::from_yaml(path, &read_text(path, "model file")?)
     }
 
     /// Every joint in body order, with where it sits.
@@ -214,6 +220,26 @@ struct Builder<'a> {
 impl Builder<'_> {
     fn err<T>(&self, at: &Spanned<T>, field: String, message: impl Into<String>) -> InputError {
         InputError::new(self.file, SourcePos::of(at), field, message)
+    }
+
+    fn out_of_bounds<T>(&self, at: &Spanned<T>, field: String) -> InputError {
+        self.err(
+            at,
+            field,
+            format!("must be a point [x, y, z] of finite numbers within ±{MAX_COORDINATE_MM} mm"),
+        )
+        .kind(InputErrorKind::OutOfRange)
+    }
+
+    /// An optional positive parameter (`peak_force`, `stiffness`), checked.
+    fn positive(&self, value: &Option<Spanned<f32>>, field: String, what: &str) -> Result<Option<f32>, InputError> {
+        match value {
+            Some(v) if !(v.value.is_finite() && v.value > 0.0) => Err(self
+                .err(v, field, format!("{} is not a {what}: give a finite number > 0", v.value))
+                .kind(InputErrorKind::OutOfRange)),
+            Some(v) => Ok(Some(v.value)),
+            None => Ok(None),
+        }
     }
 
     fn build(&self, raw: ModelFile) -> Result<Model, InputError> {
@@ -337,12 +363,8 @@ impl Builder<'_> {
                         format!("duplicate joint name `{}`", j.name.value),
                     ));
                 }
-                if !Vec3::from(j.position).is_finite() {
-                    return Err(self.err(
-                        &j.name,
-                        format!("{field}.position"),
-                        "must be a point [x, y, z] of finite numbers (mm)",
-                    ));
+                if !within_bounds(Vec3::from(j.position)) {
+                    return Err(self.out_of_bounds(&j.name, format!("{field}.position")));
                 }
                 let axis = Vec3::from(j.axis.value);
                 if !axis.is_finite() || axis.length() < 1e-6 {
@@ -365,6 +387,11 @@ impl Builder<'_> {
                     position: Vec3::from(j.position),
                     axis: axis.normalize(),
                     range_deg: [lo, hi],
+                    stiffness: self.positive(
+                        &j.stiffness,
+                        format!("{field}.stiffness"),
+                        "stiffness in N mm/rad",
+                    )?,
                 });
             }
             bodies.push(Body {
@@ -412,12 +439,8 @@ impl Builder<'_> {
                     ),
                 ));
             };
-            if !Vec3::from(entry.pivot).is_finite() {
-                return Err(self.err(
-                    &entry.name,
-                    format!("bones[{i}].pivot"),
-                    "must be a point [x, y, z] of finite numbers (mm)",
-                ));
+            if !within_bounds(Vec3::from(entry.pivot)) {
+                return Err(self.out_of_bounds(&entry.name, format!("bones[{i}].pivot")));
             }
             if entry.mesh.value.trim().is_empty() {
                 return Err(self.err(
@@ -475,12 +498,8 @@ impl Builder<'_> {
                         ),
                     ));
                 };
-                if !Vec3::from(p.at).is_finite() {
-                    return Err(self.err(
-                        &p.bone,
-                        format!("muscles[{i}].points[{k}].at"),
-                        "must be a point [x, y, z] of finite numbers (mm)",
-                    ));
+                if !within_bounds(Vec3::from(p.at)) {
+                    return Err(self.out_of_bounds(&p.bone, format!("muscles[{i}].points[{k}].at")));
                 }
                 points.push(ControlPoint {
                     bone,
@@ -510,6 +529,11 @@ impl Builder<'_> {
                 points,
                 path,
                 rest_length,
+                peak_force: self.positive(
+                    &entry.peak_force,
+                    format!("muscles[{i}].peak_force"),
+                    "peak force in N",
+                )?,
                 hill,
             });
         }

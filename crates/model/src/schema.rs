@@ -68,6 +68,10 @@ pub struct JointEntry {
     pub axis: Spanned<[f32; 3]>,
     /// Lower and upper limit in degrees from the rest pose.
     pub range: Spanned<[f32; 2]>,
+    /// Passive rotational stiffness (N mm/rad); the simulator's default for the joint's
+    /// kind when absent (required for joints the thesis hand does not have).
+    #[serde(default)]
+    pub stiffness: Option<Spanned<f32>>,
 }
 
 /// One muscle.
@@ -78,6 +82,10 @@ pub struct MuscleEntry {
     pub id: Spanned<String>,
     /// Control points from insertion to origin.
     pub points: Spanned<Vec<PointEntry>>,
+    /// Peak isometric force (N); the simulator's table value for the thesis's muscles when
+    /// absent (required for other muscles unless `hill` gives every force parameter).
+    #[serde(default)]
+    pub peak_force: Option<Spanned<f32>>,
     /// Hill-model parameters overriding the simulator's defaults.
     #[serde(default)]
     pub hill: Option<HillEntry>,

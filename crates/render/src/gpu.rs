@@ -1,7 +1,7 @@
 //! Finding a wgpu adapter without a window: Vulkan (lavapipe on a machine without a GPU) or
 //! OpenGL through EGL.
 
-use std::fmt;
+use std::sync::{Arc, Mutex};
 
 /// Which graphics API to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -37,35 +37,49 @@ pub struct AdapterSummary {
 }
 
 /// Why rendering could not start or finish.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RenderError {
     /// No adapter on the asked-for backends.
+    #[error(
+        "no graphics adapter found (backend {0:?}). A software one comes with Mesa: on Debian, \
+         `apt-get install mesa-vulkan-drivers libvulkan1` (Vulkan, lavapipe) or `apt-get install libegl-mesa0` (GL)"
+    )]
     NoAdapter(BackendChoice),
     /// The adapter refused a device.
-    Device(String),
-    /// The settings do not fit the adapter.
-    Unsupported(String),
-    /// Reading the frame back failed.
-    Readback(String),
+    #[error("the graphics adapter refused a device")]
+    Device(#[source] wgpu::RequestDeviceError),
+    /// The frame does not fit the adapter's limits.
+    #[error(
+        "a {width}x{height} frame does not fit this adapter ({adapter}): {reason}; the largest frame of this shape that fits is {fit_width}x{fit_height}"
+    )]
+    FrameTooLarge {
+        /// Asked-for width.
+        width: u32,
+        /// Asked-for height.
+        height: u32,
+        /// The adapter's name and backend.
+        adapter: String,
+        /// Which limit it exceeds.
+        reason: String,
+        /// The largest width that fits at the same aspect ratio.
+        fit_width: u32,
+        /// The matching height.
+        fit_height: u32,
+    },
+    /// wgpu reported a validation or out-of-memory error, or lost the device.
+    #[error("the graphics adapter failed: {0}")]
+    Gpu(String),
+    /// Waiting for the frame to be read back failed.
+    #[error("reading the frame back failed")]
+    Poll(#[source] wgpu::PollError),
+    /// Mapping the readback buffer failed.
+    #[error("reading the frame back failed")]
+    Map(#[source] wgpu::BufferAsyncError),
+    /// The mapped readback buffer could not be viewed.
+    #[error("reading the frame back failed")]
+    View(#[source] wgpu::MapRangeError),
 }
-
-impl fmt::Display for RenderError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            RenderError::NoAdapter(choice) => write!(
-                f,
-                "no graphics adapter found (backend {choice:?}). A software one comes with Mesa: on Debian, \
-                 `apt-get install mesa-vulkan-drivers libvulkan1` (Vulkan, lavapipe) or `apt-get install libegl-mesa0` (GL)"
-            ),
-            RenderError::Device(e) => write!(f, "the graphics adapter refused a device: {e}"),
-            RenderError::Unsupported(e) => write!(f, "{e}"),
-            RenderError::Readback(e) => write!(f, "reading the frame back failed: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for RenderError {}
 
 fn instance(backends: wgpu::Backends) -> wgpu::Instance {
     wgpu::Instance::new(wgpu::InstanceDescriptor {
@@ -100,10 +114,15 @@ pub struct Gpu {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    /// The first error wgpu reported outside any error scope, or the device's loss.
+    failure: Arc<Mutex<Option<String>>>,
 }
 
 impl Gpu {
-    /// Opens the first adapter of `choice`, preferring Vulkan under `Auto`.
+    /// Opens the first adapter of `choice`, preferring Vulkan under `Auto`, with the
+    /// adapter's own limits (not the downlevel defaults), so every frame size it can draw
+    /// is allowed. Validation and out-of-memory errors and a lost device are caught and
+    /// returned by [`Gpu::check`] instead of panicking.
     pub fn open(choice: BackendChoice) -> Result<Self, RenderError> {
         for &backends in choice.tries() {
             let instance = instance(backends);
@@ -118,23 +137,96 @@ impl Gpu {
             };
             let descriptor = wgpu::DeviceDescriptor {
                 label: Some("hand-render"),
-                required_limits: wgpu::Limits::downlevel_defaults()
-                    .using_resolution(adapter.limits()),
+                required_limits: adapter.limits(),
                 ..Default::default()
             };
             let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
-                .map_err(|e| RenderError::Device(e.to_string()))?;
+                .map_err(RenderError::Device)?;
+            let failure = Arc::new(Mutex::new(None));
+            let record = |failure: &Arc<Mutex<Option<String>>>, message: String| {
+                let mut slot = failure.lock().unwrap_or_else(|p| p.into_inner());
+                slot.get_or_insert(message);
+            };
+            let sink = failure.clone();
+            device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+                record(&sink, e.to_string());
+            }));
+            let sink = failure.clone();
+            device.set_device_lost_callback(move |reason, message| {
+                // Dropping the device at exit is not a failure.
+                if reason != wgpu::DeviceLostReason::Destroyed {
+                    record(&sink, format!("the device was lost: {message}"));
+                }
+            });
             return Ok(Self {
                 adapter,
                 device,
                 queue,
+                failure,
             });
         }
         Err(RenderError::NoAdapter(choice))
     }
 
-    /// The largest texture side the device takes (pixels).
-    pub fn max_texture_size(&self) -> u32 {
-        self.device.limits().max_texture_dimension_2d
+    /// The adapter's name, backend and type.
+    pub fn summary(&self) -> AdapterSummary {
+        summary(&self.adapter)
     }
+
+    /// The error wgpu has reported since the device opened, if any.
+    pub fn check(&self) -> Result<(), RenderError> {
+        let slot = self.failure.lock().unwrap_or_else(|p| p.into_inner());
+        match slot.as_ref() {
+            Some(message) => Err(RenderError::Gpu(message.clone())),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether a `width` x `height` frame fits this device: each side within its texture
+    /// limit and the readback buffer (rows padded to 256 bytes) within its buffer limit.
+    /// The error names the largest frame of the same aspect ratio that fits.
+    pub fn check_frame_size(&self, width: u32, height: u32) -> Result<(), RenderError> {
+        let limits = self.device.limits();
+        let max_side = limits.max_texture_dimension_2d;
+        let max_bytes = limits.max_buffer_size;
+        let reason = if width > max_side || height > max_side {
+            format!("each side may be at most {max_side} pixels")
+        } else if readback_bytes(width, height) > max_bytes {
+            format!(
+                "its readback buffer needs {} bytes, more than the {max_bytes} allowed",
+                readback_bytes(width, height)
+            )
+        } else {
+            return Ok(());
+        };
+        // Shrink both sides by one scale until the frame fits.
+        let (w, h) = (f64::from(width), f64::from(height));
+        let mut scale = (f64::from(max_side) / w.max(h)).min(1.0);
+        let fits = |scale: f64| {
+            let (fw, fh) = ((w * scale).floor() as u32, (h * scale).floor() as u32);
+            fw.max(1) <= max_side && fh.max(1) <= max_side && readback_bytes(fw, fh) <= max_bytes
+        };
+        while scale > 0.0 && !fits(scale) {
+            scale *= 0.99;
+        }
+        Err(RenderError::FrameTooLarge {
+            width,
+            height,
+            adapter: format!("{}, {:?}", self.adapter.get_info().name, self.adapter.get_info().backend),
+            reason,
+            fit_width: ((w * scale).floor() as u32).max(1),
+            fit_height: ((h * scale).floor() as u32).max(1),
+        })
+    }
+}
+
+/// The readback buffer a frame needs: RGBA8 rows padded to wgpu's copy alignment.
+pub fn readback_bytes(width: u32, height: u32) -> u64 {
+    padded_row_bytes(width) * u64::from(height)
+}
+
+/// One RGBA8 row of `width` pixels, padded to wgpu's copy alignment (bytes).
+pub fn padded_row_bytes(width: u32) -> u64 {
+    let align = u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+    (u64::from(width) * 4).div_ceil(align) * align
 }

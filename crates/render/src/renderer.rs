@@ -9,7 +9,7 @@ use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
 use crate::geometry::{HandGeometry, Vertex};
-use crate::gpu::{Gpu, RenderError};
+use crate::gpu::{Gpu, RenderError, padded_row_bytes, readback_bytes};
 
 /// The colour target format: 8-bit RGBA, sRGB-encoded.
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -84,23 +84,7 @@ impl Renderer {
         geometry: HandGeometry,
         settings: RenderSettings,
     ) -> Result<Self, RenderError> {
-        let max = gpu.max_texture_size();
-        if settings.width == 0
-            || settings.height == 0
-            || settings.width > max
-            || settings.height > max
-        {
-            return Err(RenderError::Unsupported(format!(
-                "resolution {}x{} is not possible: each side must be 1 to {max} pixels on this adapter",
-                settings.width, settings.height
-            )));
-        }
-        if settings.msaa != 1 && settings.msaa != 4 {
-            return Err(RenderError::Unsupported(format!(
-                "msaa {} is not possible: use 1 or 4",
-                settings.msaa
-            )));
-        }
+        gpu.check_frame_size(settings.width, settings.height)?;
         let device = &gpu.device;
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("hand.wgsl"),
@@ -235,14 +219,15 @@ impl Renderer {
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         )
         .create_view(&Default::default());
-        let padded_row = (settings.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = padded_row_bytes(settings.width) as u32;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: u64::from(padded_row) * u64::from(settings.height),
+            size: readback_bytes(settings.width, settings.height),
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // Out of memory or invalid: wgpu reports it to the error handler, not here.
+        gpu.check()?;
         Ok(Self {
             index_count: geometry.indices().len() as u32,
             gpu,
@@ -361,17 +346,16 @@ impl Renderer {
         self.gpu
             .device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+            .map_err(RenderError::Poll)?;
+        self.gpu.check()?;
         receiver
             .recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+            .map_err(|_| RenderError::Gpu("the readback was never answered".into()))?
+            .map_err(RenderError::Map)?;
         let row = (s.width * 4) as usize;
         let mut pixels = Vec::with_capacity(row * s.height as usize);
         {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
+            let mapped = slice.get_mapped_range().map_err(RenderError::View)?;
             for y in 0..s.height as usize {
                 let start = y * self.padded_row as usize;
                 pixels.extend_from_slice(&mapped[start..start + row]);

@@ -22,20 +22,22 @@ fn main() {
             locked: vec![],
             ..Default::default()
         },
+        timeline,
     )
     .expect("sim");
     for _ in 0..24 {
-        sim.step_frame(&timeline);
+        sim.step_frame().expect("stable");
     }
     let frames = 240;
     let start = Instant::now();
     for _ in 0..frames {
-        sim.step_frame(&timeline);
+        sim.step_frame().expect("stable");
     }
     let per_frame = start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames);
     println!(
-        "simulation: {per_frame:.3} ms per 1/24 s frame ({} substeps, {} muscles active, 16 DoF)",
-        params.substeps,
+        "simulation: {per_frame:.3} ms per 1/24 s frame ({} physics steps of at most {:.2} ms, {} muscles active, 16 DoF)",
+        sim.steps_per_frame(),
+        params.max_step * 1000.0,
         model.muscles.len()
     );
 }

@@ -35,6 +35,14 @@ impl ActivationState {
         }
     }
 
+    /// Sets every activation to its excitation: the steady state of a muscle whose
+    /// excitation has held for a long time.
+    pub fn settle(&mut self, excitation: &[f32]) {
+        for (a, &u) in self.activation.iter_mut().zip(excitation) {
+            *a = u.clamp(0.0, 1.0);
+        }
+    }
+
     /// The activation of muscle `i`.
     pub fn activation(&self, i: usize) -> f32 {
         self.activation[i]

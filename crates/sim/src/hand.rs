@@ -6,20 +6,21 @@ use hand_model::pose::RigidTransform;
 use hand_model::{Mesh, Model, Muscle, SplinePath};
 use rapier3d::prelude::*;
 
-use crate::SimError;
 use crate::activation::ActivationState;
+use crate::fault::{Fault, SimFault};
 use crate::hill::HillParams;
 use crate::params::SimParams;
 use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
 use crate::timeline::Timeline;
 use crate::world::{HingeReadout, NEWTON, World};
+use crate::{SimError, SimErrorKind};
 
 /// How a scene sets the hand up.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimOptions {
     /// Frames per second; one [`HandSim::step_frame`] advances 1 / fps.
-    pub fps: f32,
+    pub fps: f64,
     /// Gravity in mm/s^2 (model axes). Default zero.
     pub gravity: Vec3,
     /// Excitation reaches activation through first-order dynamics (off: they are equal).
@@ -88,44 +89,65 @@ pub struct HandSim {
     scratch: Scratch,
     /// Model coordinates of the sim frame's origin (the first joint): f32 stays precise.
     origin: Vec3,
-    substeps: u32,
+    /// Equal physics steps per frame.
+    steps: u32,
     /// Frames stepped so far.
     frames: u64,
-    frame_dt: f32,
-    /// This substep's excitation of every muscle.
+    fps: f64,
+    /// Where every muscle's excitation comes from.
+    timeline: Timeline,
+    /// Scratch: every muscle's excitation at one instant.
     excitation: Vec<f32>,
 }
 
 impl HandSim {
     /// Builds the hand at rest from a model and its bone meshes (in bone order), which give
-    /// the bodies' masses and, with collisions on, their shapes.
+    /// the bodies' masses and, with collisions on, their shapes; `timeline` drives the
+    /// muscles. Before t = 0 the timeline's first values are held, so every muscle starts at
+    /// its activation for t = 0.
     pub fn new(
         model: &Model,
         meshes: &[Mesh],
         params: &SimParams,
         options: &SimOptions,
+        timeline: Timeline,
     ) -> Result<Self, SimError> {
-        let masses = body_masses(model, meshes);
         if !(options.fps.is_finite() && options.fps > 0.0) {
-            return Err(SimError::Invalid(format!(
-                "fps must be positive, not {}",
-                options.fps
-            )));
+            return Err(SimError::new(
+                SimErrorKind::FrameRate,
+                format!("fps must be positive, not {}", options.fps),
+            ));
         }
-        for name in &options.locked {
-            if model.joint(name).is_none() {
-                return Err(SimError::Invalid(format!(
-                    "unknown joint `{name}` in locked"
-                )));
-            }
+        if !(params.max_step.is_finite() && params.max_step > 0.0) {
+            return Err(SimError::new(
+                SimErrorKind::Params,
+                format!("max_step must be positive, not {}", params.max_step),
+            ));
         }
+        if let Some(name) = options.locked.iter().find(|n| model.joint(n).is_none()) {
+            return Err(SimError::new(
+                SimErrorKind::UnknownJoint,
+                format!("unknown joint `{name}` in locked"),
+            ));
+        }
+        if timeline.len() != model.muscles.len() {
+            return Err(SimError::new(
+                SimErrorKind::Timeline,
+                format!(
+                    "the timeline drives {} muscles, the model has {}",
+                    timeline.len(),
+                    model.muscles.len()
+                ),
+            ));
+        }
+        let masses = body_masses(model, meshes);
         let origin = model
             .joints()
             .next()
             .map_or(Vec3::ZERO, |(_, j)| j.position);
-        let substeps = params.substeps.max(1);
-        let frame_dt = 1.0 / options.fps;
-        let mut world = World::new(frame_dt / substeps as f32, options.gravity);
+        let steps = params.steps_per_frame(1.0 / options.fps);
+        let step = (1.0 / options.fps / f64::from(steps)) as f32;
+        let mut world = World::new(step, options.gravity);
         let rest_centres: Vec<Vec3> = masses.iter().map(|m| m.centre - origin).collect();
         let handles = world.add_bodies(model, &masses, &rest_centres);
         let hinges = world.add_hinges(
@@ -144,65 +166,161 @@ impl HandSim {
             .muscles
             .iter()
             .map(|m| MuscleDrive::new(m, model, &rest_centres, origin))
-            .collect();
+            .collect::<Result<Vec<_>, _>>()?;
         let count = model.muscles.len();
+        let mut activation = ActivationState::new(
+            count,
+            options.activation_dynamics,
+            params.activation_rise,
+            params.activation_fall,
+        );
+        let mut excitation = vec![0.0; count];
+        timeline.excitations_at(0.0, &mut excitation);
+        activation.settle(&excitation);
         let mut sim = Self {
             world,
             handles,
             rest_centres,
             hinges,
             muscles,
-            activation: ActivationState::new(
-                count,
-                options.activation_dynamics,
-                params.activation_rise,
-                params.activation_fall,
-            ),
+            activation,
             state: vec![MuscleState::default(); count],
             scratch: Scratch {
                 paths: (0..count).map(|_| PathMeasure::default()).collect(),
                 wrench: Vec::new(),
             },
             origin,
-            substeps,
+            steps,
             frames: 0,
-            frame_dt,
-            excitation: vec![0.0; count],
+            fps: options.fps,
+            timeline,
+            excitation,
         };
         sim.measure_muscles();
-        sim.pull_muscles(false);
+        sim.pull_muscles();
+        if let Some(fault) = sim.muscle_fault() {
+            return Err(SimError::new(
+                SimErrorKind::Unstable,
+                format!("the rest pose cannot be simulated: {}", fault.describe(model)),
+            ));
+        }
         Ok(sim)
     }
 
     /// The simulated time (s).
-    pub fn time(&self) -> f32 {
-        self.frames as f32 * self.frame_dt
+    pub fn time(&self) -> f64 {
+        self.frames as f64 / self.fps
     }
 
-    /// Advances one frame (1 / fps), reading every muscle's excitation from `timeline` at the
-    /// start of each substep and recomputing the muscle forces there.
-    pub fn step_frame(&mut self, timeline: &Timeline) {
-        let dt = self.world.params.dt;
+    /// Equal physics steps per frame (each at most [`SimParams::max_step`]).
+    pub fn steps_per_frame(&self) -> u32 {
+        self.steps
+    }
+
+    /// Advances one frame (1 / fps) in equal physics steps. In each step the muscle forces
+    /// come from the pose and activations at the step's start; activations then move on to
+    /// the step's end. After the last step every muscle is measured at the frame's own time.
+    ///
+    /// Any non-finite state, length or force, or a joint more than
+    /// [`crate::fault::RANGE_TOLERANCE_DEG`] outside its range, stops the step with a
+    /// [`SimFault`]; the simulation must not be stepped on after one.
+    pub fn step_frame(&mut self) -> Result<(), SimFault> {
         let start = self.time();
-        for s in 0..self.substeps {
-            timeline.excitations_at(start + s as f32 * dt, &mut self.excitation);
-            self.activation.advance(&self.excitation, dt);
-            // The first substep's pose is the last frame's final pose, measured already.
+        let end = (self.frames + 1) as f64 / self.fps;
+        let dt = self.world.params.dt;
+        for s in 0..self.steps {
+            // The first step's pose is the last frame's final pose, measured already.
             if s > 0 {
                 self.measure_muscles();
+                self.pull_muscles();
             }
-            self.pull_muscles(true);
+            let step_start = start + (end - start) * f64::from(s) / f64::from(self.steps);
+            let fault = |what| SimFault {
+                time: step_start,
+                what,
+            };
+            if let Some(what) = self.muscle_fault() {
+                return Err(fault(what));
+            }
+            self.apply_muscle_forces();
             self.world.step();
             for &h in &self.handles {
                 let rb = &mut self.world.bodies[h];
                 rb.reset_forces(false);
                 rb.reset_torques(false);
             }
+            if let Some(what) = self.body_fault().or_else(|| self.joint_fault()) {
+                return Err(SimFault {
+                    time: step_start + f64::from(dt),
+                    what,
+                });
+            }
+            let step_end = if s + 1 == self.steps {
+                end
+            } else {
+                start + (end - start) * f64::from(s + 1) / f64::from(self.steps)
+            };
+            self.timeline.excitations_at(step_end as f32, &mut self.excitation);
+            self.activation.advance(&self.excitation, dt);
         }
         self.frames += 1;
-        // Report lengths and tensions at the frame's final pose.
+        // Report lengths and tensions at the frame's final pose and activations.
         self.measure_muscles();
-        self.pull_muscles(false);
+        self.pull_muscles();
+        match self.muscle_fault() {
+            Some(what) => Err(SimFault { time: end, what }),
+            None => Ok(()),
+        }
+    }
+
+    /// The first muscle whose length, lengthening rate or tension is not finite.
+    fn muscle_fault(&self) -> Option<Fault> {
+        self.scratch
+            .paths
+            .iter()
+            .zip(&self.state)
+            .enumerate()
+            .find_map(|(i, (path, state))| {
+                let quantity = if !path.length.is_finite() {
+                    "length"
+                } else if !path.rate.is_finite() {
+                    "lengthening rate"
+                } else if !state.tension.is_finite() {
+                    "tension"
+                } else {
+                    return None;
+                };
+                Some(Fault::Muscle {
+                    muscle: i,
+                    quantity,
+                })
+            })
+    }
+
+    /// The first body whose position or velocity is not finite.
+    fn body_fault(&self) -> Option<Fault> {
+        self.handles.iter().enumerate().find_map(|(i, &h)| {
+            let rb = &self.world.bodies[h];
+            let pose = rb.position();
+            let finite = pose.translation.is_finite()
+                && pose.rotation.is_finite()
+                && rb.linvel().is_finite()
+                && rb.angvel().is_finite();
+            (!finite).then_some(Fault::Body { body: i })
+        })
+    }
+
+    /// The first joint more than the tolerance outside its range.
+    fn joint_fault(&self) -> Option<Fault> {
+        self.hinges.iter().enumerate().find_map(|(i, hinge)| {
+            let angle = self.hinge_angle(hinge).to_degrees();
+            let [lo, hi] = hinge.range_deg;
+            let tolerance = crate::fault::RANGE_TOLERANCE_DEG;
+            (!(angle >= lo - tolerance && angle <= hi + tolerance)).then_some(Fault::Joint {
+                joint: i,
+                angle_deg: angle,
+            })
+        })
     }
 
     /// Measures every muscle's path at the current pose: control points, length, its gradient
@@ -231,41 +349,59 @@ impl HandSim {
         }
     }
 
-    /// Every muscle's tension from its measured path and current activation; with `apply`,
-    /// the tension also pushes on the bodies along the whole path.
-    fn pull_muscles(&mut self, apply: bool) {
+    /// Every muscle's tension from its measured path and current activation.
+    fn pull_muscles(&mut self) {
+        for (i, (m, g)) in self.muscles.iter().zip(&self.scratch.paths).enumerate() {
+            let a = self.activation.activation(i);
+            self.state[i] = MuscleState {
+                length: g.length,
+                activation: a,
+                tension: m.hill.tension(a, g.length, g.rate).total(),
+            };
+        }
+    }
+
+    /// Pushes the bodies with every muscle's tension along its whole path.
+    fn apply_muscle_forces(&mut self) {
         let scratch = &mut self.scratch;
         scratch.wrench.clear();
         scratch
             .wrench
             .resize(self.handles.len(), (Vec3::ZERO, Vec3::ZERO));
-        for (i, (m, g)) in self.muscles.iter().zip(&scratch.paths).enumerate() {
-            let a = self.activation.activation(i);
-            let t = m.hill.tension(a, g.length, g.rate).total();
-            self.state[i] = MuscleState {
-                length: g.length,
-                activation: a,
-                tension: t,
-            };
-            if apply && t > 0.0 {
-                // The tension pulls every control point along -dL/dP: the whole path, not
-                // just the insertion, so each body it crosses feels its share.
-                for (body, (p, grad)) in m.bodies.iter().zip(g.points.iter().zip(&g.grad)) {
-                    let Some(b) = *body else { continue };
-                    let rb = &self.world.bodies[self.handles[b]];
-                    let force = -t * NEWTON * *grad;
-                    let w = &mut scratch.wrench[b];
-                    w.0 += force;
-                    w.1 += (*p - rb.center_of_mass()).cross(force);
-                }
+        for ((m, g), state) in self.muscles.iter().zip(&scratch.paths).zip(&self.state) {
+            let t = state.tension;
+            if t <= 0.0 {
+                continue;
+            }
+            // The tension pulls every control point along -dL/dP: the whole path, not just
+            // the insertion, so each body it crosses feels its share.
+            for (body, (p, grad)) in m.bodies.iter().zip(g.points.iter().zip(&g.grad)) {
+                let Some(b) = *body else { continue };
+                let rb = &self.world.bodies[self.handles[b]];
+                let force = -t * NEWTON * *grad;
+                let w = &mut scratch.wrench[b];
+                w.0 += force;
+                w.1 += (*p - rb.center_of_mass()).cross(force);
             }
         }
-        if apply {
-            for (&h, &(force, torque)) in self.handles.iter().zip(&scratch.wrench) {
-                let rb = &mut self.world.bodies[h];
-                rb.add_force(force, false);
-                rb.add_torque(torque, false);
-            }
+        for (&h, &(force, torque)) in self.handles.iter().zip(&scratch.wrench) {
+            let rb = &mut self.world.bodies[h];
+            rb.add_force(force, false);
+            rb.add_torque(torque, false);
+        }
+    }
+
+    /// A hinge's angle from its rest orientation (radians, wrapped to (-pi, pi]).
+    fn hinge_angle(&self, hinge: &HingeReadout) -> f32 {
+        let r1: Quat = self.world.bodies[hinge.parent].position().rotation;
+        let r2: Quat = self.world.bodies[hinge.child].position().rotation;
+        let rel = r1.inverse() * r2;
+        let s = Vec3::new(rel.x, rel.y, rel.z).dot(hinge.axis);
+        let angle = 2.0 * s.atan2(rel.w);
+        if angle > std::f32::consts::PI {
+            angle - std::f32::consts::TAU
+        } else {
+            angle
         }
     }
 
@@ -284,25 +420,9 @@ impl HandSim {
                 }
             })
             .collect();
-        let joint_angles = self
-            .hinges
-            .iter()
-            .map(|hinge| {
-                let r1: Quat = self.world.bodies[hinge.parent].position().rotation;
-                let r2: Quat = self.world.bodies[hinge.child].position().rotation;
-                let rel = r1.inverse() * r2;
-                let s = Vec3::new(rel.x, rel.y, rel.z).dot(hinge.axis);
-                let angle = 2.0 * s.atan2(rel.w);
-                // Wrap to (-pi, pi].
-                if angle > std::f32::consts::PI {
-                    angle - std::f32::consts::TAU
-                } else {
-                    angle
-                }
-            })
-            .collect();
+        let joint_angles = self.hinges.iter().map(|h| self.hinge_angle(h)).collect();
         PoseSnapshot {
-            time: self.time(),
+            time: self.time() as f32,
             bodies,
             joint_angles,
             muscles: self.state.clone(),
@@ -311,7 +431,7 @@ impl HandSim {
 }
 
 impl MuscleDrive {
-    fn new(m: &Muscle, model: &Model, centres: &[Vec3], origin: Vec3) -> Self {
+    fn new(m: &Muscle, model: &Model, centres: &[Vec3], origin: Vec3) -> Result<Self, SimError> {
         let (bodies, local) = m
             .points
             .iter()
@@ -325,23 +445,40 @@ impl MuscleDrive {
                 }
             })
             .unzip();
-        Self {
-            hill: hill_params(m),
+        Ok(Self {
+            hill: hill_params(m)?,
             path: m.path.clone(),
             bodies,
             local,
-        }
+        })
     }
 }
 
-/// A muscle's Hill parameters: the defaults for its peak force, overridden by the model file.
-pub fn hill_params(m: &Muscle) -> HillParams {
-    let defaults = HillParams::from_peak_force(m.rest_length, peak_force(&m.id));
-    HillParams {
+/// A muscle's Hill parameters: the defaults for its peak force (the model file's
+/// `peak_force`, else the thesis table's), overridden by the model file's `hill` entries.
+/// A muscle that neither names needs all of `k_s`, `k_d` and `k_max` in the model file.
+pub fn hill_params(m: &Muscle) -> Result<HillParams, SimError> {
+    let h = m.hill;
+    let complete = h.k_s.is_some() && h.k_d.is_some() && h.k_max.is_some();
+    let defaults = match m.peak_force.or_else(|| peak_force(&m.id)) {
+        Some(f) => HillParams::from_peak_force(m.rest_length, f),
+        // Only k_c is still taken from the defaults, and it does not depend on the force.
+        None if complete => HillParams::from_peak_force(m.rest_length, 0.0),
+        None => {
+            return Err(SimError::new(
+                SimErrorKind::MissingParameter,
+                format!(
+                    "muscle `{}` has no peak force: give it `peak_force: <N>` (or all of hill.k_s, hill.k_d, hill.k_max) in the model file; only the thesis's muscles have defaults",
+                    m.id
+                ),
+            ));
+        }
+    };
+    Ok(HillParams {
         rest_length: m.rest_length,
-        k_s: m.hill.k_s.unwrap_or(defaults.k_s),
-        k_c: m.hill.k_c.unwrap_or(defaults.k_c),
-        k_d: m.hill.k_d.unwrap_or(defaults.k_d),
-        k_max: m.hill.k_max.unwrap_or(defaults.k_max),
-    }
+        k_s: h.k_s.unwrap_or(defaults.k_s),
+        k_c: h.k_c.unwrap_or(defaults.k_c),
+        k_d: h.k_d.unwrap_or(defaults.k_d),
+        k_max: h.k_max.unwrap_or(defaults.k_max),
+    })
 }

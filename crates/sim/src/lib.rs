@@ -8,6 +8,7 @@
 
 mod activation;
 mod collision;
+pub mod fault;
 mod hand;
 pub mod hill;
 pub mod params;
@@ -18,6 +19,7 @@ pub mod virtual_work;
 mod world;
 
 pub use collision::collision_shape_points;
+pub use fault::{Fault, SimFault};
 pub use hand::{HandSim, SimOptions, hill_params};
 pub use params::SimParams;
 pub use snapshot::{MuscleState, PoseSnapshot};
@@ -25,9 +27,40 @@ pub use timeline::{Timeline, Track};
 
 /// Why a simulation could not be set up.
 #[derive(Debug, thiserror::Error)]
+#[error("{message}")]
+pub struct SimError {
+    /// What kind of problem it is.
+    pub kind: SimErrorKind,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+/// The kinds of [`SimError`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
-pub enum SimError {
-    /// The options or the model cannot be simulated.
-    #[error("{0}")]
-    Invalid(String),
+pub enum SimErrorKind {
+    /// The frame rate is not a positive number.
+    FrameRate,
+    /// The simulator's parameters are unusable.
+    Params,
+    /// A locked joint the model does not have.
+    UnknownJoint,
+    /// The timeline does not match the model's muscles.
+    Timeline,
+    /// The model needs a parameter it does not give (a peak force, a joint stiffness).
+    MissingParameter,
+    /// The model's joints cannot be built (a loop).
+    Model,
+    /// The rest pose already gives non-finite lengths or forces.
+    Unstable,
+}
+
+impl SimError {
+    /// An error of `kind`.
+    pub fn new(kind: SimErrorKind, message: impl Into<String>) -> Self {
+        Self {
+            kind,
+            message: message.into(),
+        }
+    }
 }

@@ -8,11 +8,14 @@
 /// stable at a few substeps per frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
-    /// Substeps per frame; muscle lengths, velocities and forces are recomputed in each.
-    /// Default 6 (0.8 ms per frame on a 2-core machine): the muscle forces enter each step
-    /// explicitly, the passive joint springs and dampers implicitly; 4 were already stable in
-    /// the single-finger tests, 6 passes every stability test.
-    pub substeps: u32,
+    /// The longest physics step (s). Each output frame is split into the fewest equal steps
+    /// no longer than this, so the step does not depend on the frame rate and the last step
+    /// ends exactly on the frame's time; muscle lengths, velocities and forces are recomputed
+    /// in every step. Default 1/144 s, six steps per 1/24 s frame (0.7 ms per frame on a
+    /// 2-core machine): the muscle forces enter each step explicitly, the passive joint
+    /// springs and dampers implicitly; 1/96 s was already stable in the single-finger tests,
+    /// 1/144 s passes every stability test, at any frame rate.
+    pub max_step: f32,
     /// Passive rotational stiffness of each joint kind (N mm/rad). Finger joints: the
     /// stiffness at which the finger's flexors at full activation reach about two thirds of
     /// the joint's range, so activation maps to pose smoothly instead of slamming every joint
@@ -50,23 +53,38 @@ pub struct JointTable {
 }
 
 impl JointTable {
-    /// The value for a joint by its model name (`index.mcp`, `thumb.ip`, `wrist.flexion`).
-    pub fn for_joint(&self, name: &str) -> f32 {
-        match name {
-            "thumb.mcp" => self.thumb_mcp,
-            "thumb.ip" => self.thumb_ip,
-            n if n.starts_with("wrist.") => self.wrist,
-            n if n.ends_with(".mcp") => self.mcp,
-            n if n.ends_with(".pip") => self.pip,
-            _ => self.dip,
+    /// The value for a joint by its model name (`index.mcp`, `thumb.ip`, `wrist.flexion`);
+    /// `None` for a name that is not one of the thesis hand's joints.
+    pub fn for_joint(&self, name: &str) -> Option<f32> {
+        const FINGERS: [&str; 4] = ["index", "middle", "ring", "little"];
+        let (digit, joint) = name.split_once('.')?;
+        match (digit, joint) {
+            ("thumb", "mcp") => Some(self.thumb_mcp),
+            ("thumb", "ip") => Some(self.thumb_ip),
+            ("wrist", "flexion" | "abduction") => Some(self.wrist),
+            (f, "mcp") if FINGERS.contains(&f) => Some(self.mcp),
+            (f, "pip") if FINGERS.contains(&f) => Some(self.pip),
+            (f, "dip") if FINGERS.contains(&f) => Some(self.dip),
+            _ => None,
         }
+    }
+}
+
+impl SimParams {
+    /// The number of equal physics steps in a frame of `frame_dt` seconds: the fewest that
+    /// keep each step at most [`SimParams::max_step`].
+    pub fn steps_per_frame(&self, frame_dt: f64) -> u32 {
+        // A frame a hair longer than a whole number of steps (rounding in 1/fps) does not
+        // earn an extra step.
+        let steps = (frame_dt / f64::from(self.max_step) * (1.0 - 1e-9)).ceil();
+        steps.clamp(1.0, f64::from(u32::MAX)) as u32
     }
 }
 
 impl Default for SimParams {
     fn default() -> Self {
         Self {
-            substeps: 6,
+            max_step: 1.0 / 144.0,
             stiffness: JointTable {
                 mcp: 2500.0,
                 pip: 1500.0,

@@ -44,13 +44,8 @@ pub const PEAK_FORCES: [(&str, f32); 25] = [
     ("mha003", 60.0),
 ];
 
-/// Peak force for muscles the table does not know (a user's own model), N.
-pub const DEFAULT_PEAK_FORCE: f32 = 100.0;
-
-/// The peak isometric force of a muscle by id.
-pub fn peak_force(id: &str) -> f32 {
-    PEAK_FORCES
-        .iter()
-        .find(|(m, _)| *m == id)
-        .map_or(DEFAULT_PEAK_FORCE, |(_, f)| *f)
+/// The thesis table's peak isometric force of a muscle by id; `None` for other muscles (a
+/// user's model must give them `peak_force`).
+pub fn peak_force(id: &str) -> Option<f32> {
+    PEAK_FORCES.iter().find(|(m, _)| *m == id).map(|(_, f)| *f)
 }

@@ -62,6 +62,16 @@ impl Timeline {
         }
     }
 
+    /// The number of muscles it drives.
+    pub fn len(&self) -> usize {
+        self.drives.len()
+    }
+
+    /// Whether it drives no muscle at all.
+    pub fn is_empty(&self) -> bool {
+        self.drives.is_empty()
+    }
+
     /// Drives `muscle` directly with `track`, replacing anything set through groups.
     pub fn set_direct(&mut self, muscle: usize, track: Track) {
         self.drives[muscle] = Drive::Direct(track);

@@ -6,8 +6,8 @@ use hand_model::mass::BodyMass;
 use hand_model::{Mesh, Model};
 use rapier3d::prelude::*;
 
-use crate::SimError;
 use crate::params::SimParams;
+use crate::{SimError, SimErrorKind};
 
 /// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
 pub const NEWTON: f32 = 1000.0;
@@ -41,6 +41,8 @@ pub struct HingeReadout {
     pub child: RigidBodyHandle,
     /// The hinge axis (rest-pose, the same in both bodies' frames).
     pub axis: Vec3,
+    /// Its range of motion (degrees from rest).
+    pub range_deg: [f32; 2],
 }
 
 impl World {
@@ -138,10 +140,19 @@ impl World {
                         .into()
                 } else {
                     let [lo, hi] = joint.range_deg.map(f32::to_radians);
-                    springs.push((
-                        child_handle,
-                        params.stiffness.for_joint(&joint.name) * NEWTON,
-                    ));
+                    let stiffness = joint
+                        .stiffness
+                        .or_else(|| params.stiffness.for_joint(&joint.name))
+                        .ok_or_else(|| {
+                            SimError::new(
+                                SimErrorKind::MissingParameter,
+                                format!(
+                                    "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
+                                    joint.name
+                                ),
+                            )
+                        })?;
+                    springs.push((child_handle, stiffness * NEWTON));
                     RevoluteJointBuilder::new(joint.axis)
                         .local_anchor1(a1)
                         .local_anchor2(a2)
@@ -152,12 +163,16 @@ impl World {
                 self.multibody_joints
                     .insert(parent_handle, child_handle, data, true)
                     .ok_or_else(|| {
-                        SimError::Invalid(format!("joint `{}` would close a loop", joint.name))
+                        SimError::new(
+                            SimErrorKind::Model,
+                            format!("joint `{}` would close a loop", joint.name),
+                        )
                     })?;
                 hinges.push(HingeReadout {
                     parent: parent_handle,
                     child: child_handle,
                     axis: joint.axis,
+                    range_deg: joint.range_deg,
                 });
                 (parent_handle, parent_centre) = (child_handle, child_centre);
             }

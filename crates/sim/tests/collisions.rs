@@ -27,7 +27,7 @@ fn deepest_fingertip_penetration(collisions: bool) -> f32 {
         locked: vec!["wrist.flexion".into(), "wrist.abduction".into()],
         ..Default::default()
     };
-    let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options).unwrap();
+    let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options, timeline).unwrap();
     let palm = model.bodies.iter().position(|b| b.name == "palm").unwrap();
     let hulls: Vec<ConvexPolyhedron> = hand_sim::collision_shape_points(model, meshes, palm)
         .into_iter()
@@ -42,7 +42,7 @@ fn deepest_fingertip_penetration(collisions: bool) -> f32 {
         .collect();
     let mut deepest = 0.0f32;
     for _ in 0..36 {
-        sim.step_frame(&timeline);
+        sim.step_frame().unwrap();
         let snap = sim.snapshot();
         // Work in the palm's rest frame: move each fingertip vertex by its body's motion, then
         // back by the palm's.

@@ -246,20 +246,31 @@ fn activation_dynamics_lag_excitation() {
         activation_dynamics: true,
         ..Default::default()
     };
-    let mut sim =
-        hand_sim::HandSim::new(model, meshes, &hand_sim::SimParams::default(), &options).unwrap();
     let m = model.muscle("mla011d").unwrap();
-    // Excitation 1 for the first frame, 0 from then on.
+    // Excitation 0 at t = 0, 1 from just after it until the end of the first frame, 0 from
+    // then on.
     let frame = 1.0 / 24.0;
     let tl = timeline(
         model,
-        &[("mla011d", vec![(frame - 1e-4, 1.0), (frame, 0.0)])],
+        &[(
+            "mla011d",
+            vec![(0.0, 0.0), (1e-5, 1.0), (frame - 1e-4, 1.0), (frame, 0.0)],
+        )],
     );
-    sim.step_frame(&tl);
+    let mut sim = hand_sim::HandSim::new(
+        model,
+        meshes,
+        &hand_sim::SimParams::default(),
+        &options,
+        tl.clone(),
+    )
+    .unwrap();
+    assert_eq!(sim.snapshot().muscles[m].activation, 0.0, "starts at u(0)");
+    sim.step_frame().unwrap();
     let a1 = sim.snapshot().muscles[m].activation;
-    // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17.
-    assert!(a1 > 0.95 && a1 < 0.995, "{a1}");
-    sim.step_frame(&tl);
+    // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17, less the last step's fall.
+    assert!(a1 > 0.85 && a1 < 0.995, "{a1}");
+    sim.step_frame().unwrap();
     let a2 = sim.snapshot().muscles[m].activation;
     assert!(
         (a2 - a1 * (-frame / 0.040).exp()).abs() < 0.02,
@@ -277,16 +288,22 @@ fn model_file_hill_parameters_override_the_defaults() {
         model.muscles[m].hill.k_max = Some(0.0);
     }
     let m = model.muscle("mla011d").unwrap();
-    assert_eq!(hand_sim::hill_params(&model.muscles[m]).k_max, 0.0);
+    assert_eq!(hand_sim::hill_params(&model.muscles[m]).unwrap().k_max, 0.0);
     let options = hand_sim::SimOptions {
         locked: WRIST.iter().map(|s| s.to_string()).collect(),
         ..Default::default()
     };
-    let mut sim =
-        hand_sim::HandSim::new(&model, meshes, &hand_sim::SimParams::default(), &options).unwrap();
     let tl = timeline(&model, &[("index.flexors", vec![(0.0, 1.0)])]);
+    let mut sim = hand_sim::HandSim::new(
+        &model,
+        meshes,
+        &hand_sim::SimParams::default(),
+        &options,
+        tl,
+    )
+    .unwrap();
     for _ in 0..12 {
-        sim.step_frame(&tl);
+        sim.step_frame().unwrap();
     }
     let s = sim.snapshot();
     assert_eq!(s.muscles[m].tension, 0.0);

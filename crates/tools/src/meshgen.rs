@@ -95,7 +95,7 @@ pub fn bone_shapes(model: &Model) -> Result<Vec<BoneShape>, String> {
             .map(|(_, j)| j.position)
             .ok_or(format!("the model has no joint {name}"))
     };
-    let frame = HandFrame::of(model)?;
+    let frame = HandFrame::of(model).map_err(|e| e.to_string())?;
     model
         .bones
         .iter()

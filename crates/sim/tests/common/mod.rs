@@ -53,16 +53,26 @@ pub fn run_snapshots(
     locked: &[&str],
     seconds: f32,
 ) -> Vec<hand_sim::PoseSnapshot> {
-    let (model, meshes) = hand();
     let options = SimOptions {
         locked: locked.iter().map(|s| s.to_string()).collect(),
         ..SimOptions::default()
     };
-    let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options).unwrap();
-    let frames = (seconds * options.fps).round() as usize;
+    run_with(timeline, &options, seconds)
+}
+
+/// Runs `seconds` of simulation with `options` and returns every frame's snapshot.
+pub fn run_with(
+    timeline: &Timeline,
+    options: &SimOptions,
+    seconds: f32,
+) -> Vec<hand_sim::PoseSnapshot> {
+    let (model, meshes) = hand();
+    let mut sim =
+        HandSim::new(model, meshes, &SimParams::default(), options, timeline.clone()).unwrap();
+    let frames = (f64::from(seconds) * options.fps).round() as usize;
     let mut out = vec![sim.snapshot()];
     for _ in 0..frames {
-        sim.step_frame(timeline);
+        sim.step_frame().unwrap();
         out.push(sim.snapshot());
     }
     out
