@@ -2,9 +2,21 @@
 
 use std::fmt;
 
-/// How far past its range a joint may be pushed (the limits are soft under large forces)
-/// before the simulation counts as unstable (degrees).
+/// How far past its range a joint may stay (degrees) for up to [`RANGE_DWELL_S`]: rapier's
+/// joint limits are constraints solved once per step, so a step of full activation against a
+/// stop overshoots it for a step or two (measured: the index PIP 17 degrees past its stop
+/// for one 1/144 s step when all index, thumb and wrist flexors switch on at once) before
+/// the limit pulls it back.
 pub const RANGE_TOLERANCE_DEG: f32 = 10.0;
+
+/// How long a joint may stay more than [`RANGE_TOLERANCE_DEG`] outside its range before the
+/// simulation counts as unstable (s): 50 ms, several steps at any frame rate, far longer
+/// than a limit's overshoot lasts and far shorter than any visible motion.
+pub const RANGE_DWELL_S: f64 = 0.05;
+
+/// How far past its range a joint may go at all (degrees): further, even for one step, is
+/// no overshoot but a simulation that has blown up.
+pub const RANGE_BREAKDOWN_DEG: f32 = 90.0;
 
 /// The first thing found wrong in a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,7 +27,8 @@ pub enum Fault {
         /// The body.
         body: usize,
     },
-    /// A joint is more than [`RANGE_TOLERANCE_DEG`] outside its range (index in
+    /// A joint stayed more than [`RANGE_TOLERANCE_DEG`] outside its range for longer than
+    /// [`RANGE_DWELL_S`], or went more than [`RANGE_BREAKDOWN_DEG`] outside it (index in
     /// `Model::joints` order).
     Joint {
         /// The joint.
@@ -54,8 +67,9 @@ impl Fault {
                 let (_, j) = model.joints().nth(joint).expect("joint index");
                 let [lo, hi] = j.range_deg;
                 format!(
-                    "joint `{}` is at {angle_deg:.1} degrees, more than {RANGE_TOLERANCE_DEG} degrees outside its range [{lo}, {hi}]",
-                    j.name
+                    "joint `{}` is at {angle_deg:.1} degrees, outside its range [{lo}, {hi}] by more than {RANGE_TOLERANCE_DEG} degrees for over {} ms or by more than {RANGE_BREAKDOWN_DEG}",
+                    j.name,
+                    RANGE_DWELL_S * 1000.0
                 )
             }
             Fault::Muscle { muscle, quantity } => format!(
@@ -72,7 +86,7 @@ impl fmt::Display for Fault {
             Fault::Body { body } => write!(f, "body {body} has a non-finite position or velocity"),
             Fault::Joint { joint, angle_deg } => write!(
                 f,
-                "joint {joint} is at {angle_deg:.1} degrees, more than {RANGE_TOLERANCE_DEG} degrees outside its range"
+                "joint {joint} is at {angle_deg:.1} degrees, far outside its range"
             ),
             Fault::Muscle { muscle, quantity } => {
                 write!(f, "muscle {muscle} has a non-finite {quantity}")

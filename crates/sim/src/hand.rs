@@ -98,6 +98,8 @@ pub struct HandSim {
     timeline: Timeline,
     /// Scratch: every muscle's excitation at one instant.
     excitation: Vec<f32>,
+    /// Per hinge, since when it has been more than the tolerance outside its range (s).
+    outside_since: Vec<Option<f64>>,
 }
 
 impl HandSim {
@@ -195,7 +197,9 @@ impl HandSim {
             fps: options.fps,
             timeline,
             excitation,
+            outside_since: Vec::new(),
         };
+        sim.outside_since = vec![None; sim.hinges.len()];
         sim.measure_muscles();
         sim.pull_muscles();
         if let Some(fault) = sim.muscle_fault() {
@@ -249,17 +253,17 @@ impl HandSim {
                 rb.reset_forces(false);
                 rb.reset_torques(false);
             }
-            if let Some(what) = self.body_fault().or_else(|| self.joint_fault()) {
-                return Err(SimFault {
-                    time: step_start + f64::from(dt),
-                    what,
-                });
-            }
             let step_end = if s + 1 == self.steps {
                 end
             } else {
                 start + (end - start) * f64::from(s + 1) / f64::from(self.steps)
             };
+            if let Some(what) = self.body_fault().or_else(|| self.joint_fault(step_end)) {
+                return Err(SimFault {
+                    time: step_end,
+                    what,
+                });
+            }
             self.timeline.excitations_at(step_end as f32, &mut self.excitation);
             self.activation.advance(&self.excitation, dt);
         }
@@ -310,17 +314,29 @@ impl HandSim {
         })
     }
 
-    /// The first joint more than the tolerance outside its range.
-    fn joint_fault(&self) -> Option<Fault> {
-        self.hinges.iter().enumerate().find_map(|(i, hinge)| {
+    /// The first joint too far outside its range, at time `now`: more than the tolerance
+    /// for longer than the dwell, or more than the breakdown bound at all.
+    fn joint_fault(&mut self, now: f64) -> Option<Fault> {
+        use crate::fault::{RANGE_BREAKDOWN_DEG, RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
+        for (i, hinge) in self.hinges.iter().enumerate() {
             let angle = self.hinge_angle(hinge).to_degrees();
             let [lo, hi] = hinge.range_deg;
-            let tolerance = crate::fault::RANGE_TOLERANCE_DEG;
-            (!(angle >= lo - tolerance && angle <= hi + tolerance)).then_some(Fault::Joint {
-                joint: i,
-                angle_deg: angle,
-            })
-        })
+            let excess = (lo - angle).max(angle - hi);
+            let since = &mut self.outside_since[i];
+            // NaN counts as infinitely far outside.
+            if !(excess <= RANGE_TOLERANCE_DEG) {
+                let start = *since.get_or_insert(now);
+                if !(excess <= RANGE_BREAKDOWN_DEG) || now - start > RANGE_DWELL_S {
+                    return Some(Fault::Joint {
+                        joint: i,
+                        angle_deg: angle,
+                    });
+                }
+            } else {
+                *since = None;
+            }
+        }
+        None
     }
 
     /// Measures every muscle's path at the current pose: control points, length, its gradient
