@@ -71,6 +71,20 @@ impl From<Backend> for hand_render_gpu::BackendChoice {
     }
 }
 
+/// A FLIP threshold: a number in [0, 1] (FLIP errors lie there), not NaN.
+fn flip_threshold(text: &str) -> Result<f32, String> {
+    let value: f32 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} is not a FLIP threshold: give a number from 0 (identical) to 1"
+        ))
+    }
+}
+
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -99,9 +113,12 @@ pub enum Command {
         reference: PathBuf,
         /// The image or directory to test.
         test: PathBuf,
-        /// Fail (exit 1) when a frame's mean FLIP error exceeds this.
-        #[arg(long, default_value_t = 0.01)]
+        /// Fail (exit 1) when a frame's mean FLIP error exceeds this (0 to 1).
+        #[arg(long, default_value_t = 0.01, value_parser = flip_threshold)]
         max_mean: f32,
+        /// Also fail when a frame's 99th-percentile FLIP error exceeds this (0 to 1).
+        #[arg(long, value_parser = flip_threshold)]
+        max_p99: Option<f32>,
         /// Write a heat map of the differences (for directories: of the worst frame).
         #[arg(long, value_name = "OUT.png")]
         diff: Option<PathBuf>,

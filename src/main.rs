@@ -80,9 +80,11 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             reference,
             test,
             max_mean,
+            max_p99,
             diff,
         }) => {
-            return commands::compare::run(&reference, &test, max_mean, diff.as_deref(), stdout);
+            let limits = commands::compare::Limits { max_mean, max_p99 };
+            return commands::compare::run(&reference, &test, limits, diff.as_deref(), stdout);
         }
         None => return commands::run::run(&cli.run),
     }

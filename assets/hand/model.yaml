@@ -18,9 +18,9 @@
 # - mla003: 14 repeated rows dropped
 #   because the rows repeat earlier rows of the same muscle exactly where the table crosses a page break
 # - mla011a: 4 points distal of x = 800 moved from the forearm (lsul003) to lsul015
-#   because every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (MODEL-NOTES: 'Two suspicious parents')
+#   because every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (measured: its wrist moment arm at 15 degrees of flexion is then -44 mm/rad, against +11 to +19 for the other flexors)
 # - mla012a: 1 points distal of x = 800 moved from the forearm (lsul003) to lsul015
-#   because every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (MODEL-NOTES: 'Two suspicious parents')
+#   because every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (measured: its wrist moment arm at 15 degrees of flexion is then -44 mm/rad, against +11 to +19 for the other flexors)
 #
 # Wrist centre: Table B.1 gives none. The median of the points where the muscles change parent
 # from forearm to palm is [761.920, -1574.090, 115.820]; fitting the centre (across the flexion axis;

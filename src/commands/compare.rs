@@ -63,78 +63,116 @@ fn load(path: &Path) -> Result<image::RgbaImage> {
         .to_rgba8())
 }
 
-/// The PNG pairs to compare: the two files, or the files of the same name in two directories.
-fn pairs(reference: &Path, test: &Path) -> Result<Vec<(PathBuf, PathBuf)>> {
-    if reference.is_dir() != test.is_dir() {
-        bail!("compare two PNG files or two directories, not one of each");
-    }
-    if !reference.is_dir() {
-        return Ok(vec![(reference.to_path_buf(), test.to_path_buf())]);
-    }
-    let mut names: Vec<_> = std::fs::read_dir(reference)
-        .with_context(|| format!("cannot read {}", reference.display()))?
+/// The PNG names in a directory, sorted.
+fn png_names(dir: &Path) -> Result<Vec<std::ffi::OsString>> {
+    let mut names: Vec<_> = std::fs::read_dir(dir)
+        .with_context(|| format!("cannot read {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.file_name()))
         .filter(|n| n.to_string_lossy().ends_with(".png"))
         .collect();
     names.sort();
+    Ok(names)
+}
+
+/// The PNG pairs to compare: the two files, or the files of the same name in two
+/// directories; the second list holds the test directory's PNGs that the reference lacks.
+fn pairs(reference: &Path, test: &Path) -> Result<(Vec<(PathBuf, PathBuf)>, Vec<String>)> {
+    if reference.is_dir() != test.is_dir() {
+        bail!("compare two PNG files or two directories, not one of each");
+    }
+    if !reference.is_dir() {
+        return Ok((vec![(reference.to_path_buf(), test.to_path_buf())], vec![]));
+    }
+    let names = png_names(reference)?;
     if names.is_empty() {
         bail!("{} holds no PNG frames", reference.display());
     }
     let mut out = Vec::with_capacity(names.len());
-    for name in names {
-        let t = test.join(&name);
+    for name in &names {
+        let t = test.join(name);
         if !t.is_file() {
             bail!("{} has no {}", test.display(), name.to_string_lossy());
         }
-        out.push((reference.join(&name), t));
+        out.push((reference.join(name), t));
     }
-    Ok(out)
+    let extra = png_names(test)?
+        .into_iter()
+        .filter(|n| !names.contains(n))
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
+    Ok((out, extra))
 }
 
-/// Runs the comparison: exit 0 within `max_mean`, 1 beyond it; bad input is an error (exit 2).
+/// The thresholds a comparison passes within.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// The largest mean FLIP error of a frame.
+    pub max_mean: f32,
+    /// The largest 99th-percentile FLIP error of a frame, if bounded.
+    pub max_p99: Option<f32>,
+}
+
+impl Limits {
+    fn pass(&self, r: &FlipResult) -> bool {
+        r.mean <= self.max_mean && self.max_p99.is_none_or(|p| r.p99 <= p)
+    }
+}
+
+/// Runs the comparison: exit 0 within `limits`, 1 beyond them or when the test directory
+/// holds frames the reference lacks; bad input is an error (exit 2).
 pub fn run(
     reference: &Path,
     test: &Path,
-    max_mean: f32,
+    limits: Limits,
     diff: Option<&Path>,
     out: &mut impl Write,
 ) -> Result<ExitCode> {
     let mut worst: Option<(f32, image::RgbImage)> = None;
     let mut failed = 0;
-    let pairs = pairs(reference, test)?;
+    let (pairs, extra) = pairs(reference, test)?;
     for (r, t) in &pairs {
         let result = flip(&load(r)?, &load(t)?)
             .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
-        let verdict = if result.mean <= max_mean {
-            "ok"
-        } else {
-            "DIFFERS"
-        };
-        failed += usize::from(result.mean > max_mean);
+        let pass = limits.pass(&result);
+        failed += usize::from(!pass);
         let name = r.file_name().map_or_else(
             || r.display().to_string(),
             |n| n.to_string_lossy().into_owned(),
         );
         writeln!(
             out,
-            "{name}: mean {:.5} p99 {:.5} {verdict}",
-            result.mean, result.p99
+            "{name}: mean {:.5} p99 {:.5} {}",
+            result.mean,
+            result.p99,
+            if pass { "ok" } else { "DIFFERS" }
         )?;
         if worst.as_ref().is_none_or(|(m, _)| result.mean > *m) {
             worst = Some((result.mean, result.heat_map));
         }
     }
+    for name in &extra {
+        writeln!(out, "{name}: EXTRA (not in the reference)")?;
+    }
     if let (Some(path), Some((_, heat))) = (diff, worst) {
         let rgba = image::DynamicImage::ImageRgb8(heat).to_rgba8();
         write_png(path, rgba.as_raw(), rgba.width(), rgba.height())?;
     }
+    let p99 = limits
+        .max_p99
+        .map_or(String::new(), |p| format!(" and p99 {p}"));
     writeln!(
         out,
-        "{} of {} frames within mean {max_mean}",
+        "{} of {} frames within mean {}{p99}{}",
         pairs.len() - failed,
-        pairs.len()
+        pairs.len(),
+        limits.max_mean,
+        if extra.is_empty() {
+            String::new()
+        } else {
+            format!("; {} extra frames in {}", extra.len(), test.display())
+        }
     )?;
-    Ok(if failed == 0 {
+    Ok(if failed == 0 && extra.is_empty() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

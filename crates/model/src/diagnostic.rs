@@ -196,6 +196,16 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
 /// [`InputError`] with line, column, field and what would be valid, in the program's own
 /// words rather than the parser's.
 pub fn parse_yaml<T: DeserializeOwned>(file: &Path, text: &str) -> Result<T, InputError> {
+    let blank = |l: &str| l.trim().is_empty() || l.trim_start().starts_with('#');
+    if text.lines().all(blank) {
+        return Err(InputError::new(
+            file,
+            SourcePos::default(),
+            "",
+            "the file is empty: it needs `key: value` entries",
+        )
+        .kind(InputErrorKind::Syntax));
+    }
     // The default options carry serde-saphyr's budgets against hostile input.
     serde_saphyr::from_str_with_options(text, serde_saphyr::Options::default()).map_err(|e| {
         let pos = e
@@ -223,7 +233,7 @@ fn explain(
     let found = || quote(&token_at(text, pos));
     let none = String::new;
     match e {
-        E::AliasError { error, .. } => explain(error, text, pos),
+        E::AliasError { error, .. } | E::WithSnippet { error, .. } => explain(error, text, pos),
         E::SerdeMissingField { field, .. } => (
             K::MissingField,
             field.to_string(),
@@ -334,21 +344,30 @@ fn explain(
             none(),
             "aliases expand to too much data (an alias bomb?): write the values out".into(),
         ),
-        other => (
-            K::Syntax,
-            none(),
-            format!(
-                "not valid YAML here: {}",
-                quote(&tidy(&other.without_snippet().to_string()))
-            ),
-        ),
+        other => {
+            let said = tidy(&other.to_string());
+            let hint = if said.contains("found a tab") {
+                ": YAML indents with spaces, not tabs"
+            } else if said.contains("simple key") {
+                ": each key is followed by `:` on its own line, and a key is at most 1024 characters"
+            } else {
+                ""
+            };
+            (
+                K::Syntax,
+                none(),
+                format!("not valid YAML here: {}{hint}", quote(&said)),
+            )
+        }
     }
 }
 
 /// A Rust type name as the user knows it.
 fn describe_type(ty: &str) -> &'static str {
     match ty {
-        "f32" | "f64" => "a number (finite, within about ±3.4e38)",
+        t if t.contains("float") => "a number",
+        t if t.contains("bool") => "true or false",
+        "f32" | "f64" => "a number",
         "u8" | "u16" | "u32" | "u64" | "usize" => "a whole number >= 0",
         "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number",
         "bool" => "true or false",
@@ -364,7 +383,13 @@ fn plain_expected(expected: &str) -> String {
         "sequence start" | "a sequence" => "a list".into(),
         "string scalar" | "scalar" | "a string" => "a single value (a number or a word)".into(),
         e if e.starts_with("struct ") => "a mapping (`key: value` entries)".into(),
-        e => quote(e),
+        e => match e
+            .strip_prefix("a tuple of size ")
+            .or_else(|| e.strip_prefix("an array of length "))
+        {
+            Some(n) => format!("a list of {n} numbers"),
+            None => quote(e),
+        },
     }
 }
 

@@ -116,7 +116,8 @@ fn axes_make_flexors_flex_and_extensors_extend() {
             }
         }
     }
-    // MODEL-NOTES: thumb MCP mla007 -7.3, mla013 +10.0; index MCP extensor about -8.
+    // Moment arms at rest (mm/rad) measured on the thesis data by finite differences of the
+    // spline lengths: thumb MCP mla007 -7.3, mla013 +10.0; index MCP extensor about -8.
     assert!((moment_arm(&model, "mla007", "thumb.mcp") + 7.3).abs() < 2.0);
     assert!((moment_arm(&model, "mla013", "thumb.mcp") - 10.0).abs() < 2.0);
     assert!((moment_arm(&model, "mla005k", "index.mcp") + 8.0).abs() < 2.0);

@@ -5,13 +5,56 @@
 //! the tendons that ride on it, since the flexor tendons and the soft tissue around them, not
 //! the metacarpals, are what a closing fingertip meets.
 
-use glam::Vec3;
+use std::collections::HashMap;
+
+use glam::{IVec3, Vec3};
 use hand_model::{Mesh, Model};
 use rapier3d::prelude::*;
 
+/// The most points a convex hull is built from. A denser cloud (a scanned mesh of millions
+/// of triangles) is thinned first by [`thin_for_hull`], so building the hulls takes
+/// milliseconds whatever the mesh; the thesis's meshes have 370 vertices a bone.
+pub const MAX_HULL_POINTS: usize = 4096;
+
+/// Grid cells per axis when thinning a cloud: 16^3 = 4096 cells at most, one point each.
+const HULL_GRID: i32 = 16;
+
+/// A cloud of at most [`MAX_HULL_POINTS`] points whose convex hull is close to that of
+/// `cloud`: the cloud's box is cut into a 16^3 grid, and each occupied cell keeps its point
+/// farthest from the cloud's centre, so the hull loses at most one cell's size (1/16 of the
+/// box) where it is thinned. Clouds within the limit are returned as they are.
+pub fn thin_for_hull(cloud: &[Vec3]) -> Vec<Vec3> {
+    if cloud.len() <= MAX_HULL_POINTS {
+        return cloud.to_vec();
+    }
+    let (min, max) = cloud
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(*p), hi.max(*p))
+        });
+    let centre = (min + max) * 0.5;
+    let cell = ((max - min) / HULL_GRID as f32).max(Vec3::splat(1e-6));
+    let mut kept: HashMap<IVec3, (f32, usize)> = HashMap::new();
+    for (i, p) in cloud.iter().enumerate() {
+        let key = ((*p - min) / cell)
+            .floor()
+            .as_ivec3()
+            .clamp(IVec3::ZERO, IVec3::splat(HULL_GRID - 1));
+        let d = p.distance_squared(centre);
+        let entry = kept.entry(key).or_insert((d, i));
+        // Ties go to the earlier point, so the result does not depend on hashing order.
+        if d > entry.0 {
+            *entry = (d, i);
+        }
+    }
+    let mut indices: Vec<usize> = kept.into_values().map(|(_, i)| i).collect();
+    indices.sort_unstable();
+    indices.into_iter().map(|i| cloud[i]).collect()
+}
+
 /// The point clouds whose convex hulls make up `body`'s collision shape, in rest-pose model
 /// coordinates: one per bone, or for a body of several bones (the palm) one around all of them
-/// and the muscle control points riding on it.
+/// and the muscle control points riding on it (before [`thin_for_hull`]).
 pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: usize) -> Vec<Vec<Vec3>> {
     let bones = &model.bodies[body].bones;
     if bones.len() == 1 {
@@ -47,7 +90,10 @@ pub fn add_colliders(
             continue;
         }
         for cloud in collision_shape_points(model, meshes, body) {
-            let local: Vec<Vec3> = cloud.iter().map(|p| *p - origin - centres[body]).collect();
+            let local: Vec<Vec3> = thin_for_hull(&cloud)
+                .iter()
+                .map(|p| *p - origin - centres[body])
+                .collect();
             let Some(builder) = ColliderBuilder::convex_hull(&local) else {
                 continue;
             };

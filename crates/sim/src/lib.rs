@@ -18,7 +18,7 @@ pub mod timeline;
 pub mod virtual_work;
 mod world;
 
-pub use collision::collision_shape_points;
+pub use collision::{MAX_HULL_POINTS, collision_shape_points, thin_for_hull};
 pub use fault::{Fault, SimFault};
 pub use hand::{HandSim, SimOptions, hill_params};
 pub use params::SimParams;

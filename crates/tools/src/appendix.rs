@@ -55,7 +55,7 @@ pub struct Appendix {
 /// Control points that Appendix C parents to the forearm although they lie distal to the
 /// wrist, where every other finger muscle has already switched to the palm. Parenting them to
 /// the middle metacarpal keeps those muscles' wrist moment arms in line with the other flexors
-/// (see shared/MODEL-NOTES.md: with the appendix's parents, mla011a's wrist moment arm is about
+/// (measured on the model: with the appendix's parents, mla011a's wrist moment arm is about
 /// -44 mm/rad at 15 degrees of flexion, against +11 to +19 for the other flexors).
 const DISTAL_FOREARM_POINTS: &[(&str, f32, &str)] =
     &[("mla011a", 800.0, "lsul015"), ("mla012a", 800.0, "lsul015")];
@@ -212,7 +212,7 @@ impl Appendix {
             if moved > 0 {
                 self.repairs.push(Repair {
                     what: format!("{id}: {moved} points distal of x = {min_x} moved from the forearm (lsul003) to {bone}"),
-                    why: "every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (MODEL-NOTES: 'Two suspicious parents')".into(),
+                    why: "every other finger muscle is parented to the forearm only proximal to the wrist; with the forearm as parent these points make the muscle extend the wrist when it flexes (measured: its wrist moment arm at 15 degrees of flexion is then -44 mm/rad, against +11 to +19 for the other flexors)".into(),
                 });
             }
         }
