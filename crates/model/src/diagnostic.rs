@@ -346,18 +346,15 @@ fn explain(
         ),
         other => {
             let said = tidy(&other.to_string());
-            let hint = if said.contains("found a tab") {
-                ": YAML indents with spaces, not tabs"
+            let message = if said.contains("found a tab") {
+                "a tab character: YAML indents with spaces, not tabs".to_string()
             } else if said.contains("simple key") {
-                ": each key is followed by `:` on its own line, and a key is at most 1024 characters"
+                "a key must be followed by `:` on its own line, and be at most 1024 characters"
+                    .to_string()
             } else {
-                ""
+                format!("not valid YAML here: {}", quote(&said))
             };
-            (
-                K::Syntax,
-                none(),
-                format!("not valid YAML here: {}{hint}", quote(&said)),
-            )
+            (K::Syntax, none(), message)
         }
     }
 }

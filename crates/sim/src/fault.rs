@@ -2,21 +2,18 @@
 
 use std::fmt;
 
-/// How far past its range a joint may stay (degrees) for up to [`RANGE_DWELL_S`]: rapier's
-/// joint limits are constraints solved once per step, so a step of full activation against a
-/// stop overshoots it for a step or two (measured: the index PIP 17 degrees past its stop
-/// for one 1/144 s step when all index, thumb and wrist flexors switch on at once) before
-/// the limit pulls it back.
+/// How far past its range a joint may stay (degrees) for up to [`RANGE_DWELL_S`]. rapier's
+/// joint limits are constraints solved once per step, and the muscle forces enter each step
+/// explicitly, so a step of full activation against a stop overshoots it for a step or two
+/// before the limit pulls it back (measured: with every muscle switched fully on at t = 0,
+/// the middle DIP swings 124 degrees past its stop for one 1/144 s step; with the index,
+/// thumb and wrist flexors, the index PIP 17 degrees). A blown-up simulation stays out.
 pub const RANGE_TOLERANCE_DEG: f32 = 10.0;
 
 /// How long a joint may stay more than [`RANGE_TOLERANCE_DEG`] outside its range before the
-/// simulation counts as unstable (s): 50 ms, several steps at any frame rate, far longer
-/// than a limit's overshoot lasts and far shorter than any visible motion.
+/// simulation counts as unstable (s): 50 ms, seven steps at the default step and several at
+/// any frame rate, far longer than a stop's overshoot lasts.
 pub const RANGE_DWELL_S: f64 = 0.05;
-
-/// How far past its range a joint may go at all (degrees): further, even for one step, is
-/// no overshoot but a simulation that has blown up.
-pub const RANGE_BREAKDOWN_DEG: f32 = 90.0;
 
 /// The first thing found wrong in a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,8 +25,7 @@ pub enum Fault {
         body: usize,
     },
     /// A joint stayed more than [`RANGE_TOLERANCE_DEG`] outside its range for longer than
-    /// [`RANGE_DWELL_S`], or went more than [`RANGE_BREAKDOWN_DEG`] outside it (index in
-    /// `Model::joints` order).
+    /// [`RANGE_DWELL_S`] (index in `Model::joints` order).
     Joint {
         /// The joint.
         joint: usize,
@@ -67,7 +63,7 @@ impl Fault {
                 let (_, j) = model.joints().nth(joint).expect("joint index");
                 let [lo, hi] = j.range_deg;
                 format!(
-                    "joint `{}` is at {angle_deg:.1} degrees, outside its range [{lo}, {hi}] by more than {RANGE_TOLERANCE_DEG} degrees for over {} ms or by more than {RANGE_BREAKDOWN_DEG}",
+                    "joint `{}` is at {angle_deg:.1} degrees, more than {RANGE_TOLERANCE_DEG} degrees outside its range [{lo}, {hi}] for over {} ms",
                     j.name,
                     RANGE_DWELL_S * 1000.0
                 )

@@ -314,10 +314,10 @@ impl HandSim {
         })
     }
 
-    /// The first joint too far outside its range, at time `now`: more than the tolerance
-    /// for longer than the dwell, or more than the breakdown bound at all.
+    /// The first joint that has been more than the tolerance outside its range for longer
+    /// than the dwell, at time `now`.
     fn joint_fault(&mut self, now: f64) -> Option<Fault> {
-        use crate::fault::{RANGE_BREAKDOWN_DEG, RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
+        use crate::fault::{RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
         for (i, hinge) in self.hinges.iter().enumerate() {
             let angle = self.hinge_angle(hinge).to_degrees();
             let [lo, hi] = hinge.range_deg;
@@ -326,7 +326,7 @@ impl HandSim {
             // NaN counts as infinitely far outside.
             if !(excess <= RANGE_TOLERANCE_DEG) {
                 let start = *since.get_or_insert(now);
-                if !(excess <= RANGE_BREAKDOWN_DEG) || now - start > RANGE_DWELL_S {
+                if now - start > RANGE_DWELL_S {
                     return Some(Fault::Joint {
                         joint: i,
                         angle_deg: angle,

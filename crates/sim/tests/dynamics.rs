@@ -247,14 +247,14 @@ fn activation_dynamics_lag_excitation() {
         ..Default::default()
     };
     let m = model.muscle("mla011d").unwrap();
-    // Excitation 0 at t = 0, 1 from just after it until the end of the first frame, 0 from
-    // then on.
+    // Excitation 0 at t = 0, 1 from just after it until just after the first frame, 0 from
+    // then on (activation at a step's end follows the excitation there).
     let frame = 1.0 / 24.0;
     let tl = timeline(
         model,
         &[(
             "mla011d",
-            vec![(0.0, 0.0), (1e-5, 1.0), (frame - 1e-4, 1.0), (frame, 0.0)],
+            vec![(0.0, 0.0), (1e-5, 1.0), (frame + 1e-4, 1.0), (frame + 2e-4, 0.0)],
         )],
     );
     let mut sim = hand_sim::HandSim::new(
@@ -268,8 +268,8 @@ fn activation_dynamics_lag_excitation() {
     assert_eq!(sim.snapshot().muscles[m].activation, 0.0, "starts at u(0)");
     sim.step_frame().unwrap();
     let a1 = sim.snapshot().muscles[m].activation;
-    // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17, less the last step's fall.
-    assert!(a1 > 0.85 && a1 < 0.995, "{a1}");
+    // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17.
+    assert!(a1 > 0.95 && a1 < 0.995, "{a1}");
     sim.step_frame().unwrap();
     let a2 = sim.snapshot().muscles[m].activation;
     assert!(
