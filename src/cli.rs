@@ -45,6 +45,10 @@ pub struct RunArgs {
     /// The graphics API: auto (Vulkan, else GL through EGL), vulkan or gl.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
+    /// Use the first adapter whose name contains this (any case), e.g. `llvmpipe` for
+    /// lavapipe on a machine with a GPU; `hand-render adapters` lists the names.
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
     #[command(flatten)]
     pub model: ModelArgs,
 }

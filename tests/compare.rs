@@ -100,3 +100,46 @@ fn directories_are_compared_frame_by_frame() {
         Some(2)
     );
 }
+
+#[test]
+fn thresholds_must_be_numbers_between_0_and_1() {
+    let dir = Scratch::new("compare-thresholds");
+    let a = save(&dir, "a.png", 16, 16, gradient);
+    let b = save(&dir, "b.png", 16, 16, |x, y| {
+        let [r, g, _, a] = gradient(x, y);
+        [r, g, 0, a]
+    });
+    for bad in ["NaN", "nan", "-1", "-0.5", "1.5", "inf", "abc"] {
+        let arg = format!("--max-mean={bad}");
+        let out = hand_render(&[Path::new("compare"), &a, &b, Path::new(&arg)]);
+        assert_eq!(out.status.code(), Some(2), "{bad} must be refused");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--max-mean"), "{bad}: {err}");
+        let arg = format!("--max-p99={bad}");
+        let out = hand_render(&[Path::new("compare"), &a, &b, Path::new(&arg)]);
+        assert_eq!(out.status.code(), Some(2), "p99 {bad} must be refused");
+    }
+    // A p99 bound fails what the mean alone passes.
+    let out = hand_render(&[Path::new("compare"), &a, &b, Path::new("--max-mean=1"), Path::new("--max-p99=0.001")]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("DIFFERS"));
+}
+
+#[test]
+fn frames_the_reference_lacks_fail_the_comparison() {
+    let dir = Scratch::new("compare-extra");
+    for d in ["ref", "test"] {
+        std::fs::create_dir_all(dir.path(d)).unwrap();
+        for i in 0..2 {
+            save(&dir, &format!("{d}/frame_{i:04}.png"), 16, 16, gradient);
+        }
+    }
+    save(&dir, "test/frame_0002.png", 16, 16, gradient);
+    let out = hand_render(&[Path::new("compare"), &dir.path("ref"), &dir.path("test")]);
+    assert_eq!(out.status.code(), Some(1));
+    let report = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        report.contains("frame_0002.png: EXTRA") && report.contains("1 extra frames"),
+        "{report}"
+    );
+}

@@ -1,105 +1,131 @@
-//! Golden images: reference frames in `tests/golden/`, rendered afresh and compared with the
-//! FLIP perceptual metric (through `hand-render compare`, which CI users run the same way).
+//! Golden images: reference frames in `tests/golden/`, rendered afresh on lavapipe and
+//! compared with the FLIP perceptual metric (through `hand-render compare`, which CI users
+//! run the same way). One test per case, so one case can run alone
+//! (`cargo test --release --test golden rest_dorsal`).
 //!
-//! A missing reference fails the test. `HAND_RENDER_BLESS=1 cargo test --release --test golden`
-//! writes the references anew; on a failure the fresh frame and the difference heat map land
-//! in `target/golden-failures/`.
+//! The references are lavapipe's: every case renders with `--backend vulkan --adapter
+//! llvmpipe` and checks, from the run's own first line, that lavapipe drew it.
+//! A missing reference fails its test. `HAND_RENDER_GOLDEN_CREATE=1` writes the missing
+//! references (and leaves existing ones alone); `HAND_RENDER_GOLDEN_UPDATE=1` overwrites
+//! existing ones after an intended change of the picture. On a failure the fresh frame and
+//! the difference heat map land in `target/golden-failures/`, named after the case and the
+//! adapter.
 
 mod util;
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
-use util::{Scratch, hand_render, render};
+use util::{Scratch, hand_render};
 
-/// One golden case: its name, the scene, and the largest mean FLIP error accepted.
-struct Case {
-    name: &'static str,
-    scene: String,
-    max_mean: f32,
-}
+/// The adapter the references were rendered with.
+const REFERENCE_ADAPTER: &str = "llvmpipe";
+
+/// The largest mean and 99th-percentile FLIP errors a case accepts.
+const MAX_MEAN: &str = "0.01";
+const MAX_P99: &str = "0.25";
 
 fn rest(preset: &str) -> String {
     format!("duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: {preset}\n")
-}
-
-fn cases() -> Vec<Case> {
-    let mut cases: Vec<Case> = ["dorsal", "palmar", "radial", "ulnar", "three-quarter"]
-        .into_iter()
-        .map(|p| Case {
-            name: Box::leak(format!("rest_{p}").into_boxed_str()),
-            scene: rest(p),
-            max_mean: 0.01,
-        })
-        .collect();
-    cases.push(Case {
-        name: "index_flexion",
-        scene: "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
-                activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n"
-            .into(),
-        max_mean: 0.01,
-    });
-    cases.push(Case {
-        name: "wrist_flexion",
-        scene: "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: ulnar\n\
-                activations:\n  wrist.flexors: [[0.0, 0.0], [0.25, 1.0]]\n"
-            .into(),
-        max_mean: 0.01,
-    });
-    cases
 }
 
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-#[test]
-fn frames_match_the_golden_images() {
-    let bless = std::env::var_os("HAND_RENDER_BLESS").is_some();
-    let dir = Scratch::new("golden");
-    let failures = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/golden-failures");
-    let mut failed = Vec::new();
-    for case in cases() {
-        let frames = render(&dir, case.name, &case.scene);
-        let fresh = frames.last().unwrap();
-        let reference = golden_dir().join(format!("{}.png", case.name));
-        if bless {
-            std::fs::copy(fresh, &reference).unwrap();
-            continue;
-        }
-        assert!(
-            reference.exists(),
-            "no reference {}: run with HAND_RENDER_BLESS=1 to create it",
-            reference.display()
-        );
-        let diff = dir.path(&format!("{}-diff.png", case.name));
-        let max = case.max_mean.to_string();
-        let out = hand_render(&[
-            Path::new("compare"),
-            &reference,
-            fresh,
-            Path::new("--max-mean"),
-            Path::new(&max),
-            Path::new("--diff"),
-            &diff,
-        ]);
-        let report = String::from_utf8_lossy(&out.stdout).into_owned();
-        if out.status.code() != Some(0) {
-            std::fs::create_dir_all(&failures).unwrap();
-            std::fs::copy(fresh, failures.join(format!("{}-actual.png", case.name))).unwrap();
-            if diff.exists() {
-                std::fs::copy(&diff, failures.join(format!("{}-diff.png", case.name))).unwrap();
-            }
-            failed.push(format!(
-                "{}: {}{}",
-                case.name,
-                report.trim(),
-                String::from_utf8_lossy(&out.stderr)
-            ));
-        }
+fn flag(name: &str) -> bool {
+    std::env::var_os(name).is_some_and(|v| !v.is_empty() && v != "0")
+}
+
+/// Renders `scene`, checks the adapter, and compares its last frame with `name`'s reference.
+fn check(name: &str, scene: &str) {
+    let dir = Scratch::new(&format!("golden-{name}"));
+    let scene_path = dir.file(&format!("{name}.yaml"), scene);
+    let frames = dir.path("frames");
+    let out = Command::new(env!("CARGO_BIN_EXE_hand-render"))
+        .args([scene_path.as_os_str(), "-o".as_ref(), frames.as_os_str()])
+        .args(["--backend", "vulkan", "--adapter", REFERENCE_ADAPTER])
+        .env("NODEVICE_SELECT", "1")
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{name}: rendering failed: {log}");
+    let adapter = log
+        .lines()
+        .find_map(|l| l.strip_prefix("adapter: "))
+        .unwrap_or_else(|| panic!("{name}: the run did not name its adapter: {log}"));
+    assert!(
+        adapter.contains(REFERENCE_ADAPTER) && adapter.contains("Vulkan"),
+        "{name}: the references are lavapipe's, but {adapter} drew this frame"
+    );
+    let mut rendered: Vec<PathBuf> = std::fs::read_dir(&frames)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    rendered.sort();
+    let fresh = rendered.last().unwrap();
+    let reference = golden_dir().join(format!("{name}.png"));
+    let exists = reference.exists();
+    if (!exists && flag("HAND_RENDER_GOLDEN_CREATE")) || (exists && flag("HAND_RENDER_GOLDEN_UPDATE")) {
+        std::fs::copy(fresh, &reference).unwrap();
+        eprintln!("{name}: wrote {}", reference.display());
+        return;
     }
     assert!(
-        failed.is_empty(),
-        "golden images differ (see target/golden-failures/):\n{}",
-        failed.join("\n")
+        exists,
+        "no reference {}: run with HAND_RENDER_GOLDEN_CREATE=1 to create it",
+        reference.display()
     );
+    let diff = dir.path(&format!("{name}-diff.png"));
+    let out = hand_render(&[
+        Path::new("compare"),
+        &reference,
+        fresh,
+        Path::new("--max-mean"),
+        Path::new(MAX_MEAN),
+        Path::new("--max-p99"),
+        Path::new(MAX_P99),
+        Path::new("--diff"),
+        &diff,
+    ]);
+    if out.status.code() != Some(0) {
+        let failures = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/golden-failures");
+        std::fs::create_dir_all(&failures).unwrap();
+        let tag: String = adapter
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+            .collect();
+        std::fs::copy(fresh, failures.join(format!("{name}-{tag}-actual.png"))).unwrap();
+        if diff.exists() {
+            std::fs::copy(&diff, failures.join(format!("{name}-{tag}-diff.png"))).unwrap();
+        }
+        panic!(
+            "{name} differs from its golden image (see target/golden-failures/): {}{}",
+            String::from_utf8_lossy(&out.stdout).trim(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+macro_rules! golden {
+    ($($name:ident => $scene:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                check(stringify!($name), &$scene);
+            }
+        )*
+    };
+}
+
+golden! {
+    rest_dorsal => rest("dorsal");
+    rest_palmar => rest("palmar");
+    rest_radial => rest("radial");
+    rest_ulnar => rest("ulnar");
+    rest_three_quarter => rest("three-quarter");
+    index_flexion => "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
+        activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
+    wrist_flexion => "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: ulnar\n\
+        activations:\n  wrist.flexors: [[0.0, 0.0], [0.25, 1.0]]\n";
 }

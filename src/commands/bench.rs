@@ -40,6 +40,7 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
             frames_dir: Some(&dir),
             telemetry: None,
             backend,
+            adapter: None,
             quiet: true,
         };
         let Outcome::Complete(t) =

@@ -29,6 +29,8 @@ pub struct Outputs<'a> {
     pub telemetry: Option<&'a Path>,
     /// The graphics API.
     pub backend: BackendChoice,
+    /// Part of the adapter's name, to pick one.
+    pub adapter: Option<&'a str>,
     /// No progress output.
     pub quiet: bool,
 }
@@ -78,6 +80,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
         frames_dir,
         telemetry: args.telemetry.as_deref(),
         backend: args.backend.into(),
+        adapter: args.adapter.as_deref(),
         quiet: args.quiet,
     };
     let stop = StopRequest::listen()?;
@@ -245,7 +248,7 @@ impl FrameSink {
     /// then creates the output directory (clearing debris a killed run left there).
     fn new(dir: &Path, outputs: &Outputs, plan: &mut RunPlan) -> Result<Self> {
         let scene = plan.scene;
-        let gpu = Gpu::open(outputs.backend)?;
+        let gpu = Gpu::open(outputs.backend, outputs.adapter)?;
         let s = scene.render.settings;
         if let Err(e) = gpu.check_frame_size(s.width, s.height) {
             return Err(InputError::new(

@@ -46,6 +46,14 @@ pub enum RenderError {
          `apt-get install mesa-vulkan-drivers libvulkan1` (Vulkan, lavapipe) or `apt-get install libegl-mesa0` (GL)"
     )]
     NoAdapter(BackendChoice),
+    /// No adapter's name contains the asked-for name.
+    #[error("no graphics adapter's name contains `{name}`; found: {available}")]
+    NoMatchingAdapter {
+        /// The asked-for part of a name.
+        name: String,
+        /// The adapters there are.
+        available: String,
+    },
     /// The adapter refused a device.
     #[error("the graphics adapter refused a device")]
     Device(#[source] wgpu::RequestDeviceError),
@@ -119,20 +127,33 @@ pub struct Gpu {
 }
 
 impl Gpu {
-    /// Opens the first adapter of `choice`, preferring Vulkan under `Auto`, with the
-    /// adapter's own limits (not the downlevel defaults), so every frame size it can draw
-    /// is allowed. Validation and out-of-memory errors and a lost device are caught and
-    /// returned by [`Gpu::check`] instead of panicking.
-    pub fn open(choice: BackendChoice) -> Result<Self, RenderError> {
+    /// Opens the first adapter of `choice`, preferring Vulkan under `Auto`; with `name`,
+    /// the first whose name contains it (any case), so a machine with a GPU can still draw
+    /// with lavapipe (`--adapter llvmpipe`). The device gets the adapter's own limits (not
+    /// the downlevel defaults), so every frame size it can draw is allowed. Validation and
+    /// out-of-memory errors and a lost device are caught and returned by [`Gpu::check`]
+    /// instead of panicking.
+    pub fn open(choice: BackendChoice, name: Option<&str>) -> Result<Self, RenderError> {
         for &backends in choice.tries() {
             let instance = instance(backends);
-            let options = wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                force_fallback_adapter: false,
-                compatible_surface: None,
-                apply_limit_buckets: false,
+            let adapter = match name {
+                Some(name) => {
+                    let wanted = name.to_lowercase();
+                    pollster::block_on(instance.enumerate_adapters(backends))
+                        .into_iter()
+                        .find(|a| a.get_info().name.to_lowercase().contains(&wanted))
+                }
+                None => {
+                    let options = wgpu::RequestAdapterOptions {
+                        power_preference: wgpu::PowerPreference::HighPerformance,
+                        force_fallback_adapter: false,
+                        compatible_surface: None,
+                        apply_limit_buckets: false,
+                    };
+                    pollster::block_on(instance.request_adapter(&options)).ok()
+                }
             };
-            let Ok(adapter) = pollster::block_on(instance.request_adapter(&options)) else {
+            let Some(adapter) = adapter else {
                 continue;
             };
             let descriptor = wgpu::DeviceDescriptor {
@@ -165,7 +186,17 @@ impl Gpu {
                 failure,
             });
         }
-        Err(RenderError::NoAdapter(choice))
+        Err(match name {
+            Some(name) => RenderError::NoMatchingAdapter {
+                name: name.to_string(),
+                available: list_adapters()
+                    .iter()
+                    .map(|a| format!("{} ({})", a.name, a.backend))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            },
+            None => RenderError::NoAdapter(choice),
+        })
     }
 
     /// The adapter's name, backend and type.
