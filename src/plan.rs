@@ -42,8 +42,7 @@ impl<'a> RunPlan<'a> {
             scene.timeline.clone(),
         )
         .with_context(|| format!("{}", model.source.display()))?;
-        let hand =
-            HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
+        let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,
             model,

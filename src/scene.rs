@@ -119,7 +119,10 @@ impl Scene {
         };
         let frames = frame_count(duration, fps);
         if frames > MAX_FRAMES {
-            let at = raw.fps.as_ref().map_or(SourcePos::of(&raw.duration), SourcePos::of);
+            let at = raw
+                .fps
+                .as_ref()
+                .map_or(SourcePos::of(&raw.duration), SourcePos::of);
             return Err(err(
                 at,
                 "duration",

@@ -120,7 +120,13 @@ fn thresholds_must_be_numbers_between_0_and_1() {
         assert_eq!(out.status.code(), Some(2), "p99 {bad} must be refused");
     }
     // A p99 bound fails what the mean alone passes.
-    let out = hand_render(&[Path::new("compare"), &a, &b, Path::new("--max-mean=1"), Path::new("--max-p99=0.001")]);
+    let out = hand_render(&[
+        Path::new("compare"),
+        &a,
+        &b,
+        Path::new("--max-mean=1"),
+        Path::new("--max-p99=0.001"),
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stdout).contains("DIFFERS"));
 }

@@ -66,7 +66,9 @@ fn check(name: &str, scene: &str) {
     let fresh = rendered.last().unwrap();
     let reference = golden_dir().join(format!("{name}.png"));
     let exists = reference.exists();
-    if (!exists && flag("HAND_RENDER_GOLDEN_CREATE")) || (exists && flag("HAND_RENDER_GOLDEN_UPDATE")) {
+    if (!exists && flag("HAND_RENDER_GOLDEN_CREATE"))
+        || (exists && flag("HAND_RENDER_GOLDEN_UPDATE"))
+    {
         std::fs::copy(fresh, &reference).unwrap();
         eprintln!("{name}: wrote {}", reference.display());
         return;

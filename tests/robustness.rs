@@ -37,7 +37,11 @@ fn an_unstable_simulation_stops_after_the_last_good_frame() {
     let dir = Scratch::new("unstable");
     // A contractile stiffness 1e26 times the default flings the index finger apart.
     let model = edited_model(&dir, |t| {
-        t.replacen("  - id: mla011d\n", "  - id: mla011d\n    hill: {k_max: 1.0e30}\n", 1)
+        t.replacen(
+            "  - id: mla011d\n",
+            "  - id: mla011d\n    hill: {k_max: 1.0e30}\n",
+            1,
+        )
     });
     let scene = dir.file(
         "scene.yaml",
@@ -64,7 +68,10 @@ fn an_unstable_simulation_stops_after_the_last_good_frame() {
             && err.contains("telemetry ends at frame 0"),
         "{err}"
     );
-    assert!(err.contains("joint `") || err.contains("muscle `mla011d`") || err.contains("body `"), "{err}");
+    assert!(
+        err.contains("joint `") || err.contains("muscle `mla011d`") || err.contains("body `"),
+        "{err}"
+    );
     assert_eq!(files_in(&frames), vec!["frame_0000.png"]);
     let rows = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(rows.lines().count(), 2, "header and frame 0 only");
@@ -78,7 +85,10 @@ fn unsimulatable_inputs_are_rejected_before_any_work() {
     let cases = [
         ("gravity: [0, 0, -1e9]\n", "100 g"),
         ("gravity: [3e38, -3e38, -3e38]\n", "100 g"),
-        ("duration: 3600\nfps: 1000\n", "asks for 3600001 frames; at most 1000000"),
+        (
+            "duration: 3600\nfps: 1000\n",
+            "asks for 3600001 frames; at most 1000000",
+        ),
         ("duration: 1e12\n", "(0, 3600]"),
         ("duration: 1e300\n", "is not a duration"),
     ];
@@ -92,30 +102,50 @@ fn unsimulatable_inputs_are_rejected_before_any_work() {
         let out = hand_render(&[&scene, Path::new("-o"), &frames]);
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{text}: {err}");
-        assert!(err.contains("scene.yaml:") && err.contains(expected), "{text}: {err}");
+        assert!(
+            err.contains("scene.yaml:") && err.contains(expected),
+            "{text}: {err}"
+        );
         assert!(!frames.exists(), "{text}: nothing is written");
     }
     let model = edited_model(&dir, |t| {
-        t.replacen("at: [953.43, -1598.59, 89.20]", "at: [1e30, -1598.59, 89.20]", 1)
+        t.replacen(
+            "at: [953.43, -1598.59, 89.20]",
+            "at: [1e30, -1598.59, 89.20]",
+            1,
+        )
     });
     let scene = dir.file("scene.yaml", "duration: 1\n");
-    let out = hand_render(&[&scene, Path::new("--model"), &model, Path::new("-o"), &frames]);
+    let out = hand_render(&[
+        &scene,
+        Path::new("--model"),
+        &model,
+        Path::new("-o"),
+        &frames,
+    ]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("model.yaml:") && err.contains("within ±10000 mm"), "{err}");
+    assert!(
+        err.contains("model.yaml:") && err.contains("within ±10000 mm"),
+        "{err}"
+    );
     assert!(!frames.exists());
 }
 
 #[test]
 fn a_frame_too_large_for_the_adapter_names_the_largest_that_fits() {
     let dir = Scratch::new("huge-frame");
-    let scene = dir.file("scene.yaml", "duration: 0.1\nresolution: [40000, 40000]\nmsaa: 1\n");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 0.1\nresolution: [40000, 40000]\nmsaa: 1\n",
+    );
     let frames = dir.path("frames");
     let out = hand_render(&[&scene, Path::new("-o"), &frames, Path::new("-q")]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("scene.yaml:2:") && err.contains("the largest frame of this shape that fits is"),
+        err.contains("scene.yaml:2:")
+            && err.contains("the largest frame of this shape that fits is"),
         "{err}"
     );
     assert!(!err.contains("panicked"), "{err}");
@@ -128,37 +158,90 @@ fn telemetry_into_nodes_that_are_not_regular_files() {
     let scene = dir.file("scene.yaml", "duration: 0.25\nfps: 8\n");
     // A FIFO: read by a second process; it stays a FIFO.
     let fifo = dir.path("pipe");
-    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
     let reader = Command::new("cat")
         .arg(&fifo)
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    let out = hand_render(&[&scene, Path::new("--no-render"), Path::new("--telemetry"), &fifo]);
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &fifo,
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
     let read = reader.wait_with_output().unwrap();
     assert_eq!(String::from_utf8_lossy(&read.stdout).lines().count(), 4);
-    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
     assert!(!dir.path("pipe.partial").exists());
     // A symlink: the file it names is replaced, the link stays.
     let target = dir.file("real.csv", "old\n");
     let link = dir.path("link.csv");
     std::os::unix::fs::symlink("real.csv", &link).unwrap();
-    let out = hand_render(&[&scene, Path::new("--no-render"), Path::new("--telemetry"), &link]);
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &link,
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
-    assert!(std::fs::read_to_string(&target).unwrap().starts_with("frame,t,"));
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .starts_with("frame,t,")
+    );
     // /dev/null stays the null device.
-    let out = hand_render(&[&scene, Path::new("--no-render"), Path::new("--telemetry"), Path::new("/dev/null")]);
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        Path::new("/dev/null"),
+    ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
     // A full disk: the error names the file.
     if Path::new("/dev/full").exists() {
-        let out = hand_render(&[&scene, Path::new("--no-render"), Path::new("--telemetry"), Path::new("/dev/full")]);
+        let out = hand_render(&[
+            &scene,
+            Path::new("--no-render"),
+            Path::new("--telemetry"),
+            Path::new("/dev/full"),
+        ]);
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{err}");
-        assert!(err.contains("/dev/full") && err.contains("No space left"), "{err}");
-        assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device());
+        assert!(
+            err.contains("/dev/full") && err.contains("No space left"),
+            "{err}"
+        );
+        assert!(
+            std::fs::metadata("/dev/full")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
     }
 }
 
@@ -173,19 +256,34 @@ fn signalled(signal: &str, name: &str) -> (Scratch, std::process::Output) {
     );
     let frames = dir.path("frames");
     let csv = dir.file("t.csv", "previous telemetry\n");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hand-render"))
-        .args([scene.as_os_str(), "-o".as_ref(), frames.as_os_str(), "--telemetry".as_ref(), csv.as_os_str()])
+    let child = Command::new(env!("CARGO_BIN_EXE_hand-render"))
+        .args([
+            scene.as_os_str(),
+            "-o".as_ref(),
+            frames.as_os_str(),
+            "--telemetry".as_ref(),
+            csv.as_os_str(),
+        ])
         .env("NODEVICE_SELECT", "1")
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     let started = Instant::now();
     while !frames.join("frame_0003.png").exists() {
-        assert!(started.elapsed() < Duration::from_secs(120), "no frames appeared");
+        assert!(
+            started.elapsed() < Duration::from_secs(120),
+            "no frames appeared"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     let pid = child.id().to_string();
-    assert!(Command::new("kill").args([signal, &pid]).status().unwrap().success());
+    assert!(
+        Command::new("kill")
+            .args([signal, &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
     let out = child.wait_with_output().unwrap();
     (dir, out)
 }
@@ -193,16 +291,25 @@ fn signalled(signal: &str, name: &str) -> (Scratch, std::process::Output) {
 fn check_stopped(dir: &Scratch, out: &std::process::Output, code: i32, name: &str) {
     let err = stderr(out);
     assert_eq!(out.status.code(), Some(code), "{err}");
-    assert!(err.contains(&format!("stopped by {name} after ")) && err.contains("of 1441 frames"), "{err}");
+    assert!(
+        err.contains(&format!("stopped by {name} after ")) && err.contains("of 1441 frames"),
+        "{err}"
+    );
     let frames = files_in(&dir.path("frames"));
     assert!(frames.len() >= 4, "{frames:?}");
-    assert!(frames.iter().all(|f| f.ends_with(".png")), "no debris: {frames:?}");
+    assert!(
+        frames.iter().all(|f| f.ends_with(".png")),
+        "no debris: {frames:?}"
+    );
     // Every frame left is complete.
     for f in &frames {
         image::open(dir.path("frames").join(f)).unwrap();
     }
     assert!(!dir.path("t.csv.partial").exists());
-    assert_eq!(std::fs::read_to_string(dir.path("t.csv")).unwrap(), "previous telemetry\n");
+    assert_eq!(
+        std::fs::read_to_string(dir.path("t.csv")).unwrap(),
+        "previous telemetry\n"
+    );
 }
 
 #[test]
@@ -225,7 +332,10 @@ fn debris_of_a_killed_run_is_cleared_by_the_next() {
     std::fs::write(frames.join("frame_0007.png.partial"), b"half").unwrap();
     std::fs::write(frames.join("frame_0000.png.partial"), b"").unwrap();
     std::fs::write(frames.join("notes.txt.partial"), b"not ours").unwrap();
-    let scene = dir.file("scene.yaml", "duration: 0.1\nfps: 10\nresolution: [64, 36]\nmsaa: 1\n");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 0.1\nfps: 10\nresolution: [64, 36]\nmsaa: 1\n",
+    );
     let out = hand_render(&[&scene, Path::new("-o"), &frames, Path::new("-q")]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
@@ -237,9 +347,17 @@ fn debris_of_a_killed_run_is_cleared_by_the_next() {
 #[test]
 fn vulkan_runs_print_no_mesa_runtime_dir_warning() {
     let dir = Scratch::new("xdg");
-    let scene = dir.file("scene.yaml", "duration: 0.1\nfps: 10\nresolution: [64, 36]\nmsaa: 1\n");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 0.1\nfps: 10\nresolution: [64, 36]\nmsaa: 1\n",
+    );
     let out = Command::new(env!("CARGO_BIN_EXE_hand-render"))
-        .args([scene.as_os_str(), "-o".as_ref(), dir.path("f").as_os_str(), "-q".as_ref()])
+        .args([
+            scene.as_os_str(),
+            "-o".as_ref(),
+            dir.path("f").as_os_str(),
+            "-q".as_ref(),
+        ])
         .env_remove("XDG_RUNTIME_DIR")
         .env("NODEVICE_SELECT", "1")
         .output()
@@ -247,4 +365,44 @@ fn vulkan_runs_print_no_mesa_runtime_dir_warning() {
     let err = stderr(&out);
     assert!(out.status.success(), "{err}");
     assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
+}
+
+/// `tests/data/flex-24fps-reference.csv` is the telemetry of `flex-24fps.yaml` as the
+/// simulator gave it before its step was fixed at 1/144 s (6 substeps per frame then, at any
+/// frame rate): at 24 fps the joint angles must not have moved.
+#[test]
+fn the_24_fps_motion_is_unchanged_by_the_fixed_step() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let dir = Scratch::new("reference-24");
+    let csv = dir.path("t.csv");
+    let out = hand_render(&[
+        &data.join("flex-24fps.yaml"),
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &csv,
+        Path::new("-q"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let table = |text: &str| -> (Vec<String>, Vec<Vec<f64>>) {
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        (header, rows)
+    };
+    let (header, now) = table(&std::fs::read_to_string(&csv).unwrap());
+    let (old_header, before) =
+        table(&std::fs::read_to_string(data.join("flex-24fps-reference.csv")).unwrap());
+    assert_eq!(header, old_header);
+    assert_eq!(now.len(), before.len());
+    let mut worst = 0.0f64;
+    for (a, b) in now.iter().zip(&before) {
+        for (i, name) in header.iter().enumerate() {
+            if name.starts_with("q.") {
+                worst = worst.max((a[i] - b[i]).abs());
+            }
+        }
+    }
+    assert!(worst < 0.5, "joint angles moved by {worst} degrees");
 }

@@ -245,22 +245,70 @@ fn malformed_scenes_get_plain_errors() {
     let key = "k".repeat(2_000_000);
     let many = vec!["a"; 300_000].join(",");
     let cases: Vec<(String, &str, &str)> = vec![
-        ("duration: 1\nfps: [24]\n".into(), "`fps`", "found a list, expected a single value"),
-        ("duration: 1\nfps: {a: 1}\n".into(), "`fps`", "found a mapping"),
-        ("duration: abc\n".into(), "`duration`", "`abc` is not a number"),
-        ("duration: 1\nduration: 2\n".into(), "`duration`", "given twice"),
-        ("duration: 1\n---\nduration: 2\n".into(), "", "more than one YAML document"),
+        (
+            "duration: 1\nfps: [24]\n".into(),
+            "`fps`",
+            "found a list, expected a single value",
+        ),
+        (
+            "duration: 1\nfps: {a: 1}\n".into(),
+            "`fps`",
+            "found a mapping",
+        ),
+        (
+            "duration: abc\n".into(),
+            "`duration`",
+            "`abc` is not a number",
+        ),
+        (
+            "duration: 1\nduration: 2\n".into(),
+            "`duration`",
+            "given twice",
+        ),
+        (
+            "duration: 1\n---\nduration: 2\n".into(),
+            "",
+            "more than one YAML document",
+        ),
         ("fps: 3\n".into(), "`duration`", "missing field `duration`"),
-        ("duration: 1\nactivations:\n  index.flexors: [[0, 1, 3]]\n".into(), "`activations.index.flexors`", "has 3 items, expected a list of 2 numbers"),
-        ("duration: 1\nlocked: wrist.flexion\n".into(), "`locked`", "expected a list"),
+        (
+            "duration: 1\nactivations:\n  index.flexors: [[0, 1, 3]]\n".into(),
+            "`activations.index.flexors`",
+            "has 3 items, expected a list of 2 numbers",
+        ),
+        (
+            "duration: 1\nlocked: wrist.flexion\n".into(),
+            "`locked`",
+            "expected a list",
+        ),
         ("duration: 1\n\tfps: 3\n".into(), "", "not tabs"),
         ("".into(), "", "the file is empty"),
         ("duration: *a\n".into(), "`duration`", "anchor"),
-        ("duration: 1\nresolution: [-1, 5]\n".into(), "`resolution`", "whole number"),
-        ("duration: 1\ncollisions: maybe\n".into(), "`collisions`", "true or false"),
-        (format!("duration: 1\nbackground: \"{long}\"\n"), "`background`", "(50000 characters)"),
-        (format!("duration: 1\n{key}: 1\n"), "", "at most 1024 characters"),
-        (format!("duration: 1\nlocked: [{many}]\n"), "`locked`", "too large or too deeply nested"),
+        (
+            "duration: 1\nresolution: [-1, 5]\n".into(),
+            "`resolution`",
+            "whole number",
+        ),
+        (
+            "duration: 1\ncollisions: maybe\n".into(),
+            "`collisions`",
+            "true or false",
+        ),
+        (
+            format!("duration: 1\nbackground: \"{long}\"\n"),
+            "`background`",
+            "(50000 characters)",
+        ),
+        (
+            format!("duration: 1\n{key}: 1\n"),
+            "",
+            "at most 1024 characters",
+        ),
+        (
+            format!("duration: 1\nlocked: [{many}]\n"),
+            "`locked`",
+            "too large or too deeply nested",
+        ),
     ];
     for (i, (text, field, message)) in cases.iter().enumerate() {
         let dir = Scratch::new(&format!("malformed-{i}"));
@@ -270,10 +318,23 @@ fn malformed_scenes_get_plain_errors() {
         let shown = &err[..err.len().min(300)];
         assert_eq!(out.status.code(), Some(2), "case {i}: {shown}");
         assert!(err.contains("scene.yaml"), "case {i}: {shown}");
-        assert!(err.contains(field) && err.contains(message), "case {i}: {shown}");
+        assert!(
+            err.contains(field) && err.contains(message),
+            "case {i}: {shown}"
+        );
         assert!(err.len() < 600, "case {i}: {} bytes of error", err.len());
-        for internal in ["DuplicateKeyPolicy", "from_str_multiple", "budget breached", "Nodes {", "scalar", "mapping start"] {
-            assert!(!err.contains(internal), "case {i} leaks `{internal}`: {shown}");
+        for internal in [
+            "DuplicateKeyPolicy",
+            "from_str_multiple",
+            "budget breached",
+            "Nodes {",
+            "scalar",
+            "mapping start",
+        ] {
+            assert!(
+                !err.contains(internal),
+                "case {i} leaks `{internal}`: {shown}"
+            );
         }
     }
 }

@@ -74,14 +74,24 @@ fn png_names(dir: &Path) -> Result<Vec<std::ffi::OsString>> {
     Ok(names)
 }
 
+/// What to compare: (reference, test) pairs, and the test directory's PNGs that the
+/// reference lacks.
+struct Plan {
+    pairs: Vec<(PathBuf, PathBuf)>,
+    extra: Vec<String>,
+}
+
 /// The PNG pairs to compare: the two files, or the files of the same name in two
-/// directories; the second list holds the test directory's PNGs that the reference lacks.
-fn pairs(reference: &Path, test: &Path) -> Result<(Vec<(PathBuf, PathBuf)>, Vec<String>)> {
+/// directories.
+fn pairs(reference: &Path, test: &Path) -> Result<Plan> {
     if reference.is_dir() != test.is_dir() {
         bail!("compare two PNG files or two directories, not one of each");
     }
     if !reference.is_dir() {
-        return Ok((vec![(reference.to_path_buf(), test.to_path_buf())], vec![]));
+        return Ok(Plan {
+            pairs: vec![(reference.to_path_buf(), test.to_path_buf())],
+            extra: vec![],
+        });
     }
     let names = png_names(reference)?;
     if names.is_empty() {
@@ -100,7 +110,7 @@ fn pairs(reference: &Path, test: &Path) -> Result<(Vec<(PathBuf, PathBuf)>, Vec<
         .filter(|n| !names.contains(n))
         .map(|n| n.to_string_lossy().into_owned())
         .collect();
-    Ok((out, extra))
+    Ok(Plan { pairs: out, extra })
 }
 
 /// The thresholds a comparison passes within.
@@ -129,7 +139,7 @@ pub fn run(
 ) -> Result<ExitCode> {
     let mut worst: Option<(f32, image::RgbImage)> = None;
     let mut failed = 0;
-    let (pairs, extra) = pairs(reference, test)?;
+    let Plan { pairs, extra } = pairs(reference, test)?;
     for (r, t) in &pairs {
         let result = flip(&load(r)?, &load(t)?)
             .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;

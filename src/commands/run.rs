@@ -195,7 +195,12 @@ pub fn execute(
 }
 
 /// The error for a simulation that went unstable while stepping to `frame`.
-fn unstable(outputs: &Outputs, model: &hand_model::Model, frame: usize, fault: &SimFault) -> anyhow::Error {
+fn unstable(
+    outputs: &Outputs,
+    model: &hand_model::Model,
+    frame: usize,
+    fault: &SimFault,
+) -> anyhow::Error {
     let last = frame - 1;
     let kept = match outputs.frames_dir {
         Some(dir) => format!(

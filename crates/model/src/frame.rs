@@ -7,7 +7,9 @@ use crate::model::Model;
 
 /// The model lacks a joint that the hand's frame is read from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("the model has no joint `{0}`, which places the hand for cameras and generated bones (it needs wrist.flexion, middle.mcp, index.mcp and little.mcp)")]
+#[error(
+    "the model has no joint `{0}`, which places the hand for cameras and generated bones (it needs wrist.flexion, middle.mcp, index.mcp and little.mcp)"
+)]
 pub struct MissingJoint(pub &'static str);
 
 /// The wrist centre and three orthonormal anatomical directions.
@@ -26,7 +28,8 @@ pub struct HandFrame {
 impl HandFrame {
     /// The frame of `model`, or an error naming the joint it lacks.
     pub fn of(model: &Model) -> Result<Self, MissingJoint> {
-        let joint = |name: &'static str| model.joint(name).map(|(_, j)| j).ok_or(MissingJoint(name));
+        let joint =
+            |name: &'static str| model.joint(name).map(|(_, j)| j).ok_or(MissingJoint(name));
         let flex = joint("wrist.flexion")?;
         let centre = flex.position;
         let long = (joint("middle.mcp")?.position - centre).normalize();

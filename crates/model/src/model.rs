@@ -232,10 +232,19 @@ impl Builder<'_> {
     }
 
     /// An optional positive parameter (`peak_force`, `stiffness`), checked.
-    fn positive(&self, value: &Option<Spanned<f32>>, field: String, what: &str) -> Result<Option<f32>, InputError> {
+    fn positive(
+        &self,
+        value: &Option<Spanned<f32>>,
+        field: String,
+        what: &str,
+    ) -> Result<Option<f32>, InputError> {
         match value {
             Some(v) if !(v.value.is_finite() && v.value > 0.0) => Err(self
-                .err(v, field, format!("{} is not a {what}: give a finite number > 0", v.value))
+                .err(
+                    v,
+                    field,
+                    format!("{} is not a {what}: give a finite number > 0", v.value),
+                )
                 .kind(InputErrorKind::OutOfRange)),
             Some(v) => Ok(Some(v.value)),
             None => Ok(None),

@@ -243,7 +243,11 @@ impl Gpu {
         Err(RenderError::FrameTooLarge {
             width,
             height,
-            adapter: format!("{}, {:?}", self.adapter.get_info().name, self.adapter.get_info().backend),
+            adapter: format!(
+                "{}, {:?}",
+                self.adapter.get_info().name,
+                self.adapter.get_info().backend
+            ),
             reason,
             fit_width: ((w * scale).floor() as u32).max(1),
             fit_height: ((h * scale).floor() as u32).max(1),

@@ -9,7 +9,7 @@ fn main() {
     let model = hand_model::default_model().expect("model");
     let meshes = hand_model::load_meshes(&model).expect("meshes");
     let params = SimParams::default();
-    // Every muscle at 0.3: all forces computed and applied in every substep.
+    // Every muscle at 0.3: all forces computed and applied in every physics step.
     let mut timeline = Timeline::new(model.muscles.len());
     for m in 0..model.muscles.len() {
         timeline.set_direct(m, Track::new(vec![(0.0, 0.3)]));

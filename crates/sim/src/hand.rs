@@ -66,7 +66,7 @@ struct PathMeasure {
     rate: f32,
 }
 
-/// Per-substep buffers, kept apart from the state and reused to avoid allocation.
+/// Per-step buffers, kept apart from the state and reused to avoid allocation.
 #[derive(Default)]
 struct Scratch {
     /// Every muscle's measured path.
@@ -205,7 +205,10 @@ impl HandSim {
         if let Some(fault) = sim.muscle_fault() {
             return Err(SimError::new(
                 SimErrorKind::Unstable,
-                format!("the rest pose cannot be simulated: {}", fault.describe(model)),
+                format!(
+                    "the rest pose cannot be simulated: {}",
+                    fault.describe(model)
+                ),
             ));
         }
         Ok(sim)
@@ -264,7 +267,8 @@ impl HandSim {
                     what,
                 });
             }
-            self.timeline.excitations_at(step_end as f32, &mut self.excitation);
+            self.timeline
+                .excitations_at(step_end as f32, &mut self.excitation);
             self.activation.advance(&self.excitation, dt);
         }
         self.frames += 1;
@@ -324,7 +328,7 @@ impl HandSim {
             let excess = (lo - angle).max(angle - hi);
             let since = &mut self.outside_since[i];
             // NaN counts as infinitely far outside.
-            if !(excess <= RANGE_TOLERANCE_DEG) {
+            if excess.is_nan() || excess > RANGE_TOLERANCE_DEG {
                 let start = *since.get_or_insert(now);
                 if now - start > RANGE_DWELL_S {
                     return Some(Fault::Joint {

@@ -5,7 +5,7 @@
 /// Bone-only segment masses are grams, and the muscles pull with tens to hundreds of newtons,
 /// so a hinge is a stiff, heavily damped system. Its passive spring and damper are the
 /// multibody joint's own, integrated implicitly in generalized coordinates, which keeps it
-/// stable at a few substeps per frame.
+/// stable at a few steps per frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimParams {
     /// The longest physics step (s). Each output frame is split into the fewest equal steps

@@ -25,11 +25,13 @@ impl Track {
         for w in self.keys.windows(2) {
             let ((ta, va), (tb, vb)) = (w[0], w[1]);
             if t <= tb {
-                return if tb > ta {
-                    va + (vb - va) * (t - ta) / (tb - ta)
-                } else {
-                    vb
-                };
+                if tb <= ta {
+                    return vb;
+                }
+                // The weighted form hits both ends exactly (s = 0 gives va, s = 1 gives vb),
+                // and the clamp keeps rounding from stepping outside the two keys.
+                let s = (t - ta) / (tb - ta);
+                return ((1.0 - s) * va + s * vb).clamp(va.min(vb), va.max(vb));
             }
         }
         self.keys[self.keys.len() - 1].1
@@ -123,5 +125,62 @@ mod tests {
         let mut out = [0.0; 2];
         tl.excitations_at(0.0, &mut out);
         assert_eq!(out, [0.9, 0.6]);
+    }
+}
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed};
+
+    /// Keys at strictly increasing times in [0, 10] s with values in [0, 1].
+    fn keys() -> impl Strategy<Value = Vec<(f32, f32)>> {
+        proptest::collection::vec((0.001f32..1.0, 0.0f32..=1.0), 1..12).prop_map(|steps| {
+            let mut t = 0.0;
+            steps
+                .into_iter()
+                .map(|(dt, v)| {
+                    let key = (t, v);
+                    t += dt;
+                    key
+                })
+                .collect()
+        })
+    }
+
+    proptest! {
+        #![proptest_config(Config {
+            cases: 2000,
+            rng_seed: RngSeed::Fixed(0x68616e64),
+            failure_persistence: None,
+            ..Config::default()
+        })]
+
+        #[test]
+        fn values_stay_within_the_keyframes_range(keys in keys(), t in -1.0f32..12.0) {
+            let lo = keys.iter().map(|k| k.1).fold(f32::INFINITY, f32::min);
+            let hi = keys.iter().map(|k| k.1).fold(f32::NEG_INFINITY, f32::max);
+            let v = Track::new(keys).value_at(t);
+            prop_assert!(v >= lo && v <= hi, "{v} outside [{lo}, {hi}]");
+        }
+
+        #[test]
+        fn keyframe_times_are_hit_exactly(keys in keys()) {
+            let track = Track::new(keys.clone());
+            for (t, v) in keys {
+                prop_assert_eq!(track.value_at(t), v);
+            }
+        }
+
+        #[test]
+        fn values_between_two_keys_lie_between_them(keys in keys(), s in 0.0f32..=1.0) {
+            let track = Track::new(keys.clone());
+            for w in keys.windows(2) {
+                let ((ta, va), (tb, vb)) = (w[0], w[1]);
+                let v = track.value_at(ta + s * (tb - ta));
+                prop_assert!(v >= va.min(vb) && v <= va.max(vb));
+            }
+        }
     }
 }

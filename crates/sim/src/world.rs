@@ -54,7 +54,7 @@ impl World {
             length_unit: 1000.0,
             ..IntegrationParameters::default()
         };
-        // One solver iteration per substep: with the springs implicit, more iterations only
+        // One solver iteration per step: with the springs implicit, more iterations only
         // re-apply the explicit muscle forces in rapier's internal substeps, and under full
         // co-activation they let the wrist overshoot its stops by 3-15 degrees (measured).
         params.num_solver_iterations = 1;
@@ -219,7 +219,7 @@ impl World {
         );
     }
 
-    /// Advances one substep.
+    /// Advances one physics step.
     pub fn step(&mut self) {
         self.pipeline.step(
             self.gravity,

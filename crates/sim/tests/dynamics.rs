@@ -254,7 +254,12 @@ fn activation_dynamics_lag_excitation() {
         model,
         &[(
             "mla011d",
-            vec![(0.0, 0.0), (1e-5, 1.0), (frame + 1e-4, 1.0), (frame + 2e-4, 0.0)],
+            vec![
+                (0.0, 0.0),
+                (1e-5, 1.0),
+                (frame + 1e-4, 1.0),
+                (frame + 2e-4, 0.0),
+            ],
         )],
     );
     let mut sim = hand_sim::HandSim::new(

@@ -59,7 +59,10 @@ fn steps_never_exceed_the_maximum_and_fill_the_frame() {
     for fps in [0.5, 2.0, 5.0, 24.0, 25.0, 60.0, 144.0, 240.0, 1000.0] {
         let steps = params.steps_per_frame(1.0 / fps);
         let step = 1.0 / fps / f64::from(steps);
-        assert!(step <= f64::from(params.max_step) * (1.0 + 1e-6), "{fps}: {step}");
+        assert!(
+            step <= f64::from(params.max_step) * (1.0 + 1e-6),
+            "{fps}: {step}"
+        );
         // The fewest such steps: one fewer would be too long.
         if steps > 1 {
             assert!(1.0 / fps / f64::from(steps - 1) > f64::from(params.max_step));
@@ -99,13 +102,21 @@ fn snapshots_report_activation_at_the_frame_time() {
         tl,
     )
     .unwrap();
-    assert_eq!(sim.snapshot().muscles[m].activation, 1.0, "frame 0 at t = 0");
+    assert_eq!(
+        sim.snapshot().muscles[m].activation,
+        1.0,
+        "frame 0 at t = 0"
+    );
     for _ in 0..24 {
         sim.step_frame().unwrap();
     }
     let s = sim.snapshot();
     assert!((f64::from(s.time) - 1.0).abs() < 1e-6);
-    assert!((s.muscles[m].activation - 0.5).abs() < 1e-5, "{}", s.muscles[m].activation);
+    assert!(
+        (s.muscles[m].activation - 0.5).abs() < 1e-5,
+        "{}",
+        s.muscles[m].activation
+    );
 }
 
 #[test]
@@ -151,7 +162,10 @@ fn models_without_default_parameters_must_give_them() {
     )
     .err()
     .expect("no peak force");
-    assert!(err.message.contains("my_muscle") && err.message.contains("peak_force"), "{err}");
+    assert!(
+        err.message.contains("my_muscle") && err.message.contains("peak_force"),
+        "{err}"
+    );
     model.muscles[0].peak_force = Some(80.0);
     let ok = HandSim::new(
         &model,
@@ -161,7 +175,11 @@ fn models_without_default_parameters_must_give_them() {
         hand_sim::Timeline::new(model.muscles.len()),
     );
     assert!(ok.is_ok());
-    let body = model.bodies.iter().position(|b| !b.joints.is_empty()).unwrap();
+    let body = model
+        .bodies
+        .iter()
+        .position(|b| !b.joints.is_empty())
+        .unwrap();
     model.bodies[body].joints[0].name = "my.joint".into();
     let err = HandSim::new(
         &model,
@@ -172,7 +190,10 @@ fn models_without_default_parameters_must_give_them() {
     )
     .err()
     .expect("no stiffness");
-    assert!(err.message.contains("my.joint") && err.message.contains("stiffness"), "{err}");
+    assert!(
+        err.message.contains("my.joint") && err.message.contains("stiffness"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -192,6 +213,12 @@ fn a_huge_collision_cloud_is_thinned_to_the_bound_and_keeps_its_extent() {
     assert!(thin.len() <= hand_sim::MAX_HULL_POINTS, "{}", thin.len());
     assert!(thin.len() > 500);
     // Every kept point is on the sphere, and the box is kept to within a grid cell.
-    let (lo, hi) = thin.iter().fold((glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY), |(a, b), p| (a.min(*p), b.max(*p)));
-    assert!(lo.max_element() < -9.0 && hi.min_element() > 9.0, "{lo} {hi}");
+    let (lo, hi) = thin.iter().fold(
+        (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY),
+        |(a, b), p| (a.min(*p), b.max(*p)),
+    );
+    assert!(
+        lo.max_element() < -9.0 && hi.min_element() > 9.0,
+        "{lo} {hi}"
+    );
 }

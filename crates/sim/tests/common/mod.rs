@@ -67,8 +67,14 @@ pub fn run_with(
     seconds: f32,
 ) -> Vec<hand_sim::PoseSnapshot> {
     let (model, meshes) = hand();
-    let mut sim =
-        HandSim::new(model, meshes, &SimParams::default(), options, timeline.clone()).unwrap();
+    let mut sim = HandSim::new(
+        model,
+        meshes,
+        &SimParams::default(),
+        options,
+        timeline.clone(),
+    )
+    .unwrap();
     let frames = (f64::from(seconds) * options.fps).round() as usize;
     let mut out = vec![sim.snapshot()];
     for _ in 0..frames {
