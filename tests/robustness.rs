@@ -152,6 +152,21 @@ fn a_frame_too_large_for_the_adapter_names_the_largest_that_fits() {
     assert!(!frames.exists());
 }
 
+/// Simulates `scene` with its telemetry written to `target`.
+fn telemetry_to(scene: &Path, target: &Path) -> std::process::Output {
+    hand_render(&[
+        scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        target,
+    ])
+}
+
+/// What kind of node `path` is, without following a symlink.
+fn node(path: &Path) -> std::fs::FileType {
+    std::fs::symlink_metadata(path).unwrap().file_type()
+}
+
 #[test]
 fn telemetry_into_nodes_that_are_not_regular_files() {
     let dir = Scratch::new("nodes");
@@ -170,78 +185,38 @@ fn telemetry_into_nodes_that_are_not_regular_files() {
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    let out = hand_render(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("--telemetry"),
-        &fifo,
-    ]);
+    let out = telemetry_to(&scene, &fifo);
     assert!(out.status.success(), "{}", stderr(&out));
     let read = reader.wait_with_output().unwrap();
     assert_eq!(String::from_utf8_lossy(&read.stdout).lines().count(), 4);
-    assert!(
-        std::fs::symlink_metadata(&fifo)
-            .unwrap()
-            .file_type()
-            .is_fifo()
-    );
+    assert!(node(&fifo).is_fifo());
     assert!(!dir.path("pipe.partial").exists());
     // A symlink: the file it names is replaced, the link stays.
     let target = dir.file("real.csv", "old\n");
     let link = dir.path("link.csv");
     std::os::unix::fs::symlink("real.csv", &link).unwrap();
-    let out = hand_render(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("--telemetry"),
-        &link,
-    ]);
+    let out = telemetry_to(&scene, &link);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(
-        std::fs::symlink_metadata(&link)
-            .unwrap()
-            .file_type()
-            .is_symlink()
-    );
+    assert!(node(&link).is_symlink());
     assert!(
         std::fs::read_to_string(&target)
             .unwrap()
             .starts_with("frame,t,")
     );
     // /dev/null stays the null device.
-    let out = hand_render(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("--telemetry"),
-        Path::new("/dev/null"),
-    ]);
+    let out = telemetry_to(&scene, Path::new("/dev/null"));
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(
-        std::fs::metadata("/dev/null")
-            .unwrap()
-            .file_type()
-            .is_char_device()
-    );
+    assert!(node(Path::new("/dev/null")).is_char_device());
     // A full disk: the error names the file.
     if Path::new("/dev/full").exists() {
-        let out = hand_render(&[
-            &scene,
-            Path::new("--no-render"),
-            Path::new("--telemetry"),
-            Path::new("/dev/full"),
-        ]);
+        let out = telemetry_to(&scene, Path::new("/dev/full"));
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(
             err.contains("/dev/full") && err.contains("No space left"),
             "{err}"
         );
-        assert!(
-            std::fs::metadata("/dev/full")
-                .unwrap()
-                .file_type()
-                .is_char_device()
-        );
+        assert!(node(Path::new("/dev/full")).is_char_device());
     }
 }
 

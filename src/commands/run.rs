@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use hand_model::InputError;
 use hand_model::diagnostic::InputErrorKind;
-use hand_render_gpu::{BackendChoice, CameraTrack, Gpu, HandGeometry, Renderer};
+use hand_render_gpu::{BackendChoice, CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
 use hand_sim::{PoseSnapshot, SimFault};
 
 use crate::cli::RunArgs;
@@ -255,21 +255,23 @@ impl FrameSink {
         let scene = plan.scene;
         let gpu = Gpu::open(outputs.backend, outputs.adapter)?;
         let s = scene.render.settings;
-        if let Err(e) = gpu.check_frame_size(s.width, s.height) {
-            return Err(InputError::new(
-                outputs.scene_path,
-                scene.render.resolution_at,
-                "resolution",
-                e.to_string(),
-            )
-            .kind(InputErrorKind::Limit)
-            .into());
-        }
         let info = gpu.summary();
         let adapter = format!("{} ({})", info.name, info.backend);
         let geometry = HandGeometry::new(plan.model, std::mem::take(&mut plan.meshes));
         let framing = plan.framing(geometry.rest_bounds());
-        let renderer = Renderer::new(gpu, geometry, s)?;
+        // Only the adapter knows its limits: a frame too large for it is the scene's
+        // `resolution` error.
+        let renderer = Renderer::new(gpu, geometry, s).map_err(|e| match e {
+            too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
+                outputs.scene_path,
+                scene.render.resolution_at,
+                "resolution",
+                too_large.to_string(),
+            )
+            .kind(InputErrorKind::Limit)
+            .into(),
+            other => anyhow::Error::from(other),
+        })?;
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
         remove_stale_partials(dir, is_frame_name);

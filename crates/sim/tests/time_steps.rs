@@ -148,48 +148,38 @@ fn a_blown_up_simulation_is_a_fault_naming_what_went_wrong() {
     }
 }
 
-#[test]
-fn models_without_default_parameters_must_give_them() {
-    let (base, meshes) = hand();
-    let mut model = base.clone();
-    model.muscles[0].id = "my_muscle".into();
-    let err = HandSim::new(
-        &model,
+/// Builds a simulator of `model` with an idle timeline.
+fn build(model: &hand_model::Model) -> Result<HandSim, hand_sim::SimError> {
+    let (_, meshes) = hand();
+    let idle = hand_sim::Timeline::new(model.muscles.len());
+    HandSim::new(
+        model,
         meshes,
         &SimParams::default(),
         &SimOptions::default(),
-        hand_sim::Timeline::new(model.muscles.len()),
+        idle,
     )
-    .err()
-    .expect("no peak force");
+}
+
+#[test]
+fn models_without_default_parameters_must_give_them() {
+    let (base, _) = hand();
+    let mut model = base.clone();
+    model.muscles[0].id = "my_muscle".into();
+    let err = build(&model).err().expect("no peak force");
     assert!(
         err.message.contains("my_muscle") && err.message.contains("peak_force"),
         "{err}"
     );
     model.muscles[0].peak_force = Some(80.0);
-    let ok = HandSim::new(
-        &model,
-        meshes,
-        &SimParams::default(),
-        &SimOptions::default(),
-        hand_sim::Timeline::new(model.muscles.len()),
-    );
-    assert!(ok.is_ok());
+    assert!(build(&model).is_ok());
     let body = model
         .bodies
         .iter()
         .position(|b| !b.joints.is_empty())
         .unwrap();
     model.bodies[body].joints[0].name = "my.joint".into();
-    let err = HandSim::new(
-        &model,
-        meshes,
-        &SimParams::default(),
-        &SimOptions::default(),
-        hand_sim::Timeline::new(model.muscles.len()),
-    )
-    .err()
-    .expect("no stiffness");
+    let err = build(&model).err().expect("no stiffness");
     assert!(
         err.message.contains("my.joint") && err.message.contains("stiffness"),
         "{err}"
