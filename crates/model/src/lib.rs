@@ -21,6 +21,7 @@ pub mod mass;
 pub mod mesh;
 mod model;
 pub mod pose;
+pub mod poses;
 pub mod schema;
 pub mod spline;
 

@@ -43,6 +43,29 @@ impl ActivationState {
         }
     }
 
+    /// Sets muscle `i`'s activation.
+    pub fn set(&mut self, i: usize, a: f32) {
+        self.activation[i] = a.clamp(0.0, 1.0);
+    }
+
+    /// Whether activation follows excitation with a lag.
+    pub fn has_dynamics(&self) -> bool {
+        self.dynamics
+    }
+
+    /// The excitation in [0, 1] that brings muscle `i`'s activation as close to `target` as
+    /// one step of `dt` can: the first-order response inverted, clamped (the target itself
+    /// without dynamics).
+    pub fn excitation_towards(&self, i: usize, target: f32, dt: f32) -> f32 {
+        if !self.dynamics {
+            return target.clamp(0.0, 1.0);
+        }
+        let a = self.activation[i];
+        let tau = if target > a { self.rise } else { self.fall };
+        let decay = (-dt / tau).exp();
+        ((target - a * decay) / (1.0 - decay)).clamp(0.0, 1.0)
+    }
+
     /// The activation of muscle `i`.
     pub fn activation(&self, i: usize) -> f32 {
         self.activation[i]

@@ -14,6 +14,8 @@ use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
 use crate::timeline::Timeline;
 use crate::world::{HingeReadout, NEWTON, World};
+
+mod tracking;
 use crate::{SimError, SimErrorKind};
 
 /// How a scene sets the hand up.
@@ -100,6 +102,12 @@ pub struct HandSim {
     excitation: Vec<f32>,
     /// Per hinge, since when it has been more than the tolerance outside its range (s).
     outside_since: Vec<Option<f64>>,
+    /// Per hinge, per model body: whether the hinge moves the body.
+    hinge_moves: Vec<Vec<bool>>,
+    /// Per hinge: the rest-pose inertia about its axis of everything it moves (kg mm^2).
+    hinge_inertia: Vec<f32>,
+    /// The pose controller, when the scene keys target poses.
+    tracking: Option<tracking::Tracking>,
 }
 
 impl HandSim {
@@ -198,8 +206,27 @@ impl HandSim {
             timeline,
             excitation,
             outside_since: Vec::new(),
+            hinge_moves: Vec::new(),
+            hinge_inertia: Vec::new(),
+            tracking: None,
         };
         sim.outside_since = vec![None; sim.hinges.len()];
+        for (hinge, (_, joint)) in sim.hinges.iter().zip(model.joints()) {
+            let moves: Vec<bool> = (0..model.bodies.len())
+                .map(|c| model.is_ancestor(hinge.body, c))
+                .collect();
+            let inertia = masses
+                .iter()
+                .zip(&moves)
+                .filter(|(_, m)| **m)
+                .map(|(b, _)| {
+                    let lever = joint.axis.cross(b.centre - joint.position);
+                    b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
+                })
+                .sum();
+            sim.hinge_moves.push(moves);
+            sim.hinge_inertia.push(inertia);
+        }
         sim.measure_muscles();
         sim.pull_muscles();
         if let Some(fault) = sim.muscle_fault() {
@@ -249,6 +276,10 @@ impl HandSim {
             if let Some(what) = self.muscle_fault() {
                 return Err(fault(what));
             }
+            if self.tracking.is_some() {
+                self.control(step_start, dt);
+                self.pull_muscles();
+            }
             self.apply_muscle_forces();
             self.world.step();
             for &h in &self.handles {
@@ -269,6 +300,11 @@ impl HandSim {
             }
             self.timeline
                 .excitations_at(step_end as f32, &mut self.excitation);
+            if let Some(t) = &self.tracking {
+                for (&m, &u) in t.controlled().iter().zip(&t.excitation) {
+                    self.excitation[m] = u;
+                }
+            }
             self.activation.advance(&self.excitation, dt);
         }
         self.frames += 1;

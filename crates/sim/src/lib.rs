@@ -8,12 +8,14 @@
 
 mod activation;
 mod collision;
+pub mod control;
 pub mod fault;
 mod hand;
 pub mod hill;
 pub mod params;
 pub mod peak_forces;
 mod snapshot;
+pub mod targets;
 pub mod timeline;
 pub mod virtual_work;
 mod world;
@@ -22,7 +24,9 @@ pub use collision::{MAX_HULL_POINTS, collision_shape_points, thin_for_hull};
 pub use fault::{Fault, SimFault};
 pub use hand::{HandSim, SimOptions, hill_params};
 pub use params::SimParams;
+pub use control::ControlParams;
 pub use snapshot::{MuscleState, PoseSnapshot};
+pub use targets::{PoseTargets, Target, TargetTrack};
 pub use timeline::{Timeline, Track};
 
 /// Why a simulation could not be set up.

@@ -69,6 +69,11 @@ impl Timeline {
         self.drives.len()
     }
 
+    /// Whether the timeline sets `muscle`'s excitation (directly or through a group).
+    pub fn drives(&self, muscle: usize) -> bool {
+        !matches!(self.drives[muscle], Drive::Off)
+    }
+
     /// Whether it drives no muscle at all.
     pub fn is_empty(&self) -> bool {
         self.drives.is_empty()

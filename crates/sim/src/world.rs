@@ -43,6 +43,16 @@ pub struct HingeReadout {
     pub axis: Vec3,
     /// Its range of motion (degrees from rest).
     pub range_deg: [f32; 2],
+    /// The model body whose joint it is (the wrist's two hinges both belong to the palm).
+    pub body: usize,
+    /// The pivot in the child's frame.
+    pub anchor: Vec3,
+    /// Passive stiffness (rapier units, kg mm^2 / s^2 per rad); 0 when locked.
+    pub stiffness: f32,
+    /// Passive damping (kg mm^2 / s per rad/s); 0 when locked.
+    pub damping: f32,
+    /// Held fixed by the scene.
+    pub locked: bool,
 }
 
 impl World {
@@ -132,7 +142,9 @@ impl World {
                     (self.add_link(pivot, params.wrist_link_mass), pivot)
                 };
                 let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
-                let data: GenericJoint = if locked.contains(&joint.name) {
+                let is_locked = locked.contains(&joint.name);
+                let mut stiffness = 0.0;
+                let data: GenericJoint = if is_locked {
                     FixedJointBuilder::new()
                         .local_anchor1(a1)
                         .local_anchor2(a2)
@@ -140,7 +152,7 @@ impl World {
                         .into()
                 } else {
                     let [lo, hi] = joint.range_deg.map(f32::to_radians);
-                    let stiffness = joint
+                    stiffness = joint
                         .stiffness
                         .or_else(|| params.stiffness.for_joint(&joint.name))
                         .ok_or_else(|| {
@@ -151,8 +163,9 @@ impl World {
                                     joint.name
                                 ),
                             )
-                        })?;
-                    springs.push((child_handle, stiffness * NEWTON));
+                        })?
+                        * NEWTON;
+                    springs.push((child_handle, stiffness));
                     RevoluteJointBuilder::new(joint.axis)
                         .local_anchor1(a1)
                         .local_anchor2(a2)
@@ -173,6 +186,11 @@ impl World {
                     child: child_handle,
                     axis: joint.axis,
                     range_deg: joint.range_deg,
+                    body: i,
+                    anchor: a2,
+                    stiffness,
+                    damping: stiffness * params.damping_time,
+                    locked: is_locked,
                 });
                 (parent_handle, parent_centre) = (child_handle, child_centre);
             }
@@ -217,6 +235,11 @@ impl World {
             &mut self.colliders,
             &mut self.bodies,
         );
+    }
+
+    /// Gravity (mm/s^2).
+    pub fn gravity(&self) -> Vec3 {
+        self.gravity
     }
 
     /// Advances one physics step.

@@ -1,0 +1,147 @@
+//! Named poses: target joint angles by name (`fist`, `point` ...), for pose-keyed scenes.
+//!
+//! A pose file maps each pose name to a map of joint name to degrees (the telemetry's signs:
+//! positive flexes or deviates radially). Joints a pose leaves out are at rest (0).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use serde_saphyr::Spanned;
+
+use crate::diagnostic::{InputError, InputErrorKind, SourcePos, parse_yaml, quote, suggestion};
+use crate::model::Model;
+
+/// The pose file as written.
+type PoseFile = HashMap<Spanned<String>, JointAngles>;
+
+/// A pose as written: joint name -> degrees.
+pub type JointAngles = HashMap<Spanned<String>, Spanned<f32>>;
+
+/// The built-in pose library (`assets/hand/poses.yaml`).
+const DEFAULT_POSES_YAML: &str = include_str!("../../../assets/hand/poses.yaml");
+
+/// The name the built-in pose library goes by in messages.
+pub const DEFAULT_POSES_LABEL: &str = "<built-in poses assets/hand/poses.yaml>";
+
+/// One named pose: every joint's target, degrees, in `Model::joints` order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedPose {
+    /// Its name.
+    pub name: String,
+    /// Target angle of each joint (degrees).
+    pub angles_deg: Vec<f32>,
+}
+
+/// A set of named poses, checked against a model.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PoseLibrary {
+    /// The poses, in name order.
+    pub poses: Vec<NamedPose>,
+}
+
+impl PoseLibrary {
+    /// The built-in library, checked against `model`.
+    pub fn built_in(model: &Model) -> Result<Self, InputError> {
+        let mut library = Self::default();
+        library.add_yaml(Path::new(DEFAULT_POSES_LABEL), DEFAULT_POSES_YAML, model)?;
+        Ok(library)
+    }
+
+    /// The pose called `name`.
+    pub fn get(&self, name: &str) -> Option<&NamedPose> {
+        self.poses.iter().find(|p| p.name == name)
+    }
+
+    /// The names, for messages.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.poses.iter().map(|p| p.name.as_str())
+    }
+
+    /// Adds (or replaces) the poses of a pose file's `text`, read from `file`.
+    pub fn add_yaml(&mut self, file: &Path, text: &str, model: &Model) -> Result<(), InputError> {
+        let raw: PoseFile = parse_yaml(file, text)?;
+        let mut entries: Vec<_> = raw.iter().collect();
+        // File order, so the first error reported is the first in the file.
+        entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
+        for (name, joints) in entries {
+            let pose = pose_from_map(file, &name.value, name.value.as_str(), joints, model)?;
+            self.insert(pose);
+        }
+        Ok(())
+    }
+
+    /// Adds (or replaces) one pose.
+    pub fn insert(&mut self, pose: NamedPose) {
+        match self.poses.iter_mut().find(|p| p.name == pose.name) {
+            Some(old) => *old = pose,
+            None => {
+                self.poses.push(pose);
+                self.poses.sort_by(|a, b| a.name.cmp(&b.name));
+            }
+        }
+    }
+}
+
+/// A joint -> degrees map checked against `model`: names known, angles within range.
+/// `field` prefixes the field paths in errors (`named_poses.wave`).
+pub fn pose_from_map(
+    file: &Path,
+    field: &str,
+    name: &str,
+    joints: &JointAngles,
+    model: &Model,
+) -> Result<NamedPose, InputError> {
+    let mut angles_deg = vec![0.0; model.dof()];
+    let mut entries: Vec<_> = joints.iter().collect();
+    entries.sort_by_key(|(joint, _)| (joint.referenced.line(), joint.referenced.column()));
+    for (joint, angle) in entries {
+        let angle_deg = angle.value;
+        let i = check_joint_angle(file, field, &joint.value, SourcePos::of(joint), angle_deg, SourcePos::of(angle), model)?;
+        angles_deg[i] = angle_deg;
+    }
+    Ok(NamedPose {
+        name: name.to_string(),
+        angles_deg,
+    })
+}
+
+/// Checks that `joint` exists and `angle_deg` lies within its range; returns the joint's
+/// index in `Model::joints` order.
+pub fn check_joint_angle(
+    file: &Path,
+    field: &str,
+    joint: &str,
+    joint_at: SourcePos,
+    angle_deg: f32,
+    angle_at: SourcePos,
+    model: &Model,
+) -> Result<usize, InputError> {
+    let Some(i) = model.joints().position(|(_, j)| j.name == joint) else {
+        let names = model.joints().map(|(_, j)| j.name.as_str());
+        return Err(InputError::new(
+            file,
+            joint_at,
+            format!("{field}.{}", quote(joint)),
+            format!(
+                "unknown joint `{}`{}",
+                quote(joint),
+                suggestion(joint, names)
+            ),
+        )
+        .kind(InputErrorKind::UnknownName));
+    };
+    let (_, j) = model.joints().nth(i).expect("index from position");
+    let [lo, hi] = j.range_deg;
+    if !(angle_deg.is_finite() && (lo..=hi).contains(&angle_deg)) {
+        return Err(InputError::new(
+            file,
+            angle_at,
+            format!("{field}.{joint}"),
+            format!(
+                "{angle_deg} degrees is outside the range of `{joint}`: give degrees in [{lo}, {hi}]"
+            ),
+        )
+        .kind(InputErrorKind::OutOfRange));
+    }
+    Ok(i)
+}

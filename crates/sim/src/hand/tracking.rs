@@ -1,0 +1,201 @@
+//! Pose tracking inside the simulator: each physics step, the controller's inputs are read
+//! off the multibody (angles, rates, moment arms, muscle force capacities, gravity) and the
+//! activations it chooses are written back before the muscles pull.
+
+use glam::{Quat, Vec3};
+
+use super::HandSim;
+use crate::control::{BoxQp, ControlParams};
+use crate::targets::PoseTargets;
+use crate::world::NEWTON;
+use crate::{SimError, SimErrorKind};
+
+/// The controller's state and scratch.
+pub(super) struct Tracking {
+    targets: PoseTargets,
+    params: ControlParams,
+    /// The muscles the controller drives (the timeline drives the others).
+    controlled: Vec<usize>,
+    /// The hinges with a target that are free to move.
+    tracked: Vec<usize>,
+    /// The activation chosen for each controlled muscle in the current step.
+    pub(super) command: Vec<f32>,
+    /// The excitation that moves each controlled muscle's activation towards its command
+    /// (equal to the command without activation dynamics).
+    pub(super) excitation: Vec<f32>,
+    /// Scratch: the least-squares system, rows per tracked hinge.
+    a: Vec<f32>,
+    b: Vec<f32>,
+    qp: BoxQp,
+}
+
+impl Tracking {
+    /// The muscles the controller drives, in model order.
+    pub(super) fn controlled(&self) -> &[usize] {
+        &self.controlled
+    }
+}
+
+impl HandSim {
+    /// Drives every muscle the timeline leaves alone so that the joints follow `targets`
+    /// (one entry per joint, `Model::joints` order); locked joints stay locked. The
+    /// activations at the current time are set at once, so the first frame shows them.
+    pub fn track(&mut self, targets: PoseTargets, params: ControlParams) -> Result<(), SimError> {
+        if targets.joints.len() != self.hinges.len() {
+            return Err(SimError::new(
+                SimErrorKind::Timeline,
+                format!(
+                    "the targets name {} joints, the model has {}",
+                    targets.joints.len(),
+                    self.hinges.len()
+                ),
+            ));
+        }
+        let controlled: Vec<usize> = (0..self.muscles.len())
+            .filter(|&m| !self.timeline.drives(m))
+            .collect();
+        let tracked = (0..self.hinges.len())
+            .filter(|&h| targets.joints[h].is_some() && !self.hinges[h].locked)
+            .collect();
+        let count = controlled.len();
+        self.tracking = Some(Tracking {
+            targets,
+            params,
+            controlled,
+            tracked,
+            command: vec![0.0; count],
+            excitation: vec![0.0; count],
+            a: Vec::new(),
+            b: Vec::new(),
+            qp: BoxQp::default(),
+        });
+        let dt = self.world.params.dt;
+        self.control(self.time(), dt);
+        if let Some(t) = &self.tracking {
+            for (&m, &a) in t.controlled.iter().zip(&t.command) {
+                self.activation.set(m, a);
+            }
+        }
+        self.pull_muscles();
+        Ok(())
+    }
+
+    /// The target angle of every joint at the current time (radians; `None` when the
+    /// scene tracks no poses, NaN for a joint without a target).
+    pub fn target_angles(&self) -> Option<Vec<f32>> {
+        let t = self.tracking.as_ref()?;
+        let now = self.time();
+        Some(
+            t.targets
+                .joints
+                .iter()
+                .map(|track| track.as_ref().map_or(f32::NAN, |tr| tr.at(now).angle))
+                .collect(),
+        )
+    }
+
+    /// Chooses the controlled muscles' activations for the step starting at `now`, from
+    /// the pose and muscle paths measured there; they take effect at once without
+    /// activation dynamics, through the excitation with them.
+    pub(super) fn control(&mut self, now: f64, dt: f32) {
+        let Some(mut t) = self.tracking.take() else {
+            return;
+        };
+        let n = t.controlled.len();
+        t.a.clear();
+        t.b.clear();
+        let w = t.params.frequency;
+        for &h in &t.tracked {
+            let hinge = &self.hinges[h];
+            let parent = &self.world.bodies[hinge.parent];
+            let child = &self.world.bodies[hinge.child];
+            let rotation: Quat = parent.position().rotation;
+            let axis = rotation * hinge.axis;
+            let pivot = child.position().transform_point(hinge.anchor);
+            let q = self.hinge_angle(hinge);
+            let rate = (child.angvel() - parent.angvel()).dot(axis);
+            let target = t.targets.joints[h]
+                .as_ref()
+                .expect("tracked hinges have targets")
+                .at(now);
+            // Critically damped tracking about the target's own motion.
+            let acceleration = target.acceleration
+                + 2.0 * w * (target.velocity - rate)
+                + w * w * (target.angle - q);
+            let (k, d) = (hinge.stiffness, hinge.damping);
+            let gravity = self.gravity_torque(h, pivot, axis);
+            let inertia = self.hinge_inertia[h];
+            // The torque that gives this acceleration over one backward-Euler step of the
+            // joint's implicit spring and damper (rapier units), then in N mm.
+            let torque = ((inertia + d * dt + k * dt * dt) * acceleration
+                + k * (q + dt * rate)
+                + d * rate
+                - gravity)
+                / NEWTON;
+            let scale = k / NEWTON;
+            let mut fixed = 0.0;
+            let row_start = t.a.len();
+            t.a.resize(row_start + n, 0.0);
+            let mut k_controlled = 0;
+            for (m, drive) in self.muscles.iter().enumerate() {
+                let arm = self.moment_arm(m, h, pivot, axis);
+                let path = &self.scratch.paths[m];
+                if t.controlled.get(k_controlled) == Some(&m) {
+                    let capacity = drive.hill.tension(1.0, path.length, path.rate);
+                    fixed += arm * capacity.passive;
+                    t.a[row_start + k_controlled] = arm * capacity.active / scale;
+                    k_controlled += 1;
+                } else {
+                    fixed += arm * self.state[m].tension;
+                }
+            }
+            t.b.push((torque - fixed) / scale);
+        }
+        if !t.tracked.is_empty() {
+            t.qp.solve(
+                &t.a,
+                &t.b,
+                t.params.activation_weight,
+                t.params.sweeps,
+                &mut t.command,
+            );
+        }
+        for (k, &m) in t.controlled.iter().enumerate() {
+            t.excitation[k] = self.activation.excitation_towards(m, t.command[k], dt);
+            if !self.activation.has_dynamics() {
+                self.activation.set(m, t.command[k]);
+            }
+        }
+        self.tracking = Some(t);
+    }
+
+    /// Muscle `m`'s moment arm about hinge `h` at the measured pose (mm, `-dL/dq`).
+    fn moment_arm(&self, m: usize, h: usize, pivot: Vec3, axis: Vec3) -> f32 {
+        let path = &self.scratch.paths[m];
+        let moves = &self.hinge_moves[h];
+        -self.muscles[m]
+            .bodies
+            .iter()
+            .zip(path.points.iter().zip(&path.grad))
+            .filter(|(body, _)| body.is_some_and(|b| moves[b]))
+            .map(|(_, (p, g))| g.dot(axis.cross(*p - pivot)))
+            .sum::<f32>()
+    }
+
+    /// Gravity's torque about hinge `h` on everything the hinge moves (rapier units).
+    fn gravity_torque(&self, h: usize, pivot: Vec3, axis: Vec3) -> f32 {
+        let g = self.world.gravity();
+        if g == Vec3::ZERO {
+            return 0.0;
+        }
+        self.handles
+            .iter()
+            .zip(&self.hinge_moves[h])
+            .filter(|(_, moved)| **moved)
+            .map(|(&handle, _)| {
+                let rb = &self.world.bodies[handle];
+                (rb.center_of_mass() - pivot).cross(rb.mass() * g).dot(axis)
+            })
+            .sum()
+    }
+}
