@@ -10,7 +10,9 @@ mod output;
 mod plan;
 mod progress;
 pub mod scene;
+pub mod scene_poses;
 pub mod scene_render;
+mod shortfall;
 mod signals;
 mod telemetry;
 

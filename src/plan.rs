@@ -6,7 +6,7 @@ use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::{Mesh, Model};
 use hand_render_gpu::Framing;
-use hand_sim::{HandSim, SimParams};
+use hand_sim::{ControlParams, HandSim, SimParams};
 
 use crate::scene::Scene;
 
@@ -34,7 +34,7 @@ impl<'a> RunPlan<'a> {
     /// muscle's peak force and every joint's stiffness known), the hand's frame present.
     pub fn new(scene: &'a Scene, model: &'a Model) -> Result<Self> {
         let meshes = hand_model::load_meshes(model)?;
-        let sim = HandSim::new(
+        let mut sim = HandSim::new(
             model,
             &meshes,
             &SimParams::default(),
@@ -42,6 +42,9 @@ impl<'a> RunPlan<'a> {
             scene.timeline.clone(),
         )
         .with_context(|| format!("{}", model.source.display()))?;
+        if let Some(targets) = &scene.targets {
+            sim.track(targets.clone(), ControlParams::default())?;
+        }
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,

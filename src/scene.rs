@@ -9,10 +9,12 @@ use hand_model::Model;
 use hand_model::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
-use hand_sim::{SimOptions, Timeline, Track};
+use hand_model::poses::JointAngles;
+use hand_sim::{PoseTargets, SimOptions, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
+use crate::scene_poses::{PoseEntries, PoseKey};
 use crate::scene_render::{CameraEntry, RenderEntries, RenderPlan};
 
 /// Keyframes of one muscle or group: `[[time s, activation], ...]`.
@@ -43,6 +45,12 @@ struct SceneFile {
     background: Option<Spanned<String>>,
     #[serde(default)]
     camera: Option<Spanned<CameraEntry>>,
+    #[serde(default)]
+    poses: Option<Spanned<Vec<PoseKey>>>,
+    #[serde(default)]
+    poses_from: Option<Spanned<String>>,
+    #[serde(default)]
+    named_poses: Option<HashMap<Spanned<String>, JointAngles>>,
 }
 
 /// The most frames one scene may ask for: a million (11.6 hours at 24 fps), so a typo in
@@ -72,6 +80,9 @@ pub struct Scene {
     pub options: SimOptions,
     /// How it is drawn.
     pub render: RenderPlan,
+    /// Target joint angles over time, when the scene keys poses: the controller then drives
+    /// every muscle `activations` leaves alone.
+    pub targets: Option<PoseTargets>,
 }
 
 impl Scene {
@@ -206,8 +217,15 @@ impl Scene {
             camera: raw.camera,
         }
         .plan(duration_f32, &|at, field, message| err(at, field, message))?;
+        let targets = PoseEntries {
+            poses: raw.poses,
+            poses_from: raw.poses_from,
+            named_poses: raw.named_poses,
+        }
+        .targets(path, duration, model)?;
         Ok(Scene {
             render,
+            targets,
             duration,
             timeline,
             options: SimOptions {

@@ -16,6 +16,7 @@ use crate::output::remove_stale_partials;
 use crate::plan::RunPlan;
 use crate::progress::Progress;
 use crate::scene::Scene;
+use crate::shortfall::Shortfall;
 use crate::signals::{Signal, StopRequest};
 use crate::telemetry::Telemetry;
 
@@ -128,7 +129,7 @@ pub fn execute(
     // A telemetry `.partial` left by a killed run is truncated by the new one and removed
     // with it.
     let mut telemetry = match outputs.telemetry {
-        Some(path) => Some(Telemetry::create(path, model)?),
+        Some(path) => Some(Telemetry::create(path, model, scene.targets.is_some())?),
         None => None,
     };
     let frames = plan.frames;
@@ -145,6 +146,7 @@ pub fn execute(
         frames,
         ..Timings::default()
     };
+    let mut shortfall = scene.targets.as_ref().map(|_| Shortfall::new(model.dof()));
     let started = Instant::now();
     for frame in 0..frames {
         if let Some(signal) = stop.and_then(StopRequest::received) {
@@ -171,9 +173,13 @@ pub fn execute(
             return Err(unstable(outputs, model, frame, &fault));
         }
         let snapshot = plan.sim.snapshot();
+        let targets = plan.sim.target_angles();
         timings.simulate += t0.elapsed().as_secs_f64();
+        if let (Some(targets), Some(watch)) = (&targets, &mut shortfall) {
+            watch.observe(snapshot.time, &snapshot.joint_angles, targets);
+        }
         if let Some(file) = &mut telemetry {
-            file.row(frame, &snapshot)?;
+            file.row(frame, &snapshot, targets.as_deref())?;
         }
         if let Some(sink) = &mut sink {
             let t1 = Instant::now();
@@ -191,6 +197,11 @@ pub fn execute(
     }
     timings.total = started.elapsed().as_secs_f64();
     progress.finish();
+    if let Some(watch) = shortfall {
+        for warning in watch.warnings(model) {
+            eprintln!("hand-render: warning: {}: {warning}", outputs.scene_path.display());
+        }
+    }
     Ok(Outcome::Complete(timings))
 }
 

@@ -1,0 +1,269 @@
+//! The pose part of a scene file: keyframed target poses (`poses`), a captured joint-angle
+//! track (`poses_from`), and the scene's own named poses (`named_poses`).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use hand_model::Model;
+use hand_model::diagnostic::{InputError, InputErrorKind, SourcePos, quote, read_text, suggestion};
+use hand_model::poses::{JointAngles, PoseLibrary, check_joint_angle, pose_from_map};
+use hand_sim::{PoseTargets, TargetTrack};
+use serde::Deserialize;
+use serde_saphyr::Spanned;
+
+/// How far outside a joint's range a captured angle may lie (degrees) before it is an error:
+/// the simulator's joint limits give by about this much under load, so its own telemetry
+/// can. Such angles are clamped into the range.
+pub const CAPTURE_RANGE_TOLERANCE_DEG: f32 = 2.0;
+
+/// One pose keyframe as written: `{t, pose, joints}`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseKey {
+    t: Spanned<f64>,
+    #[serde(default)]
+    pose: Option<Spanned<String>>,
+    #[serde(default)]
+    joints: Option<JointAngles>,
+}
+
+/// The pose keys of a scene file, as written.
+#[derive(Debug, Default)]
+pub struct PoseEntries {
+    /// `poses: [{t, pose, joints}, ...]`
+    pub poses: Option<Spanned<Vec<PoseKey>>>,
+    /// `poses_from: captured.csv`
+    pub poses_from: Option<Spanned<String>>,
+    /// `named_poses: {name: {joint: degrees}}`
+    pub named_poses: Option<HashMap<Spanned<String>, JointAngles>>,
+}
+
+impl PoseEntries {
+    /// The joint targets the scene keys, if any, checked against `model`; `file` is the
+    /// scene file (a CSV is read relative to it).
+    pub fn targets(
+        self,
+        file: &Path,
+        duration: f64,
+        model: &Model,
+    ) -> Result<Option<PoseTargets>, InputError> {
+        let err = |at: SourcePos, field: &str, message: String| InputError::new(file, at, field, message);
+        let mut library = PoseLibrary::built_in(model)?;
+        let mut named: Vec<_> = self.named_poses.iter().flatten().collect();
+        named.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
+        for (name, joints) in named {
+            let field = format!("named_poses.{}", quote(&name.value));
+            library.insert(pose_from_map(file, &field, &name.value, joints, model)?);
+        }
+        match (self.poses, self.poses_from) {
+            (Some(_), Some(csv)) => Err(err(
+                SourcePos::of(&csv),
+                "poses_from",
+                "give either `poses` keyframes or a `poses_from` track, not both".into(),
+            )),
+            (Some(keys), None) => keyframed(file, &keys, duration, &library, model).map(Some),
+            (None, Some(csv)) => {
+                let base = file.parent().unwrap_or(Path::new("."));
+                captured(&base.join(&csv.value), model).map(Some)
+            }
+            (None, None) => Ok(None),
+        }
+    }
+}
+
+/// Minimum-jerk tracks through the keyframes: each key's targets are its `pose` (else the
+/// previous key's targets; before the first, rest) with its `joints` on top.
+fn keyframed(
+    file: &Path,
+    keys: &Spanned<Vec<PoseKey>>,
+    duration: f64,
+    library: &PoseLibrary,
+    model: &Model,
+) -> Result<PoseTargets, InputError> {
+    if keys.value.is_empty() {
+        return Err(InputError::new(
+            file,
+            SourcePos::of(keys),
+            "poses",
+            "needs at least one keyframe {t, pose, joints}",
+        ));
+    }
+    let mut current = vec![0.0f32; model.dof()];
+    let mut tracks: Vec<Vec<(f64, f32)>> = vec![Vec::new(); model.dof()];
+    let mut previous: Option<f64> = None;
+    for (i, key) in keys.value.iter().enumerate() {
+        let field = format!("poses[{i}]");
+        let t = key.t.value;
+        if !(t.is_finite() && (0.0..=duration).contains(&t)) {
+            return Err(InputError::new(
+                file,
+                SourcePos::of(&key.t),
+                format!("{field}.t"),
+                format!("time {t} is outside the scene: give seconds in [0, {duration}]"),
+            )
+            .kind(InputErrorKind::OutOfRange));
+        }
+        if let Some(p) = previous.filter(|p| t <= *p) {
+            return Err(InputError::new(
+                file,
+                SourcePos::of(&key.t),
+                format!("{field}.t"),
+                format!("time {t} is not after the previous keyframe's {p}: keyframes must be in time order"),
+            ));
+        }
+        previous = Some(t);
+        if let Some(name) = &key.pose {
+            let pose = library.get(&name.value).ok_or_else(|| {
+                InputError::new(
+                    file,
+                    SourcePos::of(name),
+                    format!("{field}.pose"),
+                    format!(
+                        "unknown pose `{}`{}; `hand-render poses` lists them",
+                        quote(&name.value),
+                        suggestion(&name.value, library.names())
+                    ),
+                )
+                .kind(InputErrorKind::UnknownName)
+            })?;
+            current.clone_from(&pose.angles_deg);
+        }
+        let mut joints: Vec<_> = key.joints.iter().flatten().collect();
+        joints.sort_by_key(|(j, _)| (j.referenced.line(), j.referenced.column()));
+        for (joint, angle) in joints {
+            let at = check_joint_angle(
+                file,
+                &format!("{field}.joints"),
+                &joint.value,
+                SourcePos::of(joint),
+                angle.value,
+                SourcePos::of(angle),
+                model,
+            )?;
+            current[at] = angle.value;
+        }
+        for (track, q) in tracks.iter_mut().zip(&current) {
+            track.push((t, q.to_radians()));
+        }
+    }
+    Ok(PoseTargets {
+        joints: tracks
+            .into_iter()
+            .map(|keys| Some(TargetTrack::minimum_jerk(keys)))
+            .collect(),
+    })
+}
+
+/// Telemetry columns that a captured track may carry and that are not targets.
+fn is_other_telemetry_column(name: &str) -> bool {
+    name == "frame" || ["target.", "l.", "a.", "f."].iter().any(|p| name.starts_with(p))
+}
+
+/// Monotone-cubic tracks through a CSV of `t` and `q.<joint>` columns (degrees): the
+/// telemetry format, so one run's telemetry, a data glove or a motion-capture export can
+/// drive a scene. Joints without a column stay at rest.
+fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
+    let text = read_text(path, "captured track")?;
+    let at = |line: usize, column: usize| SourcePos {
+        line: line as u64,
+        column: column as u64,
+    };
+    let cell_error = |line: usize, column: usize, field: &str, message: String| {
+        InputError::new(path, at(line, column), field, message)
+    };
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err(cell_error(1, 1, "", "the file is empty: it needs a header `t,q.<joint>,...` and rows".into()));
+    };
+    // Column index -> joint index (None: not a target column), and the time column.
+    let mut columns: Vec<Option<usize>> = Vec::new();
+    let mut time_column = None;
+    let mut offset = 1;
+    for (c, name) in header.split(',').enumerate() {
+        let name = name.trim();
+        let column = offset;
+        offset += name.len() + 1;
+        if name == "t" {
+            time_column = Some(c);
+            columns.push(None);
+        } else if let Some(joint) = name.strip_prefix("q.") {
+            let index = model.joints().position(|(_, j)| j.name == joint).ok_or_else(|| {
+                let names = model.joints().map(|(_, j)| j.name.as_str());
+                cell_error(1, column, name, format!("unknown joint `{}`{}", quote(joint), suggestion(joint, names)))
+                    .kind(InputErrorKind::UnknownName)
+            })?;
+            columns.push(Some(index));
+        } else if is_other_telemetry_column(name) {
+            columns.push(None);
+        } else {
+            return Err(cell_error(
+                1,
+                column,
+                &quote(name),
+                format!("unknown column `{}`: use `t` and `q.<joint>` (degrees); telemetry's other columns are ignored", quote(name)),
+            )
+            .kind(InputErrorKind::UnknownField));
+        }
+    }
+    let Some(time_column) = time_column else {
+        return Err(cell_error(1, 1, "t", "no `t` column: the header needs `t` (seconds) and `q.<joint>` columns".into())
+            .kind(InputErrorKind::MissingField));
+    };
+    let ranges: Vec<[f32; 2]> = model.joints().map(|(_, j)| j.range_deg).collect();
+    let names: Vec<&str> = model.joints().map(|(_, j)| j.name.as_str()).collect();
+    let mut tracks: Vec<Vec<(f64, f32)>> = vec![Vec::new(); model.dof()];
+    let mut times: Vec<f64> = Vec::new();
+    for (row, line) in lines {
+        let line_no = row + 1;
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != columns.len() {
+            return Err(cell_error(line_no, 1, "", format!("row has {} cells, the header {}", cells.len(), columns.len())));
+        }
+        let mut column = 1;
+        let mut values = vec![0.0f64; cells.len()];
+        for (c, cell) in cells.iter().enumerate() {
+            let header_name = header.split(',').nth(c).unwrap_or("").trim();
+            let wanted = c == time_column || columns[c].is_some();
+            if wanted {
+                values[c] = cell.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                    cell_error(line_no, column, &quote(header_name), format!("`{}` is not a number", quote(cell.trim())))
+                        .kind(InputErrorKind::Type)
+                })?;
+            }
+            column += cell.len() + 1;
+        }
+        let t = values[time_column];
+        if let Some(&last) = times.last().filter(|last| t <= **last) {
+            return Err(cell_error(line_no, 1, "t", format!("time {t} is not after the previous row's {last}: rows must be in time order"))
+                .kind(InputErrorKind::OutOfRange));
+        }
+        times.push(t);
+        for (c, joint) in columns.iter().enumerate() {
+            let Some(j) = *joint else { continue };
+            let q = values[c] as f32;
+            let [lo, hi] = ranges[j];
+            if q < lo - CAPTURE_RANGE_TOLERANCE_DEG || q > hi + CAPTURE_RANGE_TOLERANCE_DEG {
+                return Err(cell_error(
+                    line_no,
+                    1,
+                    &format!("q.{}", names[j]),
+                    format!("{q} degrees is outside the range of `{}`: give degrees in [{lo}, {hi}]", names[j]),
+                )
+                .kind(InputErrorKind::OutOfRange));
+            }
+            tracks[j].push((t, q.clamp(lo, hi).to_radians()));
+        }
+    }
+    if times.is_empty() {
+        return Err(cell_error(1, 1, "", "the file has a header but no rows".into()));
+    }
+    Ok(PoseTargets {
+        joints: tracks
+            .into_iter()
+            .map(|keys| {
+                let keys = if keys.is_empty() { vec![(0.0, 0.0)] } else { keys };
+                Some(TargetTrack::monotone_cubic(keys))
+            })
+            .collect(),
+    })
+}
