@@ -139,4 +139,13 @@ pub enum Command {
         #[command(flatten)]
         model: ModelArgs,
     },
+    /// List the named poses (`assets/hand/poses.yaml`): each pose's joints in degrees.
+    Poses {
+        /// Also run the controller from rest to each pose (wrist free) and report the
+        /// steady-state error it reaches at every joint.
+        #[arg(long)]
+        check: bool,
+        #[command(flatten)]
+        model: ModelArgs,
+    },
 }

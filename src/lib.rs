@@ -78,6 +78,9 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
             commands::model::run(&model_source::load(&model)?, json, stdout)?
         }
         Some(Command::Adapters) => commands::adapters::run(stdout)?,
+        Some(Command::Poses { check, model }) => {
+            commands::poses::run(&model_source::load(&model)?, check, stdout)?
+        }
         Some(Command::Bench { backend, model }) => {
             commands::bench::run(&model_source::load(&model)?, backend.into(), stdout)?
         }

@@ -47,7 +47,8 @@ impl PoseEntries {
         duration: f64,
         model: &Model,
     ) -> Result<Option<PoseTargets>, InputError> {
-        let err = |at: SourcePos, field: &str, message: String| InputError::new(file, at, field, message);
+        let err =
+            |at: SourcePos, field: &str, message: String| InputError::new(file, at, field, message);
         let mut library = PoseLibrary::built_in(model)?;
         let mut named: Vec<_> = self.named_poses.iter().flatten().collect();
         named.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
@@ -108,7 +109,9 @@ fn keyframed(
                 file,
                 SourcePos::of(&key.t),
                 format!("{field}.t"),
-                format!("time {t} is not after the previous keyframe's {p}: keyframes must be in time order"),
+                format!(
+                    "time {t} is not after the previous keyframe's {p}: keyframes must be in time order"
+                ),
             ));
         }
         previous = Some(t);
@@ -156,7 +159,10 @@ fn keyframed(
 
 /// Telemetry columns that a captured track may carry and that are not targets.
 fn is_other_telemetry_column(name: &str) -> bool {
-    name == "frame" || ["target.", "l.", "a.", "f."].iter().any(|p| name.starts_with(p))
+    name == "frame"
+        || ["target.", "l.", "a.", "f."]
+            .iter()
+            .any(|p| name.starts_with(p))
 }
 
 /// Monotone-cubic tracks through a CSV of `t` and `q.<joint>` columns (degrees): the
@@ -171,9 +177,17 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
     let cell_error = |line: usize, column: usize, field: &str, message: String| {
         InputError::new(path, at(line, column), field, message)
     };
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
-        return Err(cell_error(1, 1, "", "the file is empty: it needs a header `t,q.<joint>,...` and rows".into()));
+        return Err(cell_error(
+            1,
+            1,
+            "",
+            "the file is empty: it needs a header `t,q.<joint>,...` and rows".into(),
+        ));
     };
     // Column index -> joint index (None: not a target column), and the time column.
     let mut columns: Vec<Option<usize>> = Vec::new();
@@ -187,11 +201,23 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
             time_column = Some(c);
             columns.push(None);
         } else if let Some(joint) = name.strip_prefix("q.") {
-            let index = model.joints().position(|(_, j)| j.name == joint).ok_or_else(|| {
-                let names = model.joints().map(|(_, j)| j.name.as_str());
-                cell_error(1, column, name, format!("unknown joint `{}`{}", quote(joint), suggestion(joint, names)))
+            let index = model
+                .joints()
+                .position(|(_, j)| j.name == joint)
+                .ok_or_else(|| {
+                    let names = model.joints().map(|(_, j)| j.name.as_str());
+                    cell_error(
+                        1,
+                        column,
+                        name,
+                        format!(
+                            "unknown joint `{}`{}",
+                            quote(joint),
+                            suggestion(joint, names)
+                        ),
+                    )
                     .kind(InputErrorKind::UnknownName)
-            })?;
+                })?;
             columns.push(Some(index));
         } else if is_other_telemetry_column(name) {
             columns.push(None);
@@ -206,8 +232,13 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
         }
     }
     let Some(time_column) = time_column else {
-        return Err(cell_error(1, 1, "t", "no `t` column: the header needs `t` (seconds) and `q.<joint>` columns".into())
-            .kind(InputErrorKind::MissingField));
+        return Err(cell_error(
+            1,
+            1,
+            "t",
+            "no `t` column: the header needs `t` (seconds) and `q.<joint>` columns".into(),
+        )
+        .kind(InputErrorKind::MissingField));
     };
     let ranges: Vec<[f32; 2]> = model.joints().map(|(_, j)| j.range_deg).collect();
     let names: Vec<&str> = model.joints().map(|(_, j)| j.name.as_str()).collect();
@@ -217,7 +248,16 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
         let line_no = row + 1;
         let cells: Vec<&str> = line.split(',').collect();
         if cells.len() != columns.len() {
-            return Err(cell_error(line_no, 1, "", format!("row has {} cells, the header {}", cells.len(), columns.len())));
+            return Err(cell_error(
+                line_no,
+                1,
+                "",
+                format!(
+                    "row has {} cells, the header {}",
+                    cells.len(),
+                    columns.len()
+                ),
+            ));
         }
         let mut column = 1;
         let mut values = vec![0.0f64; cells.len()];
@@ -225,17 +265,34 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
             let header_name = header.split(',').nth(c).unwrap_or("").trim();
             let wanted = c == time_column || columns[c].is_some();
             if wanted {
-                values[c] = cell.trim().parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    cell_error(line_no, column, &quote(header_name), format!("`{}` is not a number", quote(cell.trim())))
+                values[c] = cell
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        cell_error(
+                            line_no,
+                            column,
+                            &quote(header_name),
+                            format!("`{}` is not a number", quote(cell.trim())),
+                        )
                         .kind(InputErrorKind::Type)
-                })?;
+                    })?;
             }
             column += cell.len() + 1;
         }
         let t = values[time_column];
         if let Some(&last) = times.last().filter(|last| t <= **last) {
-            return Err(cell_error(line_no, 1, "t", format!("time {t} is not after the previous row's {last}: rows must be in time order"))
-                .kind(InputErrorKind::OutOfRange));
+            return Err(cell_error(
+                line_no,
+                1,
+                "t",
+                format!(
+                    "time {t} is not after the previous row's {last}: rows must be in time order"
+                ),
+            )
+            .kind(InputErrorKind::OutOfRange));
         }
         times.push(t);
         for (c, joint) in columns.iter().enumerate() {
@@ -247,7 +304,10 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
                     line_no,
                     1,
                     &format!("q.{}", names[j]),
-                    format!("{q} degrees is outside the range of `{}`: give degrees in [{lo}, {hi}]", names[j]),
+                    format!(
+                        "{q} degrees is outside the range of `{}`: give degrees in [{lo}, {hi}]",
+                        names[j]
+                    ),
                 )
                 .kind(InputErrorKind::OutOfRange));
             }
@@ -255,13 +315,22 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
         }
     }
     if times.is_empty() {
-        return Err(cell_error(1, 1, "", "the file has a header but no rows".into()));
+        return Err(cell_error(
+            1,
+            1,
+            "",
+            "the file has a header but no rows".into(),
+        ));
     }
     Ok(PoseTargets {
         joints: tracks
             .into_iter()
             .map(|keys| {
-                let keys = if keys.is_empty() { vec![(0.0, 0.0)] } else { keys };
+                let keys = if keys.is_empty() {
+                    vec![(0.0, 0.0)]
+                } else {
+                    keys
+                };
                 Some(TargetTrack::monotone_cubic(keys))
             })
             .collect(),

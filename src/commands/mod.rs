@@ -5,4 +5,5 @@ pub mod bench;
 pub mod compare;
 pub mod model;
 pub mod muscles;
+pub mod poses;
 pub mod run;

@@ -199,7 +199,10 @@ pub fn execute(
     progress.finish();
     if let Some(watch) = shortfall {
         for warning in watch.warnings(model) {
-            eprintln!("hand-render: warning: {}: {warning}", outputs.scene_path.display());
+            eprintln!(
+                "hand-render: warning: {}: {warning}",
+                outputs.scene_path.display()
+            );
         }
     }
     Ok(Outcome::Complete(timings))

@@ -96,7 +96,15 @@ pub fn pose_from_map(
     entries.sort_by_key(|(joint, _)| (joint.referenced.line(), joint.referenced.column()));
     for (joint, angle) in entries {
         let angle_deg = angle.value;
-        let i = check_joint_angle(file, field, &joint.value, SourcePos::of(joint), angle_deg, SourcePos::of(angle), model)?;
+        let i = check_joint_angle(
+            file,
+            field,
+            &joint.value,
+            SourcePos::of(joint),
+            angle_deg,
+            SourcePos::of(angle),
+            model,
+        )?;
         angles_deg[i] = angle_deg;
     }
     Ok(NamedPose {

@@ -1,43 +1,76 @@
-//! Wall time per simulated 1/24 s frame, the whole hand with every muscle active.
+//! Wall time per simulated 1/24 s frame: the whole hand with every muscle active, then the
+//! pose controller driving all 25 muscles through a fist and back.
 //! Run with `cargo bench -p hand-sim`.
 
 use std::time::Instant;
 
-use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};
+use hand_model::poses::PoseLibrary;
+use hand_sim::{
+    ControlParams, HandSim, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline, Track,
+};
+
+/// Milliseconds per frame over `frames` frames after a second of warm-up.
+fn per_frame(sim: &mut HandSim, frames: u32) -> f64 {
+    for _ in 0..24 {
+        sim.step_frame().expect("stable");
+    }
+    let start = Instant::now();
+    for _ in 0..frames {
+        sim.step_frame().expect("stable");
+    }
+    start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames)
+}
 
 fn main() {
     let model = hand_model::default_model().expect("model");
     let meshes = hand_model::load_meshes(&model).expect("meshes");
     let params = SimParams::default();
+    let options = SimOptions::default();
     // Every muscle at 0.3: all forces computed and applied in every physics step.
     let mut timeline = Timeline::new(model.muscles.len());
     for m in 0..model.muscles.len() {
         timeline.set_direct(m, Track::new(vec![(0.0, 0.3)]));
     }
+    let mut sim = HandSim::new(&model, &meshes, &params, &options, timeline).expect("sim");
+    let steps = sim.steps_per_frame();
+    let plain = per_frame(&mut sim, 240);
+    println!(
+        "simulation: {plain:.3} ms per 1/24 s frame ({steps} physics steps of at most {:.2} ms, {} muscles active, 16 DoF)",
+        params.max_step * 1000.0,
+        model.muscles.len()
+    );
+
+    // The controller: a fist keyed at 0.5 s, open again at 1.5 s, repeated.
+    let fist = PoseLibrary::built_in(&model).expect("poses");
+    let fist = &fist.get("fist").expect("fist").angles_deg;
+    let joints = fist
+        .iter()
+        .map(|q| {
+            let keys = (0..12)
+                .map(|k| {
+                    (
+                        f64::from(k) * 0.5,
+                        if k % 2 == 1 { q.to_radians() } else { 0.0 },
+                    )
+                })
+                .collect();
+            Some(TargetTrack::minimum_jerk(keys))
+        })
+        .collect();
     let mut sim = HandSim::new(
         &model,
         &meshes,
         &params,
-        &SimOptions {
-            locked: vec![],
-            ..Default::default()
-        },
-        timeline,
+        &options,
+        Timeline::new(model.muscles.len()),
     )
     .expect("sim");
-    for _ in 0..24 {
-        sim.step_frame().expect("stable");
-    }
-    let frames = 240;
-    let start = Instant::now();
-    for _ in 0..frames {
-        sim.step_frame().expect("stable");
-    }
-    let per_frame = start.elapsed().as_secs_f64() * 1000.0 / f64::from(frames);
+    sim.track(PoseTargets { joints }, ControlParams::default())
+        .expect("targets");
+    let tracked = per_frame(&mut sim, 120);
     println!(
-        "simulation: {per_frame:.3} ms per 1/24 s frame ({} physics steps of at most {:.2} ms, {} muscles active, 16 DoF)",
-        sim.steps_per_frame(),
-        params.max_step * 1000.0,
-        model.muscles.len()
+        "with the pose controller: {tracked:.3} ms per frame; the controller {:.3} ms per frame, {:.1} us per physics step",
+        tracked - plain,
+        (tracked - plain) * 1000.0 / f64::from(steps)
     );
 }

@@ -21,10 +21,10 @@ pub mod virtual_work;
 mod world;
 
 pub use collision::{MAX_HULL_POINTS, collision_shape_points, thin_for_hull};
+pub use control::ControlParams;
 pub use fault::{Fault, SimFault};
 pub use hand::{HandSim, SimOptions, hill_params};
 pub use params::SimParams;
-pub use control::ControlParams;
 pub use snapshot::{MuscleState, PoseSnapshot};
 pub use targets::{PoseTargets, Target, TargetTrack};
 pub use timeline::{Timeline, Track};

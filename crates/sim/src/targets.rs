@@ -137,7 +137,10 @@ fn fritsch_carlson(keys: &[(f64, f32)]) -> Vec<f32> {
         slopes[i] = if a * b <= 0.0 {
             0.0
         } else {
-            let (ha, hb) = ((keys[i].0 - keys[i - 1].0) as f32, (keys[i + 1].0 - keys[i].0) as f32);
+            let (ha, hb) = (
+                (keys[i].0 - keys[i - 1].0) as f32,
+                (keys[i + 1].0 - keys[i].0) as f32,
+            );
             // Weighted harmonic mean (Fritsch and Butland 1984).
             let (w1, w2) = (2.0 * hb + ha, hb + 2.0 * ha);
             (w1 + w2) / (w1 / a + w2 / b)
@@ -162,7 +165,10 @@ mod tests {
         let track = TargetTrack::minimum_jerk(vec![(1.0, 0.0), (2.0, 1.0)]);
         for t in [1.0, 2.0] {
             let x = track.at(t);
-            assert!(x.velocity.abs() < 1e-6 && x.acceleration.abs() < 1e-4, "{x:?}");
+            assert!(
+                x.velocity.abs() < 1e-6 && x.acceleration.abs() < 1e-4,
+                "{x:?}"
+            );
         }
         let mid = track.at(1.5);
         assert!((mid.angle - 0.5).abs() < 1e-6);
@@ -186,7 +192,10 @@ mod tests {
                 let acc = (b.velocity - a.velocity) / (2.0 * dt as f32);
                 let x = track.at(t);
                 assert!((v - x.velocity).abs() < 2e-3, "{t}: {v} vs {x:?}");
-                assert!((acc - x.acceleration).abs() < 0.05 * (1.0 + acc.abs()), "{t}: {acc} vs {x:?}");
+                assert!(
+                    (acc - x.acceleration).abs() < 0.05 * (1.0 + acc.abs()),
+                    "{t}: {acc} vs {x:?}"
+                );
             }
         }
     }

@@ -5,8 +5,7 @@ mod common;
 use common::{hand, joint, timeline};
 use hand_model::poses::PoseLibrary;
 use hand_sim::{
-    ControlParams, HandSim, PoseSnapshot, PoseTargets, SimOptions, SimParams, TargetTrack,
-    Timeline,
+    ControlParams, HandSim, PoseSnapshot, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline,
 };
 
 /// Runs `seconds` at 24 fps tracking `targets`, the muscles `timeline` drives left to it.
@@ -69,21 +68,35 @@ fn every_named_pose_is_reached_and_held() {
                 .iter()
                 .map(|q| (q - pose.angles_deg[i]).abs())
                 .fold(0.0, f32::max);
-            assert!(worst < 5.0, "{} {}: off by {worst} degrees", pose.name, j.name);
+            assert!(
+                worst < 5.0,
+                "{} {}: off by {worst} degrees",
+                pose.name,
+                j.name
+            );
             let held = &after[..25];
             let wobble = held.iter().copied().fold(f32::MIN, f32::max)
                 - held.iter().copied().fold(f32::MAX, f32::min);
-            assert!(wobble < 1.0, "{} {}: wobbles {wobble} degrees", pose.name, j.name);
+            assert!(
+                wobble < 1.0,
+                "{} {}: wobbles {wobble} degrees",
+                pose.name,
+                j.name
+            );
         }
         for s in &frames {
-            assert!(s.muscles.iter().all(|m| (0.0..=1.0).contains(&m.activation)));
+            assert!(
+                s.muscles
+                    .iter()
+                    .all(|m| (0.0..=1.0).contains(&m.activation))
+            );
         }
     }
 }
 
 #[test]
 fn holding_rest_takes_almost_no_activation() {
-    let frames = run(move_to(&vec![0.0; 16], 0.5), idle(), 1.0);
+    let frames = run(move_to(&[0.0; 16], 0.5), idle(), 1.0);
     for s in &frames {
         let sum: f32 = s.muscles.iter().map(|m| m.activation).sum();
         assert!(sum < 0.5, "t = {}: {sum}", s.time);
@@ -95,7 +108,11 @@ fn a_fist_and_one_finger_leave_the_free_wrist_where_it_is_keyed() {
     let (model, _) = hand();
     let fist = library().get("fist").unwrap().angles_deg.clone();
     let mut index = vec![0.0; 16];
-    for (name, q) in [("index.mcp", 60.0), ("index.pip", 60.0), ("index.dip", 45.0)] {
+    for (name, q) in [
+        ("index.mcp", 60.0),
+        ("index.pip", 60.0),
+        ("index.dip", 45.0),
+    ] {
         index[joint(model, name)] = q;
     }
     for (what, pose) in [("fist", fist), ("index", index)] {
@@ -109,7 +126,13 @@ fn a_fist_and_one_finger_leave_the_free_wrist_where_it_is_keyed() {
         if what == "index" {
             let last = frames.last().unwrap();
             let group = |g: &str| -> f32 {
-                model.group(g).unwrap().muscles.iter().map(|&m| last.muscles[m].activation).sum()
+                model
+                    .group(g)
+                    .unwrap()
+                    .muscles
+                    .iter()
+                    .map(|&m| last.muscles[m].activation)
+                    .sum()
             };
             assert!(
                 group("index.flexors") > group("index.extensors"),
@@ -135,7 +158,10 @@ fn muscles_the_timeline_drives_are_left_to_it() {
 #[test]
 fn tracking_is_deterministic() {
     let fist = library().get("fist").unwrap().angles_deg.clone();
-    assert_eq!(run(move_to(&fist, 0.5), idle(), 1.0), run(move_to(&fist, 0.5), idle(), 1.0));
+    assert_eq!(
+        run(move_to(&fist, 0.5), idle(), 1.0),
+        run(move_to(&fist, 0.5), idle(), 1.0)
+    );
 }
 
 /// The joint angles of an activation-driven clip, fed back as targets, are tracked: the
@@ -151,11 +177,26 @@ fn captured_motion_is_tracked_back() {
         (seed >> 40) as f32 / (1u64 << 24) as f32
     };
     let demo = vec![
-        ("index.flexors", vec![(0.0, 0.0), (0.5, 0.9), (1.3, 0.9), (1.9, 0.0)]),
-        ("middle.flexors", vec![(0.1, 0.0), (0.6, 0.9), (1.3, 0.9), (1.9, 0.0)]),
-        ("ring.flexors", vec![(0.2, 0.0), (0.7, 0.9), (1.3, 0.9), (1.9, 0.0)]),
-        ("little.flexors", vec![(0.3, 0.0), (0.8, 0.9), (1.3, 0.9), (1.9, 0.0)]),
-        ("thumb.flexors", vec![(0.4, 0.0), (0.9, 0.7), (1.3, 0.7), (1.9, 0.0)]),
+        (
+            "index.flexors",
+            vec![(0.0, 0.0), (0.5, 0.9), (1.3, 0.9), (1.9, 0.0)],
+        ),
+        (
+            "middle.flexors",
+            vec![(0.1, 0.0), (0.6, 0.9), (1.3, 0.9), (1.9, 0.0)],
+        ),
+        (
+            "ring.flexors",
+            vec![(0.2, 0.0), (0.7, 0.9), (1.3, 0.9), (1.9, 0.0)],
+        ),
+        (
+            "little.flexors",
+            vec![(0.3, 0.0), (0.8, 0.9), (1.3, 0.9), (1.9, 0.0)],
+        ),
+        (
+            "thumb.flexors",
+            vec![(0.4, 0.0), (0.9, 0.7), (1.3, 0.7), (1.9, 0.0)],
+        ),
         ("wrist.extensors", vec![(0.0, 0.15)]),
     ];
     let mut clips = vec![timeline(model, &demo)];

@@ -127,11 +127,10 @@ impl HandSim {
             let inertia = self.hinge_inertia[h];
             // The torque that gives this acceleration over one backward-Euler step of the
             // joint's implicit spring and damper (rapier units), then in N mm.
-            let torque = ((inertia + d * dt + k * dt * dt) * acceleration
-                + k * (q + dt * rate)
-                + d * rate
-                - gravity)
-                / NEWTON;
+            let torque =
+                ((inertia + d * dt + k * dt * dt) * acceleration + k * (q + dt * rate) + d * rate
+                    - gravity)
+                    / NEWTON;
             let scale = k / NEWTON;
             let mut fixed = 0.0;
             let row_start = t.a.len();

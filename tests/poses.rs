@@ -1,0 +1,263 @@
+//! Pose-keyed scenes through the binary: errors named precisely, targets in the telemetry,
+//! captured tracks fed back, shortfalls reported, the pose library listed and checked.
+
+mod util;
+
+use std::path::Path;
+
+use util::{Scratch, hand_render};
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Simulates `scene` in `dir`, returning the telemetry's header and rows.
+fn telemetry(dir: &Scratch, scene: &Path) -> (Vec<String>, Vec<Vec<f64>>, String) {
+    let csv = dir.path("t.csv");
+    let out = hand_render(&[
+        scene,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &csv,
+        Path::new("-q"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows, stderr(&out))
+}
+
+fn column(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+#[test]
+fn keyed_poses_are_tracked_and_their_targets_written() {
+    let dir = Scratch::new("poses-keyed");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 3.0\nposes:\n  - { t: 0.0, pose: rest }\n  - { t: 0.8, pose: fist }\n  - { t: 1.6, pose: fist, joints: { index.mcp: 0, index.pip: 0, index.dip: 0 } }\n  - { t: 2.4, joints: { wrist.flexion: -30 } }\n",
+    );
+    let (header, rows, err) = telemetry(&dir, &scene);
+    assert!(!err.contains("warning"), "{err}");
+    let joints: Vec<&str> = header.iter().filter_map(|h| h.strip_prefix("q.")).collect();
+    assert_eq!(joints.len(), 16);
+    for j in &joints {
+        column(&header, &format!("target.{j}"));
+    }
+    let at = |t: f64| rows.iter().find(|r| (r[1] - t).abs() < 1e-3).unwrap();
+    let value = |row: &Vec<f64>, name: &str| row[column(&header, name)];
+    // The fist at 1.25 s, the index straight again at 2.1 s, the wrist extended at 3 s.
+    assert!((value(at(1.25), "q.middle.mcp") - 55.0).abs() < 5.0);
+    assert!((value(at(1.25), "q.index.mcp") - value(at(1.25), "target.index.mcp")).abs() < 5.0);
+    assert!((value(at(1.25), "target.middle.pip") - 58.0).abs() < 1e-3);
+    assert!(value(at(2.125), "q.index.pip").abs() < 5.0);
+    assert!((value(at(3.0), "q.wrist.flexion") + 30.0).abs() < 5.0);
+    assert!(
+        (value(at(3.0), "q.middle.mcp") - 55.0).abs() < 5.0,
+        "the fist is held"
+    );
+}
+
+#[test]
+fn captured_telemetry_drives_another_run() {
+    let dir = Scratch::new("poses-captured");
+    let demo = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/demo.yaml");
+    let captured = dir.path("captured.csv");
+    let out = hand_render(&[
+        &demo,
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &captured,
+        Path::new("-q"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let scene = dir.file("replay.yaml", "duration: 2.0\nposes_from: captured.csv\n");
+    let (header, rows, _) = telemetry(&dir, &scene);
+    let before = std::fs::read_to_string(&captured).unwrap();
+    let before: Vec<Vec<f64>> = before
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (mut sum, mut count) = (0.0, 0);
+    for (a, b) in rows.iter().zip(&before).filter(|(a, _)| a[1] >= 0.2) {
+        for (i, h) in header
+            .iter()
+            .enumerate()
+            .filter(|(_, h)| h.starts_with("q."))
+        {
+            let _ = h;
+            sum += (a[i] - b[i]).powi(2);
+            count += 1;
+        }
+    }
+    let rms = (sum / f64::from(count)).sqrt();
+    assert!(rms < 3.0, "rms {rms} degrees");
+}
+
+#[test]
+fn unreachable_targets_warn_once_per_joint() {
+    let dir = Scratch::new("poses-shortfall");
+    // The MCP flexed with the PIP and DIP straight: no intrinsic muscles to do it.
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 1.5\nposes:\n  - { t: 0.0, pose: rest }\n  - { t: 0.5, joints: { index.mcp: 85 } }\n",
+    );
+    let (_, _, err) = telemetry(&dir, &scene);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains("warning")).collect();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("`index.mcp`") && w.contains("largest error")),
+        "{err}"
+    );
+    let per_joint = warnings
+        .iter()
+        .filter(|w| w.contains("`index.mcp`"))
+        .count();
+    assert_eq!(per_joint, 1, "{err}");
+}
+
+/// A bad pose scene, its exit code, and its message.
+fn rejected(dir: &Scratch, text: &str) -> String {
+    let scene = dir.file("scene.yaml", text);
+    let out = hand_render(&[&scene, Path::new("--no-render")]);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    stderr(&out)
+}
+
+#[test]
+fn bad_pose_keys_are_named() {
+    let dir = Scratch::new("poses-bad");
+    let err = rejected(&dir, "duration: 1\nposes:\n  - { t: 0.5, pose: fits }\n");
+    assert!(
+        err.contains("scene.yaml:3:")
+            && err.contains("poses[0].pose")
+            && err.contains("did you mean `fist`"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1\nposes:\n  - { t: 0.5, joints: { index.pip: 120 } }\n",
+    );
+    assert!(
+        err.contains("poses[0].joints.index.pip") && err.contains("[0, 100]"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1\nposes:\n  - { t: 0.5, joints: { index.pop: 10 } }\n",
+    );
+    assert!(
+        err.contains("unknown joint `index.pop`") && err.contains("index.pip"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1\nposes:\n  - { t: 0.5, pose: fist }\n  - { t: 0.2, pose: rest }\n",
+    );
+    assert!(
+        err.contains("poses[1].t") && err.contains("time order"),
+        "{err}"
+    );
+    let err = rejected(&dir, "duration: 1\nposes:\n  - { t: 2, pose: fist }\n");
+    assert!(
+        err.contains("poses[0].t") && err.contains("outside the scene"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1\nnamed_poses:\n  claw: { ring.dip: 95 }\n",
+    );
+    assert!(
+        err.contains("named_poses.claw.ring.dip") && err.contains("[-10, 90]"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1\nposes: [{t: 0, pose: fist}]\nposes_from: x.csv\n",
+    );
+    assert!(err.contains("not both"), "{err}");
+}
+
+#[test]
+fn bad_captured_tracks_name_file_row_and_column() {
+    let dir = Scratch::new("poses-csv");
+    let cases = [
+        (
+            "t,q.index.mcp,q.elbow\n0,0,0\n",
+            "captured.csv:1:",
+            "unknown joint `elbow`",
+        ),
+        (
+            "t,q.index.mcp,speed\n0,0,0\n",
+            "captured.csv:1:",
+            "unknown column `speed`",
+        ),
+        ("q.index.mcp\n0\n", "captured.csv:1:", "no `t` column"),
+        (
+            "t,q.index.mcp\n0,0\n0.5,abc\n",
+            "captured.csv:3:",
+            "`abc` is not a number",
+        ),
+        (
+            "t,q.index.mcp\n0,0\n0.5,10\n0.4,20\n",
+            "captured.csv:4:",
+            "time order",
+        ),
+        (
+            "t,q.index.mcp\n0,0\n0.5,120\n",
+            "captured.csv:3:",
+            "outside the range of `index.mcp`",
+        ),
+        ("t,q.index.mcp\n", "captured.csv", "no rows"),
+    ];
+    for (csv, at, message) in cases {
+        std::fs::write(dir.path("captured.csv"), csv).unwrap();
+        let err = rejected(&dir, "duration: 1\nposes_from: captured.csv\n");
+        assert!(err.contains(at) && err.contains(message), "{csv}: {err}");
+    }
+    let err = rejected(&dir, "duration: 1\nposes_from: missing.csv\n");
+    assert!(
+        err.contains("missing.csv") && err.contains("cannot read"),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
+    let out = hand_render(&[Path::new("poses")]);
+    assert!(out.status.success());
+    let list = String::from_utf8_lossy(&out.stdout).into_owned();
+    for name in [
+        "rest",
+        "fist",
+        "point",
+        "open",
+        "hook",
+        "thumbs_up",
+        "count1",
+        "count2",
+        "count3",
+        "count4",
+        "count5",
+    ] {
+        assert!(
+            list.lines().any(|l| l.starts_with(&format!("{name}\t"))),
+            "{name} missing: {list}"
+        );
+    }
+    let out = hand_render(&[Path::new("poses"), Path::new("--check")]);
+    assert!(out.status.success());
+    let check = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert_eq!(check.lines().count(), 11, "{check}");
+    assert!(check.lines().all(|l| l.ends_with("\tok")), "{check}");
+}
