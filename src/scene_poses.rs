@@ -49,6 +49,9 @@ impl PoseEntries {
     ) -> Result<Option<PoseTargets>, InputError> {
         let err =
             |at: SourcePos, field: &str, message: String| InputError::new(file, at, field, message);
+        if self.poses.is_none() && self.poses_from.is_none() && self.named_poses.is_none() {
+            return Ok(None);
+        }
         let mut library = PoseLibrary::built_in(model)?;
         let mut named: Vec<_> = self.named_poses.iter().flatten().collect();
         named.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
@@ -128,6 +131,15 @@ fn keyframed(
                     ),
                 )
                 .kind(InputErrorKind::UnknownName)
+            })?;
+            let pose = pose.map_err(|why| {
+                InputError::new(
+                    file,
+                    SourcePos::of(name),
+                    format!("{field}.pose"),
+                    format!("pose `{}` does not fit this model: {why}", name.value),
+                )
+                .kind(InputErrorKind::Invalid)
             })?;
             current.clone_from(&pose.angles_deg);
         }

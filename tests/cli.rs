@@ -63,7 +63,7 @@ fn model_json_has_bodies_and_joints() {
     assert_eq!(joints.len(), 16);
     let mcp = joints.iter().find(|j| j["name"] == "index.mcp").unwrap();
     assert_eq!(mcp["parent"], "palm");
-    assert_eq!(mcp["range"], serde_json::json!([-30.0, 90.0]));
+    assert_eq!(mcp["range"], serde_json::json!([-45.0, 90.0]));
 }
 
 #[test]

@@ -149,7 +149,7 @@ fn bad_pose_keys_are_named() {
         "duration: 1\nposes:\n  - { t: 0.5, joints: { index.pip: 120 } }\n",
     );
     assert!(
-        err.contains("poses[0].joints.index.pip") && err.contains("[0, 100]"),
+        err.contains("poses[0].joints.index.pip") && err.contains("[-20, 100]"),
         "{err}"
     );
     let err = rejected(
@@ -178,7 +178,7 @@ fn bad_pose_keys_are_named() {
         "duration: 1\nnamed_poses:\n  claw: { ring.dip: 95 }\n",
     );
     assert!(
-        err.contains("named_poses.claw.ring.dip") && err.contains("[-10, 90]"),
+        err.contains("named_poses.claw.ring.dip") && err.contains("[-25, 90]"),
         "{err}"
     );
     let err = rejected(

@@ -61,20 +61,33 @@ fn an_unstable_simulation_stops_after_the_last_good_frame() {
     ]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
+    // "... went unstable in frame N (t = ...": everything before N is kept, nothing after.
+    let frame: usize = err
+        .split("went unstable in frame ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no frame named: {err}"));
+    assert!(frame >= 1, "{err}");
+    let last_good = format!("frame_{:04}.png", frame - 1);
     assert!(
-        err.contains("went unstable in frame 1 (t = ")
-            && err.contains("the last good frame written is")
-            && err.contains("frame_0000.png")
-            && err.contains("telemetry ends at frame 0"),
+        err.contains("the last good frame written is")
+            && err.contains(&last_good)
+            && err.contains(&format!("telemetry ends at frame {}", frame - 1)),
         "{err}"
     );
     assert!(
         err.contains("joint `") || err.contains("muscle `mla011d`") || err.contains("body `"),
         "{err}"
     );
-    assert_eq!(files_in(&frames), vec!["frame_0000.png"]);
+    let expected: Vec<String> = (0..frame).map(|i| format!("frame_{i:04}.png")).collect();
+    assert_eq!(files_in(&frames), expected);
     let rows = std::fs::read_to_string(&csv).unwrap();
-    assert_eq!(rows.lines().count(), 2, "header and frame 0 only");
+    assert_eq!(
+        rows.lines().count(),
+        frame + 1,
+        "header and the good frames only"
+    );
     assert!(!rows.contains("NaN") && !rows.contains("inf"));
 }
 
@@ -344,14 +357,24 @@ fn vulkan_runs_print_no_mesa_runtime_dir_warning() {
 
 /// `tests/data/flex-24fps-reference.csv` is the telemetry of `flex-24fps.yaml` as the
 /// simulator gave it before its step was fixed at 1/144 s (6 substeps per frame then, at any
-/// frame rate): at 24 fps the joint angles must not have moved.
+/// frame rate): at 24 fps the joint angles must not have moved. The passive model has since
+/// changed (wider extension ranges, a softer spring in extension), so the scene runs with a
+/// model file that gives back the ranges and the one-sided stiffnesses of then.
 #[test]
 fn the_24_fps_motion_is_unchanged_by_the_fixed_step() {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
     let dir = Scratch::new("reference-24");
+    let model = edited_model(&dir, |t| {
+        t.replace("range: [-45, 90]}", "range: [-30, 90], stiffness: 2500}")
+            .replace("range: [-20, 100]}", "range: [0, 100], stiffness: 1500}")
+            .replace("range: [-25, 90]}", "range: [-10, 90], stiffness: 500}")
+            .replace("range: [-25, 50]}", "range: [-10, 50], stiffness: 1200}")
+    });
     let csv = dir.path("t.csv");
     let out = hand_render(&[
         &data.join("flex-24fps.yaml"),
+        Path::new("--model"),
+        &model,
         Path::new("--no-render"),
         Path::new("--telemetry"),
         &csv,

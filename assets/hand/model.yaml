@@ -86,7 +86,7 @@ bodies:
     parent: palm
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla013, mla007, mla008_thumb flexors to extensors
-      - {name: thumb.mcp, position: [822.307, -1613.680, 74.732], axis: [0.468603, 0.134273, 0.873145], range: [-10, 50]}
+      - {name: thumb.mcp, position: [822.307, -1613.680, 74.732], axis: [0.468603, 0.134273, 0.873145], range: [-25, 50]}
   - name: thumb.distal
     parent: thumb.proximal
     joints:
@@ -96,62 +96,62 @@ bodies:
     parent: palm
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011d, mla012l, mla005k, mla005r flexors to extensors
-      - {name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999795, -0.011760], range: [-30, 90]}
+      - {name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999795, -0.011760], range: [-45, 90]}
   - name: index.intermediate
     parent: index.proximal
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011d, mla012l, mla005k, mla005r flexors to extensors
-      - {name: index.pip, position: [926.185, -1603.130, 103.507], axis: [-0.055651, 0.974840, 0.215846], range: [0, 100]}
+      - {name: index.pip, position: [926.185, -1603.130, 103.507], axis: [-0.055651, 0.974840, 0.215846], range: [-20, 100]}
   - name: index.distal
     parent: index.intermediate
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011d, mla005k flexors to extensors
-      - {name: index.dip, position: [952.223, -1599.800, 95.181], axis: [-0.010366, 0.939202, 0.343208], range: [-10, 90]}
+      - {name: index.dip, position: [952.223, -1599.800, 95.181], axis: [-0.010366, 0.939202, 0.343208], range: [-25, 90]}
   - name: middle.proximal
     parent: palm
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011a, mla012a, mla005c, mla005g flexors to extensors
-      - {name: middle.mcp, position: [870.099, -1577.880, 118.053], axis: [-0.056102, 0.997952, 0.030736], range: [-30, 90]}
+      - {name: middle.mcp, position: [870.099, -1577.880, 118.053], axis: [-0.056102, 0.997952, 0.030736], range: [-45, 90]}
   - name: middle.intermediate
     parent: middle.proximal
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011a, mla012a, mla005c, mla005g flexors to extensors
-      - {name: middle.pip, position: [928.807, -1574.070, 101.506], axis: [0.114926, 0.976765, 0.180894], range: [0, 100]}
+      - {name: middle.pip, position: [928.807, -1574.070, 101.506], axis: [0.114926, 0.976765, 0.180894], range: [-20, 100]}
   - name: middle.distal
     parent: middle.intermediate
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011a, mla005c flexors to extensors
-      - {name: middle.dip, position: [951.855, -1572.380, 77.738], axis: [0.023472, 0.995340, 0.093529], range: [-10, 90]}
+      - {name: middle.dip, position: [951.855, -1572.380, 77.738], axis: [0.023472, 0.995340, 0.093529], range: [-25, 90]}
   - name: ring.proximal
     parent: palm
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011c, mla012k, mla005n, mla005p flexors to extensors
-      - {name: ring.mcp, position: [863.620, -1552.250, 114.337], axis: [-0.038956, 0.996718, 0.070966], range: [-30, 90]}
+      - {name: ring.mcp, position: [863.620, -1552.250, 114.337], axis: [-0.038956, 0.996718, 0.070966], range: [-45, 90]}
   - name: ring.intermediate
     parent: ring.proximal
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011c, mla012k, mla005n, mla005p flexors to extensors
-      - {name: ring.pip, position: [919.486, -1548.710, 95.284], axis: [-0.030966, 0.995601, 0.088433], range: [0, 100]}
+      - {name: ring.pip, position: [919.486, -1548.710, 95.284], axis: [-0.030966, 0.995601, 0.088433], range: [-20, 100]}
   - name: ring.distal
     parent: ring.intermediate
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011c, mla005n flexors to extensors
-      - {name: ring.dip, position: [933.536, -1545.980, 69.469], axis: [-0.067809, 0.995354, 0.068354], range: [-10, 90]}
+      - {name: ring.dip, position: [933.536, -1545.980, 69.469], axis: [-0.067809, 0.995354, 0.068354], range: [-25, 90]}
   - name: little.proximal
     parent: palm
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011b, mla012u, mha007c, mha007a flexors to extensors
-      - {name: little.mcp, position: [844.979, -1534.220, 106.265], axis: [-0.217807, 0.971979, -0.088415], range: [-30, 90]}
+      - {name: little.mcp, position: [844.979, -1534.220, 106.265], axis: [-0.217807, 0.971979, -0.088415], range: [-45, 90]}
   - name: little.intermediate
     parent: little.proximal
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011b, mla012u, mha007c, mha007a flexors to extensors
-      - {name: little.pip, position: [892.142, -1525.010, 91.329], axis: [-0.170969, 0.973394, -0.152560], range: [0, 100]}
+      - {name: little.pip, position: [892.142, -1525.010, 91.329], axis: [-0.170969, 0.973394, -0.152560], range: [-20, 100]}
   - name: little.distal
     parent: little.intermediate
     joints:
       # axis = dorsal x long; long axis to the next pivot, dorsal from mla011b, mha007c flexors to extensors
-      - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-10, 90]}
+      - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-25, 90]}
 
 muscles:
   - id: mla007

@@ -35,12 +35,20 @@ point:
   little.pip: 47
   little.dip: 52
 open:
-  thumb.mcp: -5
-  thumb.ip: -10
-  index.mcp: -3
-  middle.mcp: -3
-  ring.mcp: -3
-  little.mcp: -3
+  thumb.mcp: -20
+  thumb.ip: -5
+  index.mcp: -15
+  index.pip: -10
+  index.dip: -8
+  middle.mcp: -12
+  middle.pip: -12
+  middle.dip: -8
+  ring.mcp: -12
+  ring.pip: -8
+  ring.dip: -8
+  little.mcp: -12
+  little.pip: -8
+  little.dip: -8
 hook:
   index.mcp: 26
   index.pip: 35
@@ -55,8 +63,8 @@ hook:
   little.pip: 31
   little.dip: 50
 thumbs_up:
-  thumb.mcp: -5
-  thumb.ip: -10
+  thumb.mcp: -20
+  thumb.ip: -15
   index.mcp: 60
   index.pip: 60
   index.dip: 45
@@ -100,5 +108,13 @@ count4:
   thumb.mcp: 15
   thumb.ip: 40
 count5:
-  thumb.mcp: -5
-  thumb.ip: -10
+  thumb.mcp: -20
+  thumb.ip: -15
+  index.mcp: -8
+  index.pip: -4
+  middle.mcp: -8
+  middle.pip: -5
+  ring.mcp: -8
+  ring.pip: -4
+  little.mcp: -8
+  little.pip: -3

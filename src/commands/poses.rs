@@ -53,6 +53,9 @@ pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
             if at.is_empty() { "-" } else { at }
         )?;
     }
+    for (name, why) in &library.unusable {
+        writeln!(out, "{name}\tdoes not fit this model: {why}")?;
+    }
     Ok(())
 }
 

@@ -33,45 +33,57 @@ pub struct NamedPose {
 }
 
 /// A set of named poses, checked against a model.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct PoseLibrary {
-    /// The poses, in name order.
+    /// The poses valid for the model, in name order.
     pub poses: Vec<NamedPose>,
+    /// Poses of the file that the model cannot take (a joint it lacks, an angle outside its
+    /// range), with why: an error only for a scene that uses them.
+    pub unusable: Vec<(String, InputError)>,
 }
 
 impl PoseLibrary {
-    /// The built-in library, checked against `model`.
+    /// The built-in library, checked against `model`. The file itself must parse; a pose
+    /// that does not fit the model (a user's own model with other joints or ranges) is kept
+    /// aside in [`PoseLibrary::unusable`].
     pub fn built_in(model: &Model) -> Result<Self, InputError> {
+        let file = Path::new(DEFAULT_POSES_LABEL);
+        let raw: PoseFile = parse_yaml(file, DEFAULT_POSES_YAML)?;
+        let mut entries: Vec<_> = raw.iter().collect();
+        entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
         let mut library = Self::default();
-        library.add_yaml(Path::new(DEFAULT_POSES_LABEL), DEFAULT_POSES_YAML, model)?;
+        for (name, joints) in entries {
+            match pose_from_map(file, &name.value, &name.value, joints, model) {
+                Ok(pose) => library.insert(pose),
+                Err(e) => library.unusable.push((name.value.clone(), e)),
+            }
+        }
         Ok(library)
     }
 
-    /// The pose called `name`.
-    pub fn get(&self, name: &str) -> Option<&NamedPose> {
-        self.poses.iter().find(|p| p.name == name)
+    /// The pose called `name`: `None` if there is none, the reason if the model cannot
+    /// take it.
+    pub fn get(&self, name: &str) -> Option<Result<&NamedPose, &InputError>> {
+        if let Some(p) = self.poses.iter().find(|p| p.name == name) {
+            return Some(Ok(p));
+        }
+        self.unusable
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, e)| Err(e))
     }
 
     /// The names, for messages.
     pub fn names(&self) -> impl Iterator<Item = &str> {
-        self.poses.iter().map(|p| p.name.as_str())
-    }
-
-    /// Adds (or replaces) the poses of a pose file's `text`, read from `file`.
-    pub fn add_yaml(&mut self, file: &Path, text: &str, model: &Model) -> Result<(), InputError> {
-        let raw: PoseFile = parse_yaml(file, text)?;
-        let mut entries: Vec<_> = raw.iter().collect();
-        // File order, so the first error reported is the first in the file.
-        entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
-        for (name, joints) in entries {
-            let pose = pose_from_map(file, &name.value, name.value.as_str(), joints, model)?;
-            self.insert(pose);
-        }
-        Ok(())
+        self.poses
+            .iter()
+            .map(|p| p.name.as_str())
+            .chain(self.unusable.iter().map(|(n, _)| n.as_str()))
     }
 
     /// Adds (or replaces) one pose.
     pub fn insert(&mut self, pose: NamedPose) {
+        self.unusable.retain(|(n, _)| *n != pose.name);
         match self.poses.iter_mut().find(|p| p.name == pose.name) {
             Some(old) => *old = pose,
             None => {

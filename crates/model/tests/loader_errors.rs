@@ -95,7 +95,7 @@ fn unknown_group_member_suggests_names() {
 
 #[test]
 fn bad_range() {
-    let text = edited("range: [-30, 90]", "range: [10, 90]");
+    let text = edited("range: [-45, 90]", "range: [10, 90]");
     let e = load(&text);
     assert!(
         e.field.ends_with(".range") && e.message.contains("low <= 0"),

@@ -42,7 +42,7 @@ fn main() {
 
     // The controller: a fist keyed at 0.5 s, open again at 1.5 s, repeated.
     let fist = PoseLibrary::built_in(&model).expect("poses");
-    let fist = &fist.get("fist").expect("fist").angles_deg;
+    let fist = &fist.get("fist").expect("fist").expect("fits").angles_deg;
     let joints = fist
         .iter()
         .map(|q| {

@@ -12,7 +12,7 @@
 //!    them, each joint's error weighed by its own stiffness (so a degree counts alike at
 //!    every joint), plus a small penalty on the sum of squared activations so antagonists do
 //!    not fight for nothing: a box-constrained least-squares problem, solved by projected
-//!    Gauss-Seidel (see [`BoxQp`]).
+//!    Newton steps (see [`BoxQp`]).
 
 /// Tunables of the controller, with their reasons.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,8 +25,9 @@ pub struct ControlParams {
     /// of squared radians of error: 1e-4 trades an activation of 0.1 for 0.057 degrees of
     /// error, so tracking wins wherever it can be had and co-contraction is avoided.
     pub activation_weight: f32,
-    /// Projected Gauss-Seidel sweeps per step, warm-started from the last step's answer.
-    pub sweeps: u32,
+    /// Newton iterations per step at most, warm-started from the last step's answer
+    /// (three or four usually suffice).
+    pub iterations: u32,
 }
 
 impl Default for ControlParams {
@@ -34,7 +35,7 @@ impl Default for ControlParams {
         Self {
             frequency: 20.0,
             activation_weight: 1e-4,
-            sweeps: 40,
+            iterations: 12,
         }
     }
 }
@@ -42,49 +43,154 @@ impl Default for ControlParams {
 /// A box-constrained least-squares solver with its scratch space: minimises
 /// `|A x - b|^2 + lambda |x|^2` over `0 <= x <= 1`.
 ///
-/// Why a hand-written solver rather than clarabel or osqp: the problem is tiny (25
-/// activations, box bounds only), the previous step's answer is an excellent start, and
-/// projected Gauss-Seidel on the normal equations converges for any positive-definite
-/// Hessian, allocates nothing once its scratch is sized, and is deterministic to the bit; an
-/// interior-point solve would cost more than the whole physics step.
+/// Projected Newton (Bertsekas 1982): variables at a bound whose gradient pushes outward are
+/// held there, a Newton step is taken on the others (Cholesky of their block of the
+/// Hessian), projected back into the box and shortened until the objective falls. It
+/// converges in a few iterations even along the nearly flat directions in which agonist and
+/// antagonist co-contract, where first-order methods crawl. Why a hand-written solver rather
+/// than clarabel or osqp: the problem is tiny (25 activations, box bounds only), the
+/// previous step's answer is an excellent start, and this allocates nothing once its
+/// scratch is sized and is deterministic to the bit; an interior-point solve would cost more
+/// than the whole physics step.
 #[derive(Clone, Debug, Default)]
 pub struct BoxQp {
     hessian: Vec<f32>,
     gradient: Vec<f32>,
+    /// Scratch: the Cholesky factor of the free block, the step, the trial point.
+    factor: Vec<f64>,
+    step: Vec<f64>,
+    trial: Vec<f32>,
+    free: Vec<usize>,
 }
 
 impl BoxQp {
     /// Solves for `x` (its length is the number of unknowns; `a` holds `b.len()` rows of
-    /// that many entries), starting from `x` as given.
-    pub fn solve(&mut self, a: &[f32], b: &[f32], lambda: f32, sweeps: u32, x: &mut [f32]) {
+    /// that many entries), starting from `x` as given, in at most `iterations` Newton steps.
+    pub fn solve(&mut self, a: &[f32], b: &[f32], lambda: f32, iterations: u32, x: &mut [f32]) {
         let n = x.len();
-        let (hessian, gradient) = (&mut self.hessian, &mut self.gradient);
-        // H = A^T A + lambda I, g = A^T b.
-        hessian.clear();
-        hessian.resize(n * n, 0.0);
-        gradient.clear();
-        gradient.resize(n, 0.0);
+        // H = A^T A + lambda I, c = A^T b; the objective is x^T H x / 2 - c^T x.
+        self.hessian.clear();
+        self.hessian.resize(n * n, 0.0);
+        self.gradient.clear();
+        self.gradient.resize(n, 0.0);
         for (row, &target) in a.chunks_exact(n).zip(b) {
             for (i, &ai) in row.iter().enumerate() {
                 if ai == 0.0 {
                     continue;
                 }
-                gradient[i] += ai * target;
-                for (h, &aj) in hessian[i * n..(i + 1) * n].iter_mut().zip(row) {
+                self.gradient[i] += ai * target;
+                for (h, &aj) in self.hessian[i * n..(i + 1) * n].iter_mut().zip(row) {
                     *h += ai * aj;
                 }
             }
         }
         for i in 0..n {
-            hessian[i * n + i] += lambda;
+            self.hessian[i * n + i] += lambda;
         }
-        for _ in 0..sweeps {
-            for i in 0..n {
-                let h = &hessian[i * n..(i + 1) * n];
-                let hx: f32 = h.iter().zip(x.iter()).map(|(h, x)| h * x).sum();
-                x[i] = (x[i] - (hx - gradient[i]) / h[i]).clamp(0.0, 1.0);
+        for xi in x.iter_mut() {
+            *xi = xi.clamp(0.0, 1.0);
+        }
+        for _ in 0..iterations {
+            let grad: Vec<f64> = (0..n).map(|i| self.grad(x, i)).collect();
+            self.free.clear();
+            self.free.extend(
+                (0..n).filter(|&i| {
+                    !((x[i] <= 0.0 && grad[i] > 0.0) || (x[i] >= 1.0 && grad[i] < 0.0))
+                }),
+            );
+            if self.free.is_empty() || !self.newton_step(&grad) {
+                break;
+            }
+            // Backtrack along the projected step until the objective falls.
+            let before = self.objective(x);
+            let mut t = 1.0f64;
+            let mut improved = false;
+            for _ in 0..20 {
+                self.trial.clear();
+                self.trial.extend_from_slice(x);
+                for (k, &i) in self.free.iter().enumerate() {
+                    self.trial[i] = (f64::from(x[i]) + t * self.step[k]).clamp(0.0, 1.0) as f32;
+                }
+                let trial = std::mem::take(&mut self.trial);
+                let after = self.objective(&trial);
+                self.trial = trial;
+                if after < before {
+                    x.copy_from_slice(&self.trial);
+                    improved = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            if !improved {
+                break;
             }
         }
+    }
+
+    /// `(H x - c)_i`.
+    fn grad(&self, x: &[f32], i: usize) -> f64 {
+        let n = x.len();
+        let hx: f64 = self.hessian[i * n..(i + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(h, x)| f64::from(*h) * f64::from(*x))
+            .sum();
+        hx - f64::from(self.gradient[i])
+    }
+
+    /// `x^T H x / 2 - c^T x`.
+    fn objective(&self, x: &[f32]) -> f64 {
+        (0..x.len())
+            .map(|i| {
+                f64::from(x[i])
+                    * (0.5 * (self.grad(x, i) + f64::from(self.gradient[i]))
+                        - f64::from(self.gradient[i]))
+            })
+            .sum()
+    }
+
+    /// The Newton step `-H_FF^-1 g_F` on the free set into `self.step`; false when it is
+    /// too small to matter or the block is not positive definite.
+    fn newton_step(&mut self, grad: &[f64]) -> bool {
+        let n = grad.len();
+        let m = self.free.len();
+        self.factor.clear();
+        self.factor.resize(m * m, 0.0);
+        // Cholesky: H_FF = L L^T, L stored row-major in the lower triangle.
+        for r in 0..m {
+            for c in 0..=r {
+                let mut sum = f64::from(self.hessian[self.free[r] * n + self.free[c]]);
+                for k in 0..c {
+                    sum -= self.factor[r * m + k] * self.factor[c * m + k];
+                }
+                if r == c {
+                    if sum <= 0.0 {
+                        return false;
+                    }
+                    self.factor[r * m + r] = sum.sqrt();
+                } else {
+                    self.factor[r * m + c] = sum / self.factor[c * m + c];
+                }
+            }
+        }
+        // Solve L y = -g, then L^T d = y.
+        self.step.clear();
+        self.step.resize(m, 0.0);
+        for r in 0..m {
+            let mut sum = -grad[self.free[r]];
+            for k in 0..r {
+                sum -= self.factor[r * m + k] * self.step[k];
+            }
+            self.step[r] = sum / self.factor[r * m + r];
+        }
+        for r in (0..m).rev() {
+            let mut sum = self.step[r];
+            for k in r + 1..m {
+                sum -= self.factor[k * m + r] * self.step[k];
+            }
+            self.step[r] = sum / self.factor[r * m + r];
+        }
+        self.step.iter().map(|d| d * d).sum::<f64>() > 1e-16
     }
 }
 

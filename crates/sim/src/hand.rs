@@ -276,6 +276,7 @@ impl HandSim {
             if let Some(what) = self.muscle_fault() {
                 return Err(fault(what));
             }
+            self.update_springs();
             if self.tracking.is_some() {
                 self.control(step_start, dt);
                 self.pull_muscles();
@@ -314,6 +315,27 @@ impl HandSim {
         match self.muscle_fault() {
             Some(what) => Err(SimFault { time: end, what }),
             None => Ok(()),
+        }
+    }
+
+    /// Gives each free hinge's implicit spring the stiffness of the side of rest it is on:
+    /// the passive spring is bilinear, softer in extension (see [`SimParams`]).
+    fn update_springs(&mut self) {
+        for h in 0..self.hinges.len() {
+            let hinge = &self.hinges[h];
+            if hinge.locked {
+                continue;
+            }
+            let k = if self.hinge_angle(hinge) < 0.0 {
+                hinge.extension_stiffness
+            } else {
+                hinge.flexion_stiffness
+            };
+            if k != hinge.stiffness {
+                let child = hinge.child;
+                self.world.set_spring_stiffness(child, k);
+                self.hinges[h].stiffness = k;
+            }
         }
     }
 

@@ -16,12 +16,23 @@ pub struct SimParams {
     /// springs and dampers implicitly; 1/96 s was already stable in the single-finger tests,
     /// 1/144 s passes every stability test, at any frame rate.
     pub max_step: f32,
-    /// Passive rotational stiffness of each joint kind (N mm/rad). Finger joints: the
-    /// stiffness at which the finger's flexors at full activation reach about two thirds of
-    /// the joint's range, so activation maps to pose smoothly instead of slamming every joint
-    /// into its stop (measured passive MCP stiffness is 10-30 times lower, Kamper et al. 2002,
-    /// J. Biomech. 35; the difference stands for the antagonists' co-contraction tone).
+    /// Passive rotational stiffness of each joint kind in flexion (N mm/rad, for angles
+    /// above rest). Finger joints: the stiffness at which the finger's flexors at full
+    /// activation reach about two thirds of the joint's range, so activation maps to pose
+    /// smoothly instead of slamming every joint into its stop (measured passive MCP
+    /// stiffness is 10-30 times lower, Kamper et al. 2002, J. Biomech. 35; the difference
+    /// stands for the antagonists' co-contraction tone).
     pub stiffness: JointTable,
+    /// Passive rotational stiffness in extension (N mm/rad, for angles below rest): the
+    /// spring is bilinear, softer on the extension side. Finger joints MCP 800, PIP 1200,
+    /// DIP 350: the stiffnesses at which a finger's extensors at full activation reach the
+    /// thesis's "fully extended" muscle lengths (Tables 5.1-5.5: simulated over tabulated
+    /// length change from rest, median 1.07 over the 19 digit muscles, none under 0.57).
+    /// The extensors are 3-4 times weaker than the flexors (Holzbaur et al. 2005), so one
+    /// stiffness for both directions either keeps the fingers from extending or lets the
+    /// flexors slam them into their stops; passive joint moments are asymmetric in the
+    /// same way (Kamper et al. 2002). Thumb and wrist as in flexion.
+    pub extension_stiffness: JointTable,
     /// Time constant of each joint's passive damper (s): damping = stiffness * this. Default
     /// 0.15 s: a finger follows a step in activation to 90 % in about 0.4 s, the pace of a
     /// deliberate gesture rather than a twitch.
@@ -89,6 +100,14 @@ impl Default for SimParams {
                 mcp: 2500.0,
                 pip: 1500.0,
                 dip: 500.0,
+                thumb_mcp: 1200.0,
+                thumb_ip: 400.0,
+                wrist: 1600.0,
+            },
+            extension_stiffness: JointTable {
+                mcp: 800.0,
+                pip: 1200.0,
+                dip: 350.0,
                 thumb_mcp: 1200.0,
                 thumb_ip: 400.0,
                 wrist: 1600.0,

@@ -187,6 +187,10 @@ mod tests {
             let dt = 1e-3;
             for i in 1..140 {
                 let t = f64::from(i) * 0.0107;
+                // The cubic's acceleration jumps at its knots: differences across one lie.
+                if track.keys.iter().any(|k| (k.0 - t).abs() < 2.0 * dt) {
+                    continue;
+                }
                 let (a, b) = (track.at(t - dt), track.at(t + dt));
                 let v = (b.angle - a.angle) / (2.0 * dt as f32);
                 let acc = (b.velocity - a.velocity) / (2.0 * dt as f32);

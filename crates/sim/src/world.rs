@@ -47,8 +47,12 @@ pub struct HingeReadout {
     pub body: usize,
     /// The pivot in the child's frame.
     pub anchor: Vec3,
-    /// Passive stiffness (rapier units, kg mm^2 / s^2 per rad); 0 when locked.
+    /// Passive stiffness in use now (rapier units, kg mm^2 / s^2 per rad); 0 when locked.
     pub stiffness: f32,
+    /// Passive stiffness above the rest angle (flexion side).
+    pub flexion_stiffness: f32,
+    /// Passive stiffness below the rest angle (extension side).
+    pub extension_stiffness: f32,
     /// Passive damping (kg mm^2 / s per rad/s); 0 when locked.
     pub damping: f32,
     /// Held fixed by the scene.
@@ -143,7 +147,7 @@ impl World {
                 };
                 let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
                 let is_locked = locked.contains(&joint.name);
-                let mut stiffness = 0.0;
+                let (mut stiffness, mut extension) = (0.0, 0.0);
                 let data: GenericJoint = if is_locked {
                     FixedJointBuilder::new()
                         .local_anchor1(a1)
@@ -152,18 +156,25 @@ impl World {
                         .into()
                 } else {
                     let [lo, hi] = joint.range_deg.map(f32::to_radians);
+                    let missing = || {
+                        SimError::new(
+                            SimErrorKind::MissingParameter,
+                            format!(
+                                "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
+                                joint.name
+                            ),
+                        )
+                    };
+                    // A model file's stiffness holds on both sides.
                     stiffness = joint
                         .stiffness
                         .or_else(|| params.stiffness.for_joint(&joint.name))
-                        .ok_or_else(|| {
-                            SimError::new(
-                                SimErrorKind::MissingParameter,
-                                format!(
-                                    "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
-                                    joint.name
-                                ),
-                            )
-                        })?
+                        .ok_or_else(missing)?
+                        * NEWTON;
+                    extension = joint
+                        .stiffness
+                        .or_else(|| params.extension_stiffness.for_joint(&joint.name))
+                        .ok_or_else(missing)?
                         * NEWTON;
                     springs.push((child_handle, stiffness));
                     RevoluteJointBuilder::new(joint.axis)
@@ -189,6 +200,8 @@ impl World {
                     body: i,
                     anchor: a2,
                     stiffness,
+                    flexion_stiffness: stiffness,
+                    extension_stiffness: extension,
                     damping: stiffness * params.damping_time,
                     locked: is_locked,
                 });
@@ -237,6 +250,13 @@ impl World {
         );
     }
 
+    /// Changes the stiffness of the implicit spring of the hinge that moves `child`.
+    pub fn set_spring_stiffness(&mut self, child: RigidBodyHandle, stiffness: f32) {
+        if let Some(link) = hinge_link(&mut self.multibody_joints, child) {
+            link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
+        }
+    }
+
     /// Gravity (mm/s^2).
     pub fn gravity(&self) -> Vec3 {
         self.gravity
@@ -272,8 +292,6 @@ fn set_passive_spring(
     stiffness: f32,
     damping: f32,
 ) {
-    /// A revolute joint's free coordinate is its angular X axis.
-    const REVOLUTE_DOF: usize = 3;
     let Some(&link_id) = joints.rigid_body_link(child) else {
         return;
     };
@@ -286,4 +304,18 @@ fn set_passive_spring(
     link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
     let dof = link.assembly_id();
     multibody.damping_mut()[dof] = damping;
+}
+
+/// A revolute joint's free coordinate is its angular X axis.
+const REVOLUTE_DOF: usize = 3;
+
+/// The multibody link of the hinge that moves `child`.
+fn hinge_link(
+    joints: &mut MultibodyJointSet,
+    child: RigidBodyHandle,
+) -> Option<&mut MultibodyLink> {
+    let &link_id = joints.rigid_body_link(child)?;
+    joints
+        .get_multibody_mut(link_id.multibody)?
+        .link_mut(link_id.id)
 }

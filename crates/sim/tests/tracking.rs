@@ -106,7 +106,7 @@ fn holding_rest_takes_almost_no_activation() {
 #[test]
 fn a_fist_and_one_finger_leave_the_free_wrist_where_it_is_keyed() {
     let (model, _) = hand();
-    let fist = library().get("fist").unwrap().angles_deg.clone();
+    let fist = library().get("fist").unwrap().unwrap().angles_deg.clone();
     let mut index = vec![0.0; 16];
     for (name, q) in [
         ("index.mcp", 60.0),
@@ -149,7 +149,7 @@ fn muscles_the_timeline_drives_are_left_to_it() {
     let (model, _) = hand();
     let tl = timeline(model, &[("mla005k", vec![(0.0, 0.3)])]);
     let m = model.muscle("mla005k").unwrap();
-    let fist = library().get("fist").unwrap().angles_deg.clone();
+    let fist = library().get("fist").unwrap().unwrap().angles_deg.clone();
     for s in run(move_to(&fist, 0.5), tl, 1.0) {
         assert_eq!(s.muscles[m].activation, 0.3);
     }
@@ -157,7 +157,7 @@ fn muscles_the_timeline_drives_are_left_to_it() {
 
 #[test]
 fn tracking_is_deterministic() {
-    let fist = library().get("fist").unwrap().angles_deg.clone();
+    let fist = library().get("fist").unwrap().unwrap().angles_deg.clone();
     assert_eq!(
         run(move_to(&fist, 0.5), idle(), 1.0),
         run(move_to(&fist, 0.5), idle(), 1.0)

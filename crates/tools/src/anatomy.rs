@@ -56,15 +56,19 @@ const TABLE_5_6_FLEX_EXT: [(&str, f32, f32); 6] = [
 /// Active ranges of motion in degrees (flexion positive), measured from the model's rest pose.
 ///
 /// Source: American Academy of Orthopaedic Surgeons, "Joint Motion: Method of Measuring and
-/// Recording" (1965), the usual clinical norms: finger MCP 90 flexion / 30 hyperextension (AAOS
-/// gives up to 45), PIP 100 / 0, DIP 90 / 10; thumb MCP 50 / 10, IP 80 / 20; wrist flexion 80,
-/// extension 70, radial deviation 20, ulnar deviation 30. The thesis's rest pose is a relaxed,
-/// slightly flexed hand, so these limits, applied from it, are a few degrees generous in flexion.
+/// Recording" (1965), the usual clinical norms: finger MCP 90 flexion / up to 45
+/// hyperextension, PIP 100 / 0, DIP 90 / 10; thumb MCP 50 / 10, IP 80 / 20; wrist flexion 80,
+/// extension 70, radial deviation 20, ulnar deviation 30. The thesis's rest pose is a
+/// relaxed, slightly flexed hand (about 20 degrees at the PIPs, 15 at the DIPs and the thumb
+/// MCP), so the extension limits add that rest flexion back: PIP 20, DIP 25, thumb MCP 25
+/// from rest. The thesis's own "fully extended" poses (Tables 5.1-5.5) need about -25 to -45
+/// at the MCP, -10 to -20 at the PIP and -20 at the DIP from rest; the flexion limits,
+/// applied from the flexed rest pose, are a few degrees generous.
 pub const RANGES: [(&str, [f32; 2]); 5] = [
-    ("mcp", [-30.0, 90.0]),
-    ("pip", [0.0, 100.0]),
-    ("dip", [-10.0, 90.0]),
-    ("thumb.mcp", [-10.0, 50.0]),
+    ("mcp", [-45.0, 90.0]),
+    ("pip", [-20.0, 100.0]),
+    ("dip", [-25.0, 90.0]),
+    ("thumb.mcp", [-25.0, 50.0]),
     ("thumb.ip", [-20.0, 80.0]),
 ];
 /// Wrist ranges: flexion/extension and radial (+) / ulnar (-) deviation (AAOS, as above).

@@ -155,7 +155,7 @@ impl HandSim {
                 &t.a,
                 &t.b,
                 t.params.activation_weight,
-                t.params.sweeps,
+                t.params.iterations,
                 &mut t.command,
             );
         }
