@@ -261,3 +261,22 @@ fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
     assert_eq!(check.lines().count(), 11, "{check}");
     assert!(check.lines().all(|l| l.ends_with("\tok")), "{check}");
 }
+
+#[test]
+fn pose_scenes_give_byte_identical_telemetry() {
+    let dir = Scratch::new("poses-determinism");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/count.yaml");
+    let run = |name: &str| {
+        let csv = dir.path(name);
+        let out = hand_render(&[
+            &scene,
+            Path::new("--no-render"),
+            Path::new("--telemetry"),
+            &csv,
+            Path::new("-q"),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        std::fs::read(csv).unwrap()
+    };
+    assert_eq!(run("a.csv"), run("b.csv"));
+}

@@ -338,3 +338,21 @@ fn malformed_scenes_get_plain_errors() {
         }
     }
 }
+
+/// Every scene that ships in `scenes/` loads and simulates without an error or a warning.
+#[test]
+fn every_shipped_scene_simulates_cleanly() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "yaml") {
+            continue;
+        }
+        let out = hand_render(&[&path, Path::new("--no-render"), Path::new("-q")]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success() && err.is_empty(), "{}: {err}", path.display());
+        count += 1;
+    }
+    assert!(count >= 6, "{count} scenes");
+}

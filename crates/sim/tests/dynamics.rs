@@ -161,31 +161,10 @@ fn every_muscle_at_once_is_stable() {
 #[test]
 fn random_timelines_are_stable() {
     let (model, _) = hand();
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 40) as f32 / (1u64 << 24) as f32
-    };
+    let mut random = Xorshift(0x2545_f491_4f6c_dd1d);
     for case in 0..50 {
-        let drives: Vec<(&str, Vec<(f32, f32)>)> = model
-            .muscles
-            .iter()
-            .map(|m| {
-                let mut t = 0.0;
-                let mut keys = Vec::new();
-                while t < 10.0 {
-                    keys.push((t, next()));
-                    t += 0.05 + 2.0 * next();
-                }
-                (m.id.as_str(), keys)
-            })
-            .collect();
-        assert_sane(
-            &run(&timeline(model, &drives), &[], 10.0),
-            &format!("random case {case}"),
-        );
+        let drives = random.timeline(model, 10.0, (0.05, 2.0), 1.0);
+        assert_sane(&run(&drives, &[], 10.0), &format!("random case {case}"));
     }
 }
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{hand, joint, timeline};
+use common::{Xorshift, hand, joint, timeline};
 use hand_model::poses::PoseLibrary;
 use hand_sim::{
     ControlParams, HandSim, PoseSnapshot, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline,
@@ -169,13 +169,7 @@ fn tracking_is_deterministic() {
 #[test]
 fn captured_motion_is_tracked_back() {
     let (model, _) = hand();
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 40) as f32 / (1u64 << 24) as f32
-    };
+    let mut random = Xorshift(0x9e37_79b9_7f4a_7c15);
     let demo = vec![
         (
             "index.flexors",
@@ -201,20 +195,7 @@ fn captured_motion_is_tracked_back() {
     ];
     let mut clips = vec![timeline(model, &demo)];
     for _ in 0..20 {
-        let drives: Vec<(&str, Vec<(f32, f32)>)> = model
-            .muscles
-            .iter()
-            .map(|m| {
-                let mut t = 0.0;
-                let mut keys = Vec::new();
-                while t < 2.0 {
-                    keys.push((t, 0.6 * next()));
-                    t += 0.2 + 0.6 * next();
-                }
-                (m.id.as_str(), keys)
-            })
-            .collect();
-        clips.push(timeline(model, &drives));
+        clips.push(random.timeline(model, 2.0, (0.2, 0.6), 0.6));
     }
     for (c, clip) in clips.into_iter().enumerate() {
         let captured = common::run_snapshots(&clip, &[], 2.0);
@@ -238,5 +219,28 @@ fn captured_motion_is_tracked_back() {
         }
         let rms = (sum / count as f64).sqrt();
         assert!(rms < 3.0, "clip {c}: rms error {rms} degrees");
+    }
+}
+
+/// With activation dynamics on, the controller leads the activation lag and still meets the
+/// keyed pose in time.
+#[test]
+fn poses_are_reached_with_activation_dynamics_too() {
+    let (model, meshes) = hand();
+    let fist = library().get("fist").unwrap().unwrap().angles_deg.clone();
+    let options = SimOptions {
+        activation_dynamics: true,
+        ..SimOptions::default()
+    };
+    let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options, idle()).unwrap();
+    sim.track(move_to(&fist, 0.8), ControlParams::default())
+        .unwrap();
+    while sim.time() < 1.3 - 1e-9 {
+        sim.step_frame().unwrap();
+    }
+    let s = sim.snapshot();
+    for (i, (_, j)) in model.joints().enumerate() {
+        let error = (s.joint_angles[i].to_degrees() - fist[i]).abs();
+        assert!(error < 5.0, "{}: off by {error}", j.name);
     }
 }

@@ -95,3 +95,41 @@ pub fn joint(model: &Model, name: &str) -> usize {
         .position(|(_, j)| j.name == name)
         .unwrap_or_else(|| panic!("no joint {name}"))
 }
+
+/// A seeded xorshift generator of numbers in [0, 1): the same timelines on every run.
+pub struct Xorshift(pub u64);
+
+impl Xorshift {
+    /// The next number in [0, 1).
+    pub fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// A random activation timeline over `seconds`: every muscle keyed at random times
+    /// `gap.0 + gap.1 * u` apart, to activations `peak * u`.
+    pub fn timeline(
+        &mut self,
+        model: &Model,
+        seconds: f32,
+        gap: (f32, f32),
+        peak: f32,
+    ) -> Timeline {
+        let drives: Vec<(&str, Vec<(f32, f32)>)> = model
+            .muscles
+            .iter()
+            .map(|m| {
+                let mut t = 0.0;
+                let mut keys = Vec::new();
+                while t < seconds {
+                    keys.push((t, peak * self.next()));
+                    t += gap.0 + gap.1 * self.next();
+                }
+                (m.id.as_str(), keys)
+            })
+            .collect();
+        timeline(model, &drives)
+    }
+}
