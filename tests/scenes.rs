@@ -351,7 +351,11 @@ fn every_shipped_scene_simulates_cleanly() {
         }
         let out = hand_render(&[&path, Path::new("--no-render"), Path::new("-q")]);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success() && err.is_empty(), "{}: {err}", path.display());
+        assert!(
+            out.status.success() && err.is_empty(),
+            "{}: {err}",
+            path.display()
+        );
         count += 1;
     }
     assert!(count >= 6, "{count} scenes");
