@@ -182,6 +182,9 @@ fn is_other_telemetry_column(name: &str) -> bool {
 /// drive a scene. Joints without a column stay at rest.
 fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
     let text = read_text(path, "captured track")?;
+    // Spreadsheet exports may start with a byte-order mark and quote their cells.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let unquote = |cell: &str| cell.trim().trim_matches('"').trim().to_string();
     let at = |line: usize, column: usize| SourcePos {
         line: line as u64,
         column: column as u64,
@@ -205,10 +208,11 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
     let mut columns: Vec<Option<usize>> = Vec::new();
     let mut time_column = None;
     let mut offset = 1;
-    for (c, name) in header.split(',').enumerate() {
-        let name = name.trim();
+    for (c, raw_name) in header.split(',').enumerate() {
+        let unquoted = unquote(raw_name);
+        let name = unquoted.as_str();
         let column = offset;
-        offset += name.len() + 1;
+        offset += raw_name.len() + 1;
         if name == "t" {
             time_column = Some(c);
             columns.push(None);
@@ -274,11 +278,11 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
         let mut column = 1;
         let mut values = vec![0.0f64; cells.len()];
         for (c, cell) in cells.iter().enumerate() {
-            let header_name = header.split(',').nth(c).unwrap_or("").trim();
+            let header_name = unquote(header.split(',').nth(c).unwrap_or(""));
             let wanted = c == time_column || columns[c].is_some();
             if wanted {
-                values[c] = cell
-                    .trim()
+                let value = unquote(cell);
+                values[c] = value
                     .parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite())
@@ -286,8 +290,8 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
                         cell_error(
                             line_no,
                             column,
-                            &quote(header_name),
-                            format!("`{}` is not a number", quote(cell.trim())),
+                            &quote(&header_name),
+                            format!("`{}` is not a number", quote(&value)),
                         )
                         .kind(InputErrorKind::Type)
                     })?;

@@ -280,3 +280,19 @@ fn pose_scenes_give_byte_identical_telemetry() {
     };
     assert_eq!(run("a.csv"), run("b.csv"));
 }
+
+#[test]
+fn spreadsheet_exports_are_read_as_written() {
+    let dir = Scratch::new("poses-bom");
+    // A byte-order mark, quoted cells and CRLF line ends, as spreadsheets write them.
+    std::fs::write(
+        dir.path("glove.csv"),
+        "\u{feff}\"t\",\"q.index.mcp\"\r\n0,0\r\n0.5,\"20\"\r\n1.0,\"20\"\r\n",
+    )
+    .unwrap();
+    let scene = dir.file("scene.yaml", "duration: 1.0\nposes_from: glove.csv\n");
+    let (header, rows, _) = telemetry(&dir, &scene);
+    let last = rows.last().unwrap();
+    assert!((last[column(&header, "target.index.mcp")] - 20.0).abs() < 1e-3);
+    assert!((last[column(&header, "q.index.mcp")] - 20.0).abs() < 5.0);
+}

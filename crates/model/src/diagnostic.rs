@@ -107,11 +107,12 @@ impl InputError {
 
     /// A file that could not be read, as an error naming it.
     pub fn unreadable(file: &Path, what: &str, e: std::io::Error) -> Self {
+        // The reason is the source, which error chains print after this message.
         Self::new(
             file,
             SourcePos::default(),
             "",
-            format!("cannot read the {what}: {e}"),
+            format!("cannot read the {what}"),
         )
         .kind(InputErrorKind::Io)
         .caused_by(e)
