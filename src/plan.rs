@@ -9,9 +9,16 @@ use hand_render_gpu::Framing;
 use hand_sim::{ControlParams, HandSim, SimParams};
 
 use crate::scene::Scene;
+use crate::scene_render::FramingChoice;
+use crate::signals::StopRequest;
 
-/// Room around the rest-pose bounding box for the fingers and wrist to move (mm each side).
+/// Room around the rest-pose bounding box for the fingers and wrist to move (mm each side),
+/// for `framing: arm`.
 const FRAMING_MARGIN: f32 = 40.0;
+
+/// Room around the clip's hand box, as a fraction of its size along each axis, each side,
+/// for `framing: hand`: enough that no fingertip touches the frame's edge.
+const HAND_MARGIN: f32 = 0.015;
 
 /// A run that has passed every check that needs no adapter.
 pub struct RunPlan<'a> {
@@ -34,17 +41,7 @@ impl<'a> RunPlan<'a> {
     /// muscle's peak force and every joint's stiffness known), the hand's frame present.
     pub fn new(scene: &'a Scene, model: &'a Model) -> Result<Self> {
         let meshes = hand_model::load_meshes(model)?;
-        let mut sim = HandSim::new(
-            model,
-            &meshes,
-            &SimParams::default(),
-            &scene.options,
-            scene.timeline.clone(),
-        )
-        .with_context(|| format!("{}", model.source.display()))?;
-        if let Some(targets) = &scene.targets {
-            sim.track(targets.clone(), ControlParams::default())?;
-        }
+        let sim = build_sim(scene, model, &meshes)?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,
@@ -56,13 +53,80 @@ impl<'a> RunPlan<'a> {
         })
     }
 
-    /// The box the preset cameras frame: the rest pose's bounds plus room to move.
-    pub fn framing(&self, rest_bounds: (Vec3, Vec3)) -> Framing {
+    /// The box the preset cameras frame. `arm`: the rest pose's bounds of the whole model
+    /// plus room to move (`rest_bounds`). `hand`: a box along the hand's axes around every
+    /// pose the clip takes (the scene simulated once ahead, so the camera does not pump),
+    /// the forearm left to the frame's edge.
+    pub fn framing(
+        &self,
+        choice: FramingChoice,
+        rest_bounds: (Vec3, Vec3),
+        stop: Option<&StopRequest>,
+    ) -> Result<Framing> {
         let (min, max) = rest_bounds;
-        Framing {
-            min: min - Vec3::splat(FRAMING_MARGIN),
-            max: max + Vec3::splat(FRAMING_MARGIN),
-            hand: self.hand,
-        }
+        Ok(match choice {
+            FramingChoice::Arm => Framing::model_box(min, max, FRAMING_MARGIN, self.hand),
+            FramingChoice::Hand => {
+                Framing::hand_box(self.clip_hand_points(stop)?, HAND_MARGIN, self.hand)
+            }
+        })
     }
+
+    /// The corners of every hand bone's rest box, moved with its body, in every frame of
+    /// the clip, and the wrist centre: the hand's whole envelope over the clip. A fault
+    /// ends the pass early (the run itself reports it).
+    fn clip_hand_points(&self, stop: Option<&StopRequest>) -> Result<Vec<Vec3>> {
+        let model = self.model;
+        let boxes: Vec<(usize, [Vec3; 8])> = model
+            .bones
+            .iter()
+            .zip(&self.meshes)
+            .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
+            .map(|(bone, mesh)| {
+                let (lo, hi) = mesh.positions.iter().fold(
+                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                    |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+                );
+                let corners = std::array::from_fn(|i| {
+                    Vec3::new(
+                        if i & 1 == 0 { lo.x } else { hi.x },
+                        if i & 2 == 0 { lo.y } else { hi.y },
+                        if i & 4 == 0 { lo.z } else { hi.z },
+                    )
+                });
+                (bone.body, corners)
+            })
+            .collect();
+        let mut sim = build_sim(self.scene, model, &self.meshes)?;
+        let mut points = vec![self.hand.centre];
+        for frame in 0..self.frames {
+            if stop.is_some_and(|s| s.received().is_some()) {
+                break;
+            }
+            if frame > 0 && sim.step_frame().is_err() {
+                break;
+            }
+            let bodies = sim.snapshot().bodies;
+            for (body, corners) in &boxes {
+                points.extend(corners.iter().map(|c| bodies[*body].apply(*c)));
+            }
+        }
+        Ok(points)
+    }
+}
+
+/// The simulator of `scene`: at rest, driven by its timeline, tracking its poses if any.
+fn build_sim(scene: &Scene, model: &Model, meshes: &[Mesh]) -> Result<HandSim> {
+    let mut sim = HandSim::new(
+        model,
+        meshes,
+        &SimParams::default(),
+        &scene.options,
+        scene.timeline.clone(),
+    )
+    .with_context(|| format!("{}", model.source.display()))?;
+    if let Some(targets) = &scene.targets {
+        sim.track(targets.clone(), ControlParams::default())?;
+    }
+    Ok(sim)
 }

@@ -46,6 +46,8 @@ struct SceneFile {
     #[serde(default)]
     camera: Option<Spanned<CameraEntry>>,
     #[serde(default)]
+    framing: Option<Spanned<String>>,
+    #[serde(default)]
     poses: Option<Spanned<Vec<PoseKey>>>,
     #[serde(default)]
     poses_from: Option<Spanned<String>>,
@@ -215,6 +217,7 @@ impl Scene {
             msaa: raw.msaa,
             background: raw.background,
             camera: raw.camera,
+            framing: raw.framing,
         }
         .plan(duration_f32, &|at, field, message| err(at, field, message))?;
         let targets = PoseEntries {

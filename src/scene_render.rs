@@ -84,6 +84,16 @@ pub struct CameraKey {
     fov: Option<f32>,
 }
 
+/// What the preset cameras frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FramingChoice {
+    /// The hand and the wrist over the whole clip, the forearm cut by the frame (default).
+    #[default]
+    Hand,
+    /// The whole model at rest, forearm included.
+    Arm,
+}
+
 /// A camera before the model's framing is known.
 #[derive(Clone, Debug, PartialEq)]
 enum CameraChoice {
@@ -98,6 +108,8 @@ pub struct RenderPlan {
     pub settings: RenderSettings,
     /// Where `resolution` was written (for limits only the adapter knows).
     pub resolution_at: SourcePos,
+    /// What the preset cameras frame.
+    pub framing: FramingChoice,
     cameras: Vec<(f32, CameraChoice)>,
 }
 
@@ -112,6 +124,8 @@ pub struct RenderEntries {
     pub background: Option<Spanned<String>>,
     /// `camera: ...`
     pub camera: Option<Spanned<CameraEntry>>,
+    /// `framing: hand | arm`
+    pub framing: Option<Spanned<String>>,
 }
 
 /// The default background: a dark slate, sRGB.
@@ -161,6 +175,21 @@ impl RenderEntries {
             })?,
             None => Background::Color(DEFAULT_BACKGROUND),
         };
+        let framing = match &self.framing {
+            None => FramingChoice::Hand,
+            Some(f) if f.value == "hand" => FramingChoice::Hand,
+            Some(f) if f.value == "arm" => FramingChoice::Arm,
+            Some(f) => {
+                return Err(err(
+                    SourcePos::of(f),
+                    "framing",
+                    format!(
+                        "`{}` is not a framing: use `hand` (the hand and wrist, the default) or `arm` (the whole model)",
+                        quote(&f.value)
+                    ),
+                ));
+            }
+        };
         let cameras = match self.camera {
             None => vec![(0.0, CameraChoice::Preset(Preset::ThreeQuarter))],
             Some(c) => {
@@ -176,12 +205,20 @@ impl RenderEntries {
                 background,
             },
             resolution_at,
+            framing,
             cameras,
         })
     }
 }
 
 impl RenderPlan {
+    /// Whether any camera key is a preset (which the framing places).
+    pub fn uses_presets(&self) -> bool {
+        self.cameras
+            .iter()
+            .any(|(_, c)| matches!(c, CameraChoice::Preset(_)))
+    }
+
     /// The camera track once the model's framing is known.
     pub fn camera_track(&self, framing: &Framing) -> CameraTrack {
         let aspect = self.settings.width as f32 / self.settings.height as f32;

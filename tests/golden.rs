@@ -130,4 +130,7 @@ golden! {
         activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
     wrist_flexion => "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: ulnar\n\
         activations:\n  wrist.flexors: [[0.0, 0.0], [0.25, 1.0]]\n";
+    fist_three_quarter => "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\n\
+        poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n";
+    rest_arm_framing => "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nframing: arm\n";
 }

@@ -6,9 +6,11 @@ use std::path::Path;
 
 use util::{Scratch, render};
 
+/// A short clip of the index finger flexing, seen whole (`framing: arm`, so the forearm is
+/// in the picture too and nothing touches the frame's edges).
 fn scene(extra: &str) -> String {
     format!(
-        "duration: 0.5\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
+        "duration: 0.5\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\nframing: arm\n\
          activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n{extra}"
     )
 }

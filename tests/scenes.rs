@@ -360,3 +360,12 @@ fn every_shipped_scene_simulates_cleanly() {
     }
     assert!(count >= 6, "{count} scenes");
 }
+
+#[test]
+fn unknown_framing_names_the_choices() {
+    let err = rejected("framing", "duration: 1.0\nframing: face\n", 2);
+    assert!(
+        err.contains("`framing`") && err.contains("`hand`") && err.contains("`arm`"),
+        "{err}"
+    );
+}

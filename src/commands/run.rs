@@ -16,6 +16,7 @@ use crate::output::remove_stale_partials;
 use crate::plan::RunPlan;
 use crate::progress::Progress;
 use crate::scene::Scene;
+use crate::scene_render::FramingChoice;
 use crate::shortfall::Shortfall;
 use crate::signals::{Signal, StopRequest};
 use crate::telemetry::Telemetry;
@@ -123,7 +124,7 @@ pub fn execute(
 ) -> Result<Outcome> {
     let mut plan = RunPlan::new(scene, model)?;
     let mut sink = match outputs.frames_dir {
-        Some(dir) => Some(FrameSink::new(dir, outputs, &mut plan)?),
+        Some(dir) => Some(FrameSink::new(dir, outputs, &mut plan, stop)?),
         None => None,
     };
     // A telemetry `.partial` left by a killed run is truncated by the new one and removed
@@ -265,14 +266,25 @@ struct FrameSink {
 impl FrameSink {
     /// Opens the adapter, checks the frame size against it, builds the renderer, and only
     /// then creates the output directory (clearing debris a killed run left there).
-    fn new(dir: &Path, outputs: &Outputs, plan: &mut RunPlan) -> Result<Self> {
+    fn new(
+        dir: &Path,
+        outputs: &Outputs,
+        plan: &mut RunPlan,
+        stop: Option<&StopRequest>,
+    ) -> Result<Self> {
         let scene = plan.scene;
         let gpu = Gpu::open(outputs.backend, outputs.adapter)?;
         let s = scene.render.settings;
         let info = gpu.summary();
         let adapter = format!("{} ({})", info.name, info.backend);
-        let geometry = HandGeometry::new(plan.model, std::mem::take(&mut plan.meshes));
-        let framing = plan.framing(geometry.rest_bounds());
+        let geometry = HandGeometry::new(plan.model, plan.meshes.clone());
+        // Explicit cameras need no framing, and so no pass ahead over the clip.
+        let choice = if scene.render.uses_presets() {
+            scene.render.framing
+        } else {
+            FramingChoice::Arm
+        };
+        let framing = plan.framing(choice, geometry.rest_bounds(), stop)?;
         // Only the adapter knows its limits: a frame too large for it is the scene's
         // `resolution` error.
         let renderer = Renderer::new(gpu, geometry, s).map_err(|e| match e {

@@ -51,19 +51,79 @@ impl Preset {
 /// The default vertical field of view of the presets (degrees).
 pub const PRESET_FOV_DEG: f32 = 30.0;
 
-/// What a preset camera must keep in view: a box around the whole model and the hand's
+/// The presets' field of view when they frame the hand (degrees): a longer lens, as a
+/// product shot uses, so the near side of a close subject does not loom over the far side.
+pub const HAND_FOV_DEG: f32 = 20.0;
+
+/// What a preset camera must keep in view: the eight corners of a box, and the hand's
 /// directions.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Framing {
-    /// Lowest corner of the box (mm, model axes).
-    pub min: Vec3,
-    /// Highest corner.
-    pub max: Vec3,
+    /// The box's corners (mm, model coordinates).
+    pub corners: [Vec3; 8],
     /// The hand's anatomical directions.
     pub hand: HandFrame,
+    /// The presets' vertical field of view (degrees).
+    pub fov_deg: f32,
+}
+
+/// The eight corners of the box `centre + sum of (+-half[k]) axes[k]`.
+fn box_corners(centre: Vec3, axes: [Vec3; 3], half: Vec3) -> [Vec3; 8] {
+    std::array::from_fn(|i| {
+        let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+        centre
+            + axes[0] * half.x * sign(1)
+            + axes[1] * half.y * sign(2)
+            + axes[2] * half.z * sign(4)
+    })
 }
 
 impl Framing {
+    /// The model-axes box from `min` to `max`, grown by `margin` (mm) on every side: the
+    /// whole arm, for `framing: arm`.
+    pub fn model_box(min: Vec3, max: Vec3, margin: f32, hand: HandFrame) -> Self {
+        let (min, max) = (min - Vec3::splat(margin), max + Vec3::splat(margin));
+        Self {
+            corners: box_corners(
+                (min + max) / 2.0,
+                [Vec3::X, Vec3::Y, Vec3::Z],
+                (max - min) / 2.0,
+            ),
+            hand,
+            fov_deg: PRESET_FOV_DEG,
+        }
+    }
+
+    /// The box along the hand's own axes (long, dorsal, radial) around `points`, grown on
+    /// every side by `margin` times its size along that axis: for `framing: hand`, a box
+    /// that follows the hand rather than the model's axes, so the hand fills the frame.
+    pub fn hand_box(points: impl IntoIterator<Item = Vec3>, margin: f32, hand: HandFrame) -> Self {
+        let axes = [hand.long, hand.dorsal, hand.radial];
+        let (lo, hi) = points.into_iter().fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(lo, hi), p| {
+                let local = Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p));
+                (lo.min(local), hi.max(local))
+            },
+        );
+        let (lo, hi) = if lo.x > hi.x {
+            (Vec3::ZERO, Vec3::ONE)
+        } else {
+            (lo, hi)
+        };
+        let half = (hi - lo) / 2.0 * (1.0 + 2.0 * margin);
+        let mid = (lo + hi) / 2.0;
+        Self {
+            corners: box_corners(
+                axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z,
+                axes,
+                half,
+            ),
+            hand,
+            fov_deg: HAND_FOV_DEG,
+        }
+    }
+
     /// The camera of `preset` for an image of aspect `width / height`, aimed at the box's
     /// centre and just far enough that all eight corners of the box are in the picture.
     pub fn camera(&self, preset: Preset, aspect: f32) -> Camera {
@@ -82,17 +142,13 @@ impl Framing {
         if up.dot(h.dorsal + h.radial) < 0.0 {
             up = -up;
         }
-        let tan_v = (PRESET_FOV_DEG.to_radians() / 2.0).tan();
+        let tan_v = (self.fov_deg.to_radians() / 2.0).tan();
         let tan_h = tan_v * aspect;
-        let centre = (self.min + self.max) / 2.0;
+        let centre = self.corners.iter().copied().sum::<Vec3>() / 8.0;
         let right = towards.cross(up);
         let mut distance: f32 = 0.0;
-        for i in 0..8 {
-            let corner = Vec3::new(
-                if i & 1 == 0 { self.min.x } else { self.max.x },
-                if i & 2 == 0 { self.min.y } else { self.max.y },
-                if i & 4 == 0 { self.min.z } else { self.max.z },
-            ) - centre;
+        for corner in self.corners {
+            let corner = corner - centre;
             // The corner's depth towards the camera plus what its offsets need at this fov.
             let depth = corner.dot(towards);
             distance = distance
@@ -103,7 +159,7 @@ impl Framing {
             eye: centre + towards * distance,
             target: centre,
             up,
-            fov_deg: PRESET_FOV_DEG,
+            fov_deg: self.fov_deg,
         }
     }
 }
@@ -172,17 +228,43 @@ impl CameraTrack {
 mod tests {
     use super::*;
 
-    fn framing() -> Framing {
-        Framing {
-            min: Vec3::new(-200.0, -50.0, -30.0),
-            max: Vec3::new(200.0, 50.0, 30.0),
-            hand: HandFrame {
-                centre: Vec3::ZERO,
-                long: Vec3::X,
-                dorsal: Vec3::Z,
-                radial: Vec3::Y,
-            },
+    fn hand() -> HandFrame {
+        HandFrame {
+            centre: Vec3::ZERO,
+            long: Vec3::X,
+            dorsal: Vec3::Z,
+            radial: Vec3::Y,
         }
+    }
+
+    fn framing() -> Framing {
+        Framing::model_box(
+            Vec3::new(-200.0, -50.0, -30.0),
+            Vec3::new(200.0, 50.0, 30.0),
+            0.0,
+            hand(),
+        )
+    }
+
+    #[test]
+    fn a_hand_box_follows_the_hand_axes() {
+        // Points along a tilted hand: the box is long along `long`, thin across.
+        let tilted = HandFrame {
+            centre: Vec3::ZERO,
+            long: Vec3::new(1.0, 1.0, 0.0).normalize(),
+            dorsal: Vec3::Z,
+            radial: Vec3::new(-1.0, 1.0, 0.0).normalize(),
+        };
+        let points = (0..=10).map(|i| tilted.long * (i as f32 * 10.0));
+        let f = Framing::hand_box(points, 0.0, tilted);
+        let along: Vec<f32> = f.corners.iter().map(|c| c.dot(tilted.long)).collect();
+        let across: Vec<f32> = f.corners.iter().map(|c| c.dot(tilted.radial)).collect();
+        assert!(
+            along
+                .iter()
+                .all(|a| (a - 0.0).abs() < 1e-3 || (a - 100.0).abs() < 1e-3)
+        );
+        assert!(across.iter().all(|a| a.abs() < 1e-3));
     }
 
     #[test]
