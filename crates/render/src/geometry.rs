@@ -29,6 +29,11 @@ const TENDON_RADIUS: f32 = 1.3;
 /// Tube radius where it rides on the forearm, its belly (mm). Real bellies are thicker; this
 /// keeps the 25 overlapping tubes apart while showing where each muscle pulls from.
 const BELLY_RADIUS: f32 = 2.6;
+/// The range a belly's radius may swell or thin to as its fibres shorten or lengthen
+/// (fraction of its resting radius): a muscle keeps its volume, so its radius goes with
+/// `sqrt(rest fibre length / fibre length)`; past these bounds the picture would exaggerate
+/// what a 25-tube schematic can show.
+const BELLY_SWELL: (f32, f32) = (0.8, 1.5);
 /// Vertices around a tube (8: at a 1.4 mm radius the facets are under a pixel wide in a
 /// 1280x720 frame of the whole arm).
 const TUBE_SIDES: usize = 8;
@@ -46,6 +51,9 @@ pub struct HandGeometry {
     /// Per muscle, each control point's tube radius as a point `(r, 0, 0)`, so that the radius
     /// is blended along the curve by the same B-spline as the position.
     radii: Vec<Vec<Vec3>>,
+    /// Per muscle, the sampled path's length at rest and its belly's (the fibres': where
+    /// the blended radius is nearer the belly's than the tendon's) (mm).
+    rest_lengths: Vec<(f32, f32)>,
     /// Scratch: control points and samples of the muscle being swept.
     points: Vec<Vec3>,
     samples: Vec<Vec3>,
@@ -88,16 +96,31 @@ impl HandGeometry {
                     .collect()
             })
             .collect();
-        Self {
+        let mut geometry = Self {
             model: model.clone(),
             meshes,
             indices,
             vertex_count: base as usize,
             radii,
+            rest_lengths: Vec::new(),
             points: Vec::new(),
             samples: Vec::new(),
             sampled_radii: Vec::new(),
+        };
+        let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
+        for i in 0..model.muscles.len() {
+            geometry.sample_muscle(i, &rest);
+            let total = polyline_length(&geometry.samples);
+            let belly = geometry
+                .samples
+                .windows(2)
+                .zip(geometry.sampled_radii.windows(2))
+                .filter(|(_, r)| belly_weight(r[0].x) > 0.5 && belly_weight(r[1].x) > 0.5)
+                .map(|(p, _)| p[0].distance(p[1]))
+                .sum();
+            geometry.rest_lengths.push((total, belly));
         }
+        geometry
     }
 
     /// The triangle list's indices (the same every frame).
@@ -142,19 +165,47 @@ impl HandGeometry {
                     }),
             );
         }
-        for (i, muscle) in self.model.muscles.iter().enumerate() {
-            muscle_points(muscle, bodies, &mut self.points);
-            muscle
-                .path
-                .sample(&self.points, TUBE_STEPS, &mut self.samples);
-            muscle
-                .path
-                .sample(&self.radii[i], TUBE_STEPS, &mut self.sampled_radii);
+        for i in 0..self.model.muscles.len() {
+            self.sample_muscle(i, bodies);
+            // The tendon does not stretch, so the fibres take the whole change of length,
+            // and the belly keeps its volume.
+            let (rest, belly) = self.rest_lengths[i];
+            if belly > 0.0 {
+                let fibres = (belly + polyline_length(&self.samples) - rest).max(1e-3);
+                let swell = (belly / fibres).sqrt().clamp(BELLY_SWELL.0, BELLY_SWELL.1);
+                for r in &mut self.sampled_radii {
+                    r.x *= 1.0 + (swell - 1.0) * belly_weight(r.x);
+                }
+            }
             let a = activations.get(i).copied().unwrap_or(0.0).clamp(0.0, 1.0);
             let color = MUSCLE_REST.lerp(MUSCLE_ACTIVE, a).to_array();
             sweep_tube(&self.samples, &self.sampled_radii, color, out);
         }
     }
+}
+
+impl HandGeometry {
+    /// Samples muscle `i`'s path and radii for bodies at `bodies` into the scratch buffers.
+    fn sample_muscle(&mut self, i: usize, bodies: &[RigidTransform]) {
+        let muscle = &self.model.muscles[i];
+        muscle_points(muscle, bodies, &mut self.points);
+        muscle
+            .path
+            .sample(&self.points, TUBE_STEPS, &mut self.samples);
+        muscle
+            .path
+            .sample(&self.radii[i], TUBE_STEPS, &mut self.sampled_radii);
+    }
+}
+
+/// How much of a belly a blended radius is: 0 at the tendon's radius, 1 at the belly's.
+fn belly_weight(radius: f32) -> f32 {
+    ((radius - TENDON_RADIUS) / (BELLY_RADIUS - TENDON_RADIUS)).clamp(0.0, 1.0)
+}
+
+/// The length of a polyline (mm).
+fn polyline_length(points: &[Vec3]) -> f32 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
 /// Rings of [`TUBE_SIDES`] vertices around each sample (radius in `radii[k].x`), framed by
@@ -190,6 +241,66 @@ fn sweep_tube(samples: &[Vec3], radii: &[Vec3], color: [f32; 3], out: &mut Vec<V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The largest ring radius of muscle `id`'s tube in a filled vertex buffer.
+    fn belly_radius(g: &HandGeometry, vertices: &[Vertex], id: &str) -> f32 {
+        let bones: usize = g.meshes.iter().map(|m| m.positions.len()).sum();
+        let mut start = bones;
+        for m in &g.model.muscles {
+            let rings = m.path.interval_count() * TUBE_STEPS + 1;
+            if m.id == id {
+                return (0..rings)
+                    .map(|r| {
+                        let ring = &vertices[start + r * TUBE_SIDES..start + (r + 1) * TUBE_SIDES];
+                        let centre = ring.iter().map(|v| Vec3::from(v.position)).sum::<Vec3>()
+                            / TUBE_SIDES as f32;
+                        Vec3::from(ring[0].position).distance(centre)
+                    })
+                    .fold(0.0, f32::max);
+            }
+            start += rings * TUBE_SIDES;
+        }
+        panic!("no muscle {id}");
+    }
+
+    #[test]
+    fn a_shortening_belly_swells_and_keeps_its_volume() {
+        let model = hand_model::default_model().unwrap();
+        let meshes = hand_model::load_meshes(&model).unwrap();
+        let mut g = HandGeometry::new(&model, meshes);
+        let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
+        let activations = vec![0.0; model.muscles.len()];
+        let mut v = Vec::new();
+        g.fill(&rest, &activations, &mut v);
+        let r0 = belly_radius(&g, &v, "mla011d");
+        assert!((r0 - BELLY_RADIUS).abs() < 0.05, "{r0}");
+        // Flex the index finger's joints 60 degrees: its deep flexor shortens.
+        let mut q = vec![0.0f32; model.dof()];
+        for (i, (_, j)) in model.joints().enumerate() {
+            if j.name.starts_with("index.") {
+                q[i] = 60f32.to_radians();
+            }
+        }
+        let flexed = hand_model::pose::body_transforms(&model, &q);
+        g.fill(&flexed, &activations, &mut v);
+        let m = model.muscle("mla011d").unwrap();
+        let shortening = model.muscles[m].rest_length
+            - hand_model::pose::muscle_length(&model, &model.muscles[m], &q);
+        let (_, belly) = g.rest_lengths[m];
+        let expected = (belly / (belly - shortening)).sqrt().min(BELLY_SWELL.1);
+        let r1 = belly_radius(&g, &v, "mla011d");
+        assert!(shortening > 10.0, "{shortening}");
+        assert!(
+            (r1 / r0 - expected).abs() < 0.03,
+            "{r1} / {r0} against {expected}"
+        );
+        // The tendon part stays thin: an extensor (lengthened) thins but not below the bound.
+        let r_ext = belly_radius(&g, &v, "mla005k");
+        assert!(
+            r_ext < r0 && r_ext >= BELLY_RADIUS * BELLY_SWELL.0 - 0.05,
+            "{r_ext}"
+        );
+    }
 
     #[test]
     fn fills_exactly_the_vertices_its_indices_use() {
