@@ -284,6 +284,12 @@ impl FrameSink {
         } else {
             FramingChoice::Arm
         };
+        if choice == FramingChoice::Hand && !outputs.quiet {
+            eprintln!(
+                "framing: simulating the {} frames ahead to fit the camera to the hand",
+                plan.frames
+            );
+        }
         let framing = plan.framing(choice, geometry.rest_bounds(), stop)?;
         // Only the adapter knows its limits: a frame too large for it is the scene's
         // `resolution` error.
