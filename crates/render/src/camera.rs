@@ -1,4 +1,4 @@
-//! Cameras: named presets that frame the whole hand and forearm, explicit placements, and
+//! Cameras: named presets that frame the hand (or the whole arm), explicit placements, and
 //! keyframed tracks between them.
 
 use glam::{Mat4, Quat, Vec3};

@@ -3,7 +3,11 @@
 //! [`HandSim`] builds the model's rigid bodies and hinges as a rapier3d multibody (reduced
 //! coordinates, the forearm fixed), drives each muscle as a Hill-type actuator
 //! ([`hill::HillParams`]) whose tension pulls along its whole B-spline path, and steps frame
-//! by frame from an activation [`Timeline`], producing one [`PoseSnapshot`] per frame.
+//! by frame (in equal physics steps of at most [`SimParams::max_step`]) from an activation
+//! [`Timeline`], producing one [`PoseSnapshot`] per frame. With [`HandSim::track`], a
+//! controller ([`control`]) chooses the activations of the muscles the timeline leaves free
+//! so that the joints follow target poses ([`PoseTargets`]); a step that blows up is a
+//! [`SimFault`].
 #![deny(missing_docs)]
 
 mod activation;
