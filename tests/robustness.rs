@@ -404,3 +404,34 @@ fn the_24_fps_motion_is_unchanged_by_the_fixed_step() {
     }
     assert!(worst < 0.5, "joint angles moved by {worst} degrees");
 }
+
+/// A model without a joint the cameras are placed by fails before the adapter is opened or
+/// any output is made.
+#[test]
+fn a_model_missing_a_framing_joint_fails_before_rendering() {
+    let dir = Scratch::new("no-frame-joint");
+    let model = edited_model(&dir, |t| {
+        t.replacen(
+            "{name: middle.mcp,",
+            "{name: middle.knuckle, stiffness: 2500,",
+            1,
+        )
+    });
+    let scene = dir.file("scene.yaml", "duration: 0.1\n");
+    let frames = dir.path("frames");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--model"),
+        &model,
+        Path::new("-o"),
+        &frames,
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("model.yaml") && err.contains("no joint `middle.mcp`"),
+        "{err}"
+    );
+    assert!(!err.contains("adapter:"), "the adapter was opened: {err}");
+    assert!(!frames.exists());
+}
