@@ -4,6 +4,7 @@
 use anyhow::{Context, Result};
 use glam::Vec3;
 use hand_model::frame::HandFrame;
+use hand_model::mesh::bounds;
 use hand_model::{Mesh, Model};
 use hand_render_gpu::Framing;
 use hand_sim::{ControlParams, HandSim, SimParams};
@@ -83,10 +84,7 @@ impl<'a> RunPlan<'a> {
             .zip(&self.meshes)
             .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
             .map(|(bone, mesh)| {
-                let (lo, hi) = mesh.positions.iter().fold(
-                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-                    |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-                );
+                let (lo, hi) = bounds(mesh.positions.iter().copied());
                 let corners = std::array::from_fn(|i| {
                     Vec3::new(
                         if i & 1 == 0 { lo.x } else { hi.x },

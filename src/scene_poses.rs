@@ -177,130 +177,163 @@ fn is_other_telemetry_column(name: &str) -> bool {
             .any(|p| name.starts_with(p))
 }
 
+/// A cell of a CSV as written: trimmed, and unquoted as spreadsheet exports quote.
+fn unquote(cell: &str) -> &str {
+    cell.trim().trim_matches('"').trim()
+}
+
+/// An error at a CSV `line` and character `column` (both 1-based).
+fn cell_error(path: &Path, line: usize, column: usize, field: &str, message: String) -> InputError {
+    let at = SourcePos {
+        line: line as u64,
+        column: column as u64,
+    };
+    InputError::new(path, at, field, message)
+}
+
+/// What each column of a captured track's header holds.
+struct Header {
+    /// Each column's name.
+    names: Vec<String>,
+    /// Each column's joint (`Model::joints` order), `None` for the others.
+    joints: Vec<Option<usize>>,
+    /// The `t` column.
+    time: usize,
+}
+
+impl Header {
+    /// Reads the header line: `t`, `q.<joint>` columns and telemetry's other columns.
+    fn parse(path: &Path, line: &str, model: &Model) -> Result<Self, InputError> {
+        let mut header = Header {
+            names: Vec::new(),
+            joints: Vec::new(),
+            time: usize::MAX,
+        };
+        let mut column = 1;
+        for (c, raw) in line.split(',').enumerate() {
+            let name = unquote(raw);
+            let joint = if name == "t" {
+                header.time = c;
+                None
+            } else if let Some(joint) = name.strip_prefix("q.") {
+                let index = model
+                    .joints()
+                    .position(|(_, j)| j.name == joint)
+                    .ok_or_else(|| {
+                        let names = model.joints().map(|(_, j)| j.name.as_str());
+                        cell_error(
+                            path,
+                            1,
+                            column,
+                            name,
+                            format!(
+                                "unknown joint `{}`{}",
+                                quote(joint),
+                                suggestion(joint, names)
+                            ),
+                        )
+                        .kind(InputErrorKind::UnknownName)
+                    })?;
+                Some(index)
+            } else if is_other_telemetry_column(name) {
+                None
+            } else {
+                return Err(cell_error(
+                    path,
+                    1,
+                    column,
+                    &quote(name),
+                    format!("unknown column `{}`: use `t` and `q.<joint>` (degrees); telemetry's other columns are ignored", quote(name)),
+                )
+                .kind(InputErrorKind::UnknownField));
+            };
+            header.names.push(name.to_string());
+            header.joints.push(joint);
+            column += raw.len() + 1;
+        }
+        if header.time == usize::MAX {
+            return Err(cell_error(
+                path,
+                1,
+                1,
+                "t",
+                "no `t` column: the header needs `t` (seconds) and `q.<joint>` columns".into(),
+            )
+            .kind(InputErrorKind::MissingField));
+        }
+        Ok(header)
+    }
+}
+
 /// Monotone-cubic tracks through a CSV of `t` and `q.<joint>` columns (degrees): the
 /// telemetry format, so one run's telemetry, a data glove or a motion-capture export can
 /// drive a scene. Joints without a column stay at rest.
 fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
     let text = read_text(path, "captured track")?;
-    // Spreadsheet exports may start with a byte-order mark and quote their cells.
+    // Spreadsheet exports may start with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-    let unquote = |cell: &str| cell.trim().trim_matches('"').trim().to_string();
-    let at = |line: usize, column: usize| SourcePos {
-        line: line as u64,
-        column: column as u64,
-    };
-    let cell_error = |line: usize, column: usize, field: &str, message: String| {
-        InputError::new(path, at(line, column), field, message)
-    };
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
         return Err(cell_error(
+            path,
             1,
             1,
             "",
             "the file is empty: it needs a header `t,q.<joint>,...` and rows".into(),
         ));
     };
-    // Column index -> joint index (None: not a target column), and the time column.
-    let mut columns: Vec<Option<usize>> = Vec::new();
-    let mut time_column = None;
-    let mut offset = 1;
-    for (c, raw_name) in header.split(',').enumerate() {
-        let unquoted = unquote(raw_name);
-        let name = unquoted.as_str();
-        let column = offset;
-        offset += raw_name.len() + 1;
-        if name == "t" {
-            time_column = Some(c);
-            columns.push(None);
-        } else if let Some(joint) = name.strip_prefix("q.") {
-            let index = model
-                .joints()
-                .position(|(_, j)| j.name == joint)
-                .ok_or_else(|| {
-                    let names = model.joints().map(|(_, j)| j.name.as_str());
-                    cell_error(
-                        1,
-                        column,
-                        name,
-                        format!(
-                            "unknown joint `{}`{}",
-                            quote(joint),
-                            suggestion(joint, names)
-                        ),
-                    )
-                    .kind(InputErrorKind::UnknownName)
-                })?;
-            columns.push(Some(index));
-        } else if is_other_telemetry_column(name) {
-            columns.push(None);
-        } else {
-            return Err(cell_error(
-                1,
-                column,
-                &quote(name),
-                format!("unknown column `{}`: use `t` and `q.<joint>` (degrees); telemetry's other columns are ignored", quote(name)),
-            )
-            .kind(InputErrorKind::UnknownField));
-        }
-    }
-    let Some(time_column) = time_column else {
-        return Err(cell_error(
-            1,
-            1,
-            "t",
-            "no `t` column: the header needs `t` (seconds) and `q.<joint>` columns".into(),
-        )
-        .kind(InputErrorKind::MissingField));
-    };
-    let ranges: Vec<[f32; 2]> = model.joints().map(|(_, j)| j.range_deg).collect();
-    let names: Vec<&str> = model.joints().map(|(_, j)| j.name.as_str()).collect();
+    let header = Header::parse(path, header, model)?;
+    let joints: Vec<(&str, [f32; 2])> = model
+        .joints()
+        .map(|(_, j)| (j.name.as_str(), j.range_deg))
+        .collect();
     let mut tracks: Vec<Vec<(f64, f32)>> = vec![Vec::new(); model.dof()];
-    let mut times: Vec<f64> = Vec::new();
+    let mut last_time: Option<f64> = None;
+    let mut values = Vec::with_capacity(header.names.len());
     for (row, line) in lines {
         let line_no = row + 1;
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != columns.len() {
+        let cells = line.split(',').count();
+        if cells != header.names.len() {
             return Err(cell_error(
+                path,
                 line_no,
                 1,
                 "",
-                format!(
-                    "row has {} cells, the header {}",
-                    cells.len(),
-                    columns.len()
-                ),
+                format!("row has {} cells, the header {}", cells, header.names.len()),
             ));
         }
+        values.clear();
         let mut column = 1;
-        let mut values = vec![0.0f64; cells.len()];
-        for (c, cell) in cells.iter().enumerate() {
-            let header_name = unquote(header.split(',').nth(c).unwrap_or(""));
-            let wanted = c == time_column || columns[c].is_some();
-            if wanted {
-                let value = unquote(cell);
-                values[c] = value
-                    .parse::<f64>()
+        for (c, cell) in line.split(',').enumerate() {
+            let wanted = c == header.time || header.joints[c].is_some();
+            let value = if wanted {
+                let text = unquote(cell);
+                text.parse::<f64>()
                     .ok()
                     .filter(|v| v.is_finite())
                     .ok_or_else(|| {
                         cell_error(
+                            path,
                             line_no,
                             column,
-                            &quote(&header_name),
-                            format!("`{}` is not a number", quote(&value)),
+                            &quote(&header.names[c]),
+                            format!("`{}` is not a number", quote(text)),
                         )
                         .kind(InputErrorKind::Type)
-                    })?;
-            }
+                    })?
+            } else {
+                0.0
+            };
+            values.push(value);
             column += cell.len() + 1;
         }
-        let t = values[time_column];
-        if let Some(&last) = times.last().filter(|last| t <= **last) {
+        let t = values[header.time];
+        if let Some(last) = last_time.filter(|last| t <= *last) {
             return Err(cell_error(
+                path,
                 line_no,
                 1,
                 "t",
@@ -310,19 +343,19 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
             )
             .kind(InputErrorKind::OutOfRange));
         }
-        times.push(t);
-        for (c, joint) in columns.iter().enumerate() {
+        last_time = Some(t);
+        for (c, joint) in header.joints.iter().enumerate() {
             let Some(j) = *joint else { continue };
             let q = values[c] as f32;
-            let [lo, hi] = ranges[j];
+            let (name, [lo, hi]) = joints[j];
             if q < lo - CAPTURE_RANGE_TOLERANCE_DEG || q > hi + CAPTURE_RANGE_TOLERANCE_DEG {
                 return Err(cell_error(
+                    path,
                     line_no,
                     1,
-                    &format!("q.{}", names[j]),
+                    &format!("q.{name}"),
                     format!(
-                        "{q} degrees is outside the range of `{}`: give degrees in [{lo}, {hi}]",
-                        names[j]
+                        "{q} degrees is outside the range of `{name}`: give degrees in [{lo}, {hi}]"
                     ),
                 )
                 .kind(InputErrorKind::OutOfRange));
@@ -330,8 +363,9 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
             tracks[j].push((t, q.clamp(lo, hi).to_radians()));
         }
     }
-    if times.is_empty() {
+    if last_time.is_none() {
         return Err(cell_error(
+            path,
             1,
             1,
             "",

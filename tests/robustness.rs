@@ -21,6 +21,24 @@ fn edited_model(dir: &Scratch, edit: impl Fn(String) -> String) -> PathBuf {
     dir.file("model.yaml", &text)
 }
 
+/// Renders `scene` with `model` into `dir/frames`, which must fail (exit 2) before any
+/// frame directory is made; returns stderr.
+fn rejected_with_model(dir: &Scratch, model: &Path, scene: &str) -> String {
+    let scene = dir.file("scene.yaml", scene);
+    let frames = dir.path("frames");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--model"),
+        model,
+        Path::new("-o"),
+        &frames,
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(!frames.exists(), "nothing is written: {err}");
+    err
+}
+
 fn files_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .map(|d| {
@@ -128,21 +146,11 @@ fn unsimulatable_inputs_are_rejected_before_any_work() {
             1,
         )
     });
-    let scene = dir.file("scene.yaml", "duration: 1\n");
-    let out = hand_render(&[
-        &scene,
-        Path::new("--model"),
-        &model,
-        Path::new("-o"),
-        &frames,
-    ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = rejected_with_model(&dir, &model, "duration: 1\n");
     assert!(
         err.contains("model.yaml:") && err.contains("within ±10000 mm"),
         "{err}"
     );
-    assert!(!frames.exists());
 }
 
 #[test]
@@ -417,21 +425,10 @@ fn a_model_missing_a_framing_joint_fails_before_rendering() {
             1,
         )
     });
-    let scene = dir.file("scene.yaml", "duration: 0.1\n");
-    let frames = dir.path("frames");
-    let out = hand_render(&[
-        &scene,
-        Path::new("--model"),
-        &model,
-        Path::new("-o"),
-        &frames,
-    ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = rejected_with_model(&dir, &model, "duration: 0.1\n");
     assert!(
         err.contains("model.yaml") && err.contains("no joint `middle.mcp`"),
         "{err}"
     );
     assert!(!err.contains("adapter:"), "the adapter was opened: {err}");
-    assert!(!frames.exists());
 }

@@ -23,18 +23,18 @@ pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
         Vec::new()
     };
     for pose in &library.poses {
-        let joints: Vec<String> = names
-            .iter()
-            .zip(&pose.angles_deg)
-            .filter(|(_, q)| **q != 0.0)
-            .map(|(n, q)| format!("{n} {q}"))
-            .collect();
-        let joints = if joints.is_empty() {
-            "every joint at rest".to_string()
-        } else {
-            joints.join(", ")
-        };
         if !check {
+            let joints: Vec<String> = names
+                .iter()
+                .zip(&pose.angles_deg)
+                .filter(|(_, q)| **q != 0.0)
+                .map(|(n, q)| format!("{n} {q}"))
+                .collect();
+            let joints = if joints.is_empty() {
+                "every joint at rest".to_string()
+            } else {
+                joints.join(", ")
+            };
             writeln!(out, "{}\t{joints}", pose.name)?;
             continue;
         }

@@ -177,6 +177,15 @@ impl Mesh {
     }
 }
 
+/// The lowest and highest corners of the axis-aligned box around `points` (an empty set
+/// gives `(f32::MAX, f32::MIN)` on every axis).
+pub fn bounds(points: impl IntoIterator<Item = Vec3>) -> (Vec3, Vec3) {
+    points.into_iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    )
+}
+
 /// Appends the triangles joining `rings` consecutive rings of `sides` vertices each, the first
 /// vertex at index `first`, ring after ring. They face outward when each ring runs
 /// counter-clockwise about the direction from one ring to the next.

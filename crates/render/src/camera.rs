@@ -3,6 +3,7 @@
 
 use glam::{Mat4, Quat, Vec3};
 use hand_model::frame::HandFrame;
+use hand_model::mesh::bounds;
 
 /// A pinhole camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,12 +100,10 @@ impl Framing {
     /// that follows the hand rather than the model's axes, so the hand fills the frame.
     pub fn hand_box(points: impl IntoIterator<Item = Vec3>, margin: f32, hand: HandFrame) -> Self {
         let axes = [hand.long, hand.dorsal, hand.radial];
-        let (lo, hi) = points.into_iter().fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), p| {
-                let local = Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p));
-                (lo.min(local), hi.max(local))
-            },
+        let (lo, hi) = bounds(
+            points
+                .into_iter()
+                .map(|p| Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p))),
         );
         let (lo, hi) = if lo.x > hi.x {
             (Vec3::ZERO, Vec3::ONE)

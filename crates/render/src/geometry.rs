@@ -2,7 +2,7 @@
 //! body's pose, and every muscle as a tube swept along its B-spline, coloured by activation.
 
 use glam::{Quat, Vec3};
-use hand_model::mesh::ring_strip_indices;
+use hand_model::mesh::{bounds, ring_strip_indices};
 use hand_model::pose::{RigidTransform, muscle_points};
 use hand_model::{Mesh, Model};
 
@@ -141,10 +141,7 @@ impl HandGeometry {
             .muscles
             .iter()
             .flat_map(|m| m.points.iter().map(|p| p.rest));
-        bones.chain(muscles).fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), p| (lo.min(p), hi.max(p)),
-        )
+        bounds(bones.chain(muscles))
     }
 
     /// Writes every vertex for bodies at `bodies` (each body's motion from rest) and muscles at

@@ -8,6 +8,7 @@
 use std::collections::HashMap;
 
 use glam::{IVec3, Vec3};
+use hand_model::mesh::bounds;
 use hand_model::{Mesh, Model};
 use rapier3d::prelude::*;
 
@@ -27,11 +28,7 @@ pub fn thin_for_hull(cloud: &[Vec3]) -> Vec<Vec3> {
     if cloud.len() <= MAX_HULL_POINTS {
         return cloud.to_vec();
     }
-    let (min, max) = cloud
-        .iter()
-        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(*p), hi.max(*p))
-        });
+    let (min, max) = bounds(cloud.iter().copied());
     let centre = (min + max) * 0.5;
     let cell = ((max - min) / HULL_GRID as f32).max(Vec3::splat(1e-6));
     let mut kept: HashMap<IVec3, (f32, usize)> = HashMap::new();

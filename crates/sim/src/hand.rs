@@ -100,6 +100,8 @@ pub struct HandSim {
     timeline: Timeline,
     /// Scratch: every muscle's excitation at one instant.
     excitation: Vec<f32>,
+    /// Every hinge's angle at the current pose (radians), read once after each step.
+    angles: Vec<f32>,
     /// Per hinge, since when it has been more than the tolerance outside its range (s).
     outside_since: Vec<Option<f64>>,
     /// Per hinge, per model body: whether the hinge moves the body.
@@ -187,12 +189,29 @@ impl HandSim {
         let mut excitation = vec![0.0; count];
         timeline.excitations_at(0.0, &mut excitation);
         activation.settle(&excitation);
+        let (hinge_moves, hinge_inertia) = hinges
+            .iter()
+            .zip(model.joints())
+            .map(|(hinge, (_, joint))| {
+                let moves: Vec<bool> = (0..model.bodies.len())
+                    .map(|c| model.is_ancestor(hinge.body, c))
+                    .collect();
+                let inertia: f32 = masses
+                    .iter()
+                    .zip(&moves)
+                    .filter(|(_, m)| **m)
+                    .map(|(b, _)| {
+                        let lever = joint.axis.cross(b.centre - joint.position);
+                        b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
+                    })
+                    .sum();
+                (moves, inertia)
+            })
+            .unzip();
         let mut sim = Self {
             world,
             handles,
             rest_centres,
-            hinges,
-            muscles,
             activation,
             state: vec![MuscleState::default(); count],
             scratch: Scratch {
@@ -205,28 +224,15 @@ impl HandSim {
             fps: options.fps,
             timeline,
             excitation,
-            outside_since: Vec::new(),
-            hinge_moves: Vec::new(),
-            hinge_inertia: Vec::new(),
+            angles: Vec::new(),
+            outside_since: vec![None; hinges.len()],
+            hinge_moves,
+            hinge_inertia,
+            hinges,
+            muscles,
             tracking: None,
         };
-        sim.outside_since = vec![None; sim.hinges.len()];
-        for (hinge, (_, joint)) in sim.hinges.iter().zip(model.joints()) {
-            let moves: Vec<bool> = (0..model.bodies.len())
-                .map(|c| model.is_ancestor(hinge.body, c))
-                .collect();
-            let inertia = masses
-                .iter()
-                .zip(&moves)
-                .filter(|(_, m)| **m)
-                .map(|(b, _)| {
-                    let lever = joint.axis.cross(b.centre - joint.position);
-                    b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
-                })
-                .sum();
-            sim.hinge_moves.push(moves);
-            sim.hinge_inertia.push(inertia);
-        }
+        sim.read_angles();
         sim.measure_muscles();
         sim.pull_muscles();
         if let Some(fault) = sim.muscle_fault() {
@@ -259,22 +265,30 @@ impl HandSim {
     /// [`crate::fault::RANGE_TOLERANCE_DEG`] outside its range, stops the step with a
     /// [`SimFault`]; the simulation must not be stepped on after one.
     pub fn step_frame(&mut self) -> Result<(), SimFault> {
-        let start = self.time();
-        let end = (self.frames + 1) as f64 / self.fps;
+        let (start, end) = (self.time(), (self.frames + 1) as f64 / self.fps);
+        let steps = self.steps;
+        // The time at the end of step `s - 1` (the start of step `s`); the last ends on `end`.
+        let boundary = |s: u32| {
+            if s == steps {
+                end
+            } else {
+                start + (end - start) * f64::from(s) / f64::from(steps)
+            }
+        };
         let dt = self.world.params.dt;
-        for s in 0..self.steps {
-            // The first step's pose is the last frame's final pose, measured already.
+        for s in 0..steps {
+            let step_start = boundary(s);
+            // The first step's pose is the last frame's final pose, measured (and checked)
+            // already.
             if s > 0 {
                 self.measure_muscles();
                 self.pull_muscles();
-            }
-            let step_start = start + (end - start) * f64::from(s) / f64::from(self.steps);
-            let fault = |what| SimFault {
-                time: step_start,
-                what,
-            };
-            if let Some(what) = self.muscle_fault() {
-                return Err(fault(what));
+                if let Some(what) = self.muscle_fault() {
+                    return Err(SimFault {
+                        time: step_start,
+                        what,
+                    });
+                }
             }
             self.update_springs();
             if self.tracking.is_some() {
@@ -288,11 +302,8 @@ impl HandSim {
                 rb.reset_forces(false);
                 rb.reset_torques(false);
             }
-            let step_end = if s + 1 == self.steps {
-                end
-            } else {
-                start + (end - start) * f64::from(s + 1) / f64::from(self.steps)
-            };
+            self.read_angles();
+            let step_end = boundary(s + 1);
             if let Some(what) = self.body_fault().or_else(|| self.joint_fault(step_end)) {
                 return Err(SimFault {
                     time: step_end,
@@ -326,7 +337,7 @@ impl HandSim {
             if hinge.locked {
                 continue;
             }
-            let k = if self.hinge_angle(hinge) < 0.0 {
+            let k = if self.angles[h] < 0.0 {
                 hinge.extension_stiffness
             } else {
                 hinge.flexion_stiffness
@@ -381,7 +392,7 @@ impl HandSim {
     fn joint_fault(&mut self, now: f64) -> Option<Fault> {
         use crate::fault::{RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
         for (i, hinge) in self.hinges.iter().enumerate() {
-            let angle = self.hinge_angle(hinge).to_degrees();
+            let angle = self.angles[i].to_degrees();
             let [lo, hi] = hinge.range_deg;
             let excess = (lo - angle).max(angle - hi);
             let since = &mut self.outside_since[i];
@@ -469,17 +480,11 @@ impl HandSim {
         }
     }
 
-    /// A hinge's angle from its rest orientation (radians, wrapped to (-pi, pi]).
-    fn hinge_angle(&self, hinge: &HingeReadout) -> f32 {
-        let r1: Quat = self.world.bodies[hinge.parent].position().rotation;
-        let r2: Quat = self.world.bodies[hinge.child].position().rotation;
-        let rel = r1.inverse() * r2;
-        let s = Vec3::new(rel.x, rel.y, rel.z).dot(hinge.axis);
-        let angle = 2.0 * s.atan2(rel.w);
-        if angle > std::f32::consts::PI {
-            angle - std::f32::consts::TAU
-        } else {
-            angle
+    /// Reads every hinge's angle off the bodies into [`HandSim::angles`].
+    fn read_angles(&mut self) {
+        self.angles.clear();
+        for hinge in &self.hinges {
+            self.angles.push(hinge_angle(&self.world, hinge));
         }
     }
 
@@ -498,13 +503,27 @@ impl HandSim {
                 }
             })
             .collect();
-        let joint_angles = self.hinges.iter().map(|h| self.hinge_angle(h)).collect();
+        let joint_angles = self.angles.clone();
         PoseSnapshot {
             time: self.time() as f32,
             bodies,
             joint_angles,
             muscles: self.state.clone(),
         }
+    }
+}
+
+/// A hinge's angle from its rest orientation (radians, wrapped to (-pi, pi]).
+fn hinge_angle(world: &World, hinge: &HingeReadout) -> f32 {
+    let r1: Quat = world.bodies[hinge.parent].position().rotation;
+    let r2: Quat = world.bodies[hinge.child].position().rotation;
+    let rel = r1.inverse() * r2;
+    let s = Vec3::new(rel.x, rel.y, rel.z).dot(hinge.axis);
+    let angle = 2.0 * s.atan2(rel.w);
+    if angle > std::f32::consts::PI {
+        angle - std::f32::consts::TAU
+    } else {
+        angle
     }
 }
 

@@ -132,9 +132,7 @@ impl World {
         params: &SimParams,
         locked: &[String],
     ) -> Result<Vec<HingeReadout>, SimError> {
-        let mut hinges = Vec::new();
-        // (child body, stiffness) of every free hinge, set once the multibody is complete.
-        let mut springs = Vec::new();
+        let mut hinges: Vec<HingeReadout> = Vec::new();
         for (i, body) in model.bodies.iter().enumerate() {
             let Some(parent) = body.parent else { continue };
             let (mut parent_handle, mut parent_centre) = (handles[parent], centres[parent]);
@@ -156,27 +154,24 @@ impl World {
                         .into()
                 } else {
                     let [lo, hi] = joint.range_deg.map(f32::to_radians);
-                    let missing = || {
-                        SimError::new(
-                            SimErrorKind::MissingParameter,
-                            format!(
-                                "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
-                                joint.name
-                            ),
-                        )
-                    };
                     // A model file's stiffness holds on both sides.
-                    stiffness = joint
-                        .stiffness
-                        .or_else(|| params.stiffness.for_joint(&joint.name))
-                        .ok_or_else(missing)?
-                        * NEWTON;
-                    extension = joint
-                        .stiffness
-                        .or_else(|| params.extension_stiffness.for_joint(&joint.name))
-                        .ok_or_else(missing)?
-                        * NEWTON;
-                    springs.push((child_handle, stiffness));
+                    let side = |table: &crate::params::JointTable| {
+                        joint
+                            .stiffness
+                            .or_else(|| table.for_joint(&joint.name))
+                            .map(|k| k * NEWTON)
+                            .ok_or_else(|| {
+                                SimError::new(
+                                    SimErrorKind::MissingParameter,
+                                    format!(
+                                        "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
+                                        joint.name
+                                    ),
+                                )
+                            })
+                    };
+                    stiffness = side(&params.stiffness)?;
+                    extension = side(&params.extension_stiffness)?;
                     RevoluteJointBuilder::new(joint.axis)
                         .local_anchor1(a1)
                         .local_anchor2(a2)
@@ -208,12 +203,13 @@ impl World {
                 (parent_handle, parent_centre) = (child_handle, child_centre);
             }
         }
-        for (child, k) in springs {
+        // Springs are set once the multibody is complete (links move as joints are added).
+        for hinge in hinges.iter().filter(|h| !h.locked) {
             set_passive_spring(
                 &mut self.multibody_joints,
-                child,
-                k,
-                k * params.damping_time,
+                hinge.child,
+                hinge.stiffness,
+                hinge.damping,
             );
         }
         Ok(hinges)
@@ -252,7 +248,9 @@ impl World {
 
     /// Changes the stiffness of the implicit spring of the hinge that moves `child`.
     pub fn set_spring_stiffness(&mut self, child: RigidBodyHandle, stiffness: f32) {
-        if let Some(link) = hinge_link(&mut self.multibody_joints, child) {
+        if let Some((multibody, id)) = hinge_multibody(&mut self.multibody_joints, child)
+            && let Some(link) = multibody.link_mut(id)
+        {
             link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
         }
     }
@@ -292,13 +290,10 @@ fn set_passive_spring(
     stiffness: f32,
     damping: f32,
 ) {
-    let Some(&link_id) = joints.rigid_body_link(child) else {
+    let Some((multibody, id)) = hinge_multibody(joints, child) else {
         return;
     };
-    let Some(multibody) = joints.get_multibody_mut(link_id.multibody) else {
-        return;
-    };
-    let Some(link) = multibody.link_mut(link_id.id) else {
+    let Some(link) = multibody.link_mut(id) else {
         return;
     };
     link.joint.set_spring(REVOLUTE_DOF, stiffness, 0.0);
@@ -309,13 +304,11 @@ fn set_passive_spring(
 /// A revolute joint's free coordinate is its angular X axis.
 const REVOLUTE_DOF: usize = 3;
 
-/// The multibody link of the hinge that moves `child`.
-fn hinge_link(
+/// The multibody holding the hinge that moves `child`, and that hinge's link index in it.
+fn hinge_multibody(
     joints: &mut MultibodyJointSet,
     child: RigidBodyHandle,
-) -> Option<&mut MultibodyLink> {
+) -> Option<(&mut Multibody, usize)> {
     let &link_id = joints.rigid_body_link(child)?;
-    joints
-        .get_multibody_mut(link_id.multibody)?
-        .link_mut(link_id.id)
+    Some((joints.get_multibody_mut(link_id.multibody)?, link_id.id))
 }

@@ -410,10 +410,7 @@ impl Deriver<'_> {
         let mut xs: Vec<f32> = switches.iter().map(|p| p.x).collect();
         xs.sort_by(f32::total_cmp);
         let x = xs[xs.len() / 2];
-        let (lo, hi) = switches.iter().fold(
-            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-        );
+        let (lo, hi) = hand_model::mesh::bounds(switches.iter().copied());
         let switch_estimate = Vec3::new(x, (lo.y + hi.y) / 2.0, (lo.z + hi.z) / 2.0);
 
         let muscles: Vec<(&MuscleRows, f32, f32)> = TABLE_5_6_FLEX_EXT

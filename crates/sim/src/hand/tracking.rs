@@ -112,7 +112,7 @@ impl HandSim {
             let rotation: Quat = parent.position().rotation;
             let axis = rotation * hinge.axis;
             let pivot = child.position().transform_point(hinge.anchor);
-            let q = self.hinge_angle(hinge);
+            let q = self.angles[h];
             let rate = (child.angvel() - parent.angvel()).dot(axis);
             let target = t.targets.joints[h]
                 .as_ref()
