@@ -5,8 +5,8 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
-use hand_model::{Mesh, Model};
-use hand_render_gpu::Framing;
+use hand_model::{Mesh, Model, Skin};
+use hand_render_gpu::{Framing, SkinMode};
 use hand_sim::{ControlParams, HandSim, SimParams};
 
 use crate::scene::Scene;
@@ -33,6 +33,8 @@ pub struct RunPlan<'a> {
     pub sim: HandSim,
     /// The bone meshes, in bone order.
     pub meshes: Vec<Mesh>,
+    /// The skin bound to the bodies, when the scene draws one.
+    pub skin: Option<Skin>,
     /// The hand's anatomical frame (cameras are placed by it).
     pub hand: HandFrame,
 }
@@ -42,6 +44,10 @@ impl<'a> RunPlan<'a> {
     /// muscle's peak force and every joint's stiffness known), the hand's frame present.
     pub fn new(scene: &'a Scene, model: &'a Model) -> Result<Self> {
         let meshes = hand_model::load_meshes(model)?;
+        let skin = match scene.render.settings.skin {
+            SkinMode::Off => None,
+            _ => hand_model::load_skin(model, &meshes)?,
+        };
         let sim = build_sim(scene, model, &meshes)?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
@@ -50,6 +56,7 @@ impl<'a> RunPlan<'a> {
             frames: scene.frame_count(),
             sim,
             meshes,
+            skin,
             hand,
         })
     }

@@ -10,6 +10,7 @@ use hand_model::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use hand_model::poses::JointAngles;
+use hand_render_gpu::SkinMode;
 use hand_sim::{PoseTargets, SimOptions, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
@@ -53,6 +54,15 @@ struct SceneFile {
     /// `shadows: on | off`
     #[serde(default)]
     shadows: Option<Spanned<String>>,
+    /// `skin: off | opaque | translucent`
+    #[serde(default)]
+    skin: Option<Spanned<String>>,
+    /// `skin_color: "#rrggbb"`
+    #[serde(default)]
+    skin_color: Option<Spanned<String>>,
+    /// `floor: off | shadow`
+    #[serde(default)]
+    floor: Option<Spanned<String>>,
     #[serde(default)]
     poses: Option<Spanned<Vec<PoseKey>>>,
     #[serde(default)]
@@ -226,8 +236,22 @@ impl Scene {
             framing: raw.framing,
             muscle_color: raw.muscle_color,
             shadows: raw.shadows,
+            skin: raw.skin,
+            skin_color: raw.skin_color,
+            floor: raw.floor,
         }
         .plan(duration_f32, &|at, field, message| err(at, field, message))?;
+        if render.settings.skin != SkinMode::Off && model.skin.is_none() {
+            return Err(err(
+                render.skin_at,
+                "skin",
+                format!(
+                    "the model {} names no skin mesh (its `skin:` key): use `skin: off`, or \
+                     generate one with `cargo run --release -p hand-tools --bin make-skin`",
+                    model.source.display()
+                ),
+            ));
+        }
         let targets = PoseEntries {
             poses: raw.poses,
             poses_from: raw.poses_from,

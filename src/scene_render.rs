@@ -3,7 +3,9 @@
 use crate::muscle_color::MuscleColor;
 use glam::Vec3;
 use hand_model::diagnostic::{InputError, SourcePos, quote, quoted_list};
-use hand_render_gpu::{Background, Camera, CameraTrack, Framing, Preset, RenderSettings};
+use hand_render_gpu::{
+    Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, Preset, RenderSettings, SkinMode,
+};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
@@ -109,6 +111,8 @@ pub struct RenderPlan {
     pub settings: RenderSettings,
     /// Where `resolution` was written (for limits only the adapter knows).
     pub resolution_at: SourcePos,
+    /// Where `skin` was written (the model must have a skin for it).
+    pub skin_at: SourcePos,
     /// What the preset cameras frame.
     pub framing: FramingChoice,
     /// What the muscles' colours show.
@@ -133,6 +137,12 @@ pub struct RenderEntries {
     pub muscle_color: Option<Spanned<String>>,
     /// `shadows: on | off`
     pub shadows: Option<Spanned<String>>,
+    /// `skin: off | opaque | translucent`
+    pub skin: Option<Spanned<String>>,
+    /// `skin_color: "#rrggbb"`
+    pub skin_color: Option<Spanned<String>>,
+    /// `floor: off | shadow`
+    pub floor: Option<Spanned<String>>,
 }
 
 /// The value of the keyword field `field`: `default` when absent, the named one of `choices`,
@@ -241,6 +251,53 @@ impl RenderEntries {
             "`on` (the key light casts soft shadows) or `off` (the default)",
             err,
         )?;
+        let skin = keyword(
+            &self.skin,
+            "skin",
+            SkinMode::Off,
+            &[
+                ("off", SkinMode::Off),
+                ("opaque", SkinMode::Opaque),
+                ("translucent", SkinMode::Translucent),
+            ],
+            "skin setting",
+            "`off` (the default: bones and muscles alone), `opaque` or `translucent` (the \
+             anatomy shows through)",
+            err,
+        )?;
+        let skin_color = match &self.skin_color {
+            Some(c) => match parse_background(&c.value) {
+                Some(Background::Color(rgb)) => rgb,
+                _ => {
+                    return Err(err(
+                        SourcePos::of(c),
+                        "skin_color",
+                        format!(
+                            "`{}` is not a colour: use \"#rrggbb\" (quoted), e.g. \"#d9b098\"",
+                            quote(&c.value)
+                        ),
+                    ));
+                }
+            },
+            None => DEFAULT_SKIN_COLOR,
+        };
+        let floor = keyword(
+            &self.floor,
+            "floor",
+            false,
+            &[("off", false), ("shadow", true)],
+            "floor setting",
+            "`off` (the default) or `shadow` (a floor behind the hand that shows only its \
+             shadow, which needs `shadows: on`)",
+            err,
+        )?;
+        if let (true, false, Some(f)) = (floor, shadows, &self.floor) {
+            return Err(err(
+                SourcePos::of(f),
+                "floor",
+                "`shadow` catches the key light's shadow: add `shadows: on` to the scene".into(),
+            ));
+        }
         let cameras = match self.camera {
             None => vec![(0.0, CameraChoice::Preset(Preset::ThreeQuarter))],
             Some(c) => {
@@ -255,8 +312,12 @@ impl RenderEntries {
                 msaa,
                 background,
                 shadows,
+                skin,
+                skin_color,
+                floor,
             },
             resolution_at,
+            skin_at: self.skin.as_ref().map(SourcePos::of).unwrap_or_default(),
             framing,
             muscle_color,
             cameras,

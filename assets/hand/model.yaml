@@ -44,6 +44,9 @@
 
 name: thesis-left-hand
 bone_density: 1.9e-6
+# The skin at rest, generated from the bones and muscles below by
+# `cargo run --release -p hand-tools --bin make-skin`.
+skin: ../skin/skin.obj
 
 bones:
   - {name: lsul003, body: forearm, part: "Forearm : Radius", pivot: [473.064, -1554.420, 114.962], mesh: ../bones/lsul003.obj}

@@ -1,5 +1,5 @@
-//! Embeds the default model file and every bone mesh under `assets/` into the library, so the
-//! binary works from any directory.
+//! Embeds the default model file, every bone mesh and the skin under `assets/` into the
+//! library, so the binary works from any directory.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -35,6 +35,21 @@ fn main() {
         );
     }
     code.push_str("];\n");
+    // The skin, if one has been generated.
+    let skin = assets.join("skin/skin.obj");
+    println!("cargo:rerun-if-changed={}", skin.display());
+    code.push_str(
+        "/// The skin shipped in `assets/skin/`, by its path relative to the model file.\n",
+    );
+    if skin.exists() {
+        let _ = writeln!(
+            code,
+            "pub(crate) static EMBEDDED_SKIN: Option<(&str, &str)> = Some((\"../skin/skin.obj\", include_str!({:?})));",
+            skin.display().to_string()
+        );
+    } else {
+        code.push_str("pub(crate) static EMBEDDED_SKIN: Option<(&str, &str)> = None;\n");
+    }
     let out = Path::new(&std::env::var("OUT_DIR").unwrap()).join("embedded_meshes.rs");
     std::fs::write(out, code).unwrap();
 }

@@ -506,17 +506,18 @@ impl FrameSink {
         let framing = plan.framing(choice, geometry.rest_bounds(), stop)?;
         // Only the adapter knows its limits: a frame too large for it is the scene's
         // `resolution` error.
-        let renderer = Renderer::new(gpu, geometry, s).map_err(|e| match e {
-            too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
-                outputs.scene_path,
-                scene.render.resolution_at,
-                "resolution",
-                too_large.to_string(),
-            )
-            .kind(InputErrorKind::Limit)
-            .into(),
-            other => anyhow::Error::from(other),
-        })?;
+        let renderer =
+            Renderer::new(gpu, geometry, plan.skin.as_ref(), s).map_err(|e| match e {
+                too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
+                    outputs.scene_path,
+                    scene.render.resolution_at,
+                    "resolution",
+                    too_large.to_string(),
+                )
+                .kind(InputErrorKind::Limit)
+                .into(),
+                other => anyhow::Error::from(other),
+            })?;
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
         let pattern = outputs.pattern.clone();

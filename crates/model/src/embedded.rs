@@ -1,10 +1,11 @@
-//! The default model and bone meshes compiled into the library, and mesh loading.
+//! The default model, bone meshes and skin compiled into the library, and mesh loading.
 
 use std::path::Path;
 
 use crate::diagnostic::{InputError, InputErrorKind, SourcePos};
 use crate::mesh::Mesh;
 use crate::model::{MAX_COORDINATE_MM, Model, within_bounds};
+use crate::skin::Skin;
 
 include!(concat!(env!("OUT_DIR"), "/embedded_meshes.rs"));
 
@@ -24,62 +25,103 @@ pub fn default_model_yaml() -> &'static str {
     DEFAULT_MODEL_YAML
 }
 
+/// Loads the model's skin and binds it to the bodies of `bones` (the model's bone meshes,
+/// bone order); `None` when the model file names no skin.
+///
+/// Like a bone mesh, the path is read relative to the model file, with the built-in copy
+/// standing in for `../skin/skin.obj` where no such file exists.
+pub fn load_skin(model: &Model, bones: &[Mesh]) -> Result<Option<Skin>, InputError> {
+    let Some(path) = &model.skin else {
+        return Ok(None);
+    };
+    let embedded = EMBEDDED_SKIN.filter(|(p, _)| p == path).map(|(_, t)| t);
+    let mesh = read_mesh(model, path, "skin", embedded, "the skin")?;
+    if !mesh.is_watertight() {
+        return Err(InputError::new(
+            &model.source,
+            SourcePos::default(),
+            "skin",
+            format!(
+                "the skin ({path}) must be a closed surface: every edge shared by two triangles"
+            ),
+        ));
+    }
+    Ok(Some(Skin::bind(model, bones, mesh)))
+}
+
+/// Reads and checks one mesh named by `field` of the model file: the file at `path` relative
+/// to the model file, or the built-in text `embedded` where there is none.
+fn read_mesh(
+    model: &Model,
+    path: &str,
+    field: &str,
+    embedded: Option<&str>,
+    what: &str,
+) -> Result<Mesh, InputError> {
+    let base = model.source.parent().unwrap_or(Path::new("."));
+    let on_disk = base.join(path);
+    let text = match std::fs::read_to_string(&on_disk) {
+        Ok(text) => text,
+        Err(e) => match embedded {
+            Some(text) => text.to_string(),
+            None => {
+                return Err(InputError::new(
+                    &model.source,
+                    SourcePos::default(),
+                    field,
+                    format!("cannot read mesh {} of {what}: {e}", on_disk.display()),
+                ));
+            }
+        },
+    };
+    let invalid = |message: String| {
+        InputError::new(
+            &model.source,
+            SourcePos::default(),
+            field,
+            format!("mesh of {what} ({path}): {message}"),
+        )
+    };
+    let mesh =
+        Mesh::from_obj(&mut text.as_bytes()).map_err(|e| invalid(e.to_string()).caused_by(e))?;
+    // Masses come from the enclosed volume, so the mesh must enclose one.
+    let volume = mesh.solid_properties().volume;
+    if !mesh.positions.iter().all(|p| within_bounds(*p)) {
+        return Err(invalid(format!(
+            "every vertex must be finite and within ±{MAX_COORDINATE_MM} mm"
+        ))
+        .kind(InputErrorKind::OutOfRange));
+    }
+    if !(volume.is_finite() && volume > 0.0) {
+        return Err(invalid(
+            "must be a closed, outward-facing surface (its volume gives the mass)".into(),
+        ));
+    }
+    Ok(mesh)
+}
+
 /// Loads every bone's mesh, in bone order.
 ///
 /// A mesh path is read relative to the model file. When no such file exists and the path is
 /// one of the shipped meshes (`../bones/lsul003.obj` ...), the built-in copy is used, so an
 /// edited copy of the default model works from anywhere.
 pub fn load_meshes(model: &Model) -> Result<Vec<Mesh>, InputError> {
-    let base = model.source.parent().unwrap_or(Path::new("."));
     model
         .bones
         .iter()
         .enumerate()
         .map(|(i, bone)| {
-            let field = format!("bones[{i}].mesh");
-            let on_disk = base.join(&bone.mesh);
-            let text = match std::fs::read_to_string(&on_disk) {
-                Ok(text) => text,
-                Err(e) => match EMBEDDED_MESHES.iter().find(|(p, _)| *p == bone.mesh) {
-                    Some((_, text)) => (*text).to_string(),
-                    None => {
-                        return Err(InputError::new(
-                            &model.source,
-                            SourcePos::default(),
-                            field,
-                            format!(
-                                "cannot read mesh {} of bone `{}`: {e}",
-                                on_disk.display(),
-                                bone.name
-                            ),
-                        ));
-                    }
-                },
-            };
-            let invalid = |message: String| {
-                InputError::new(
-                    &model.source,
-                    SourcePos::default(),
-                    field.clone(),
-                    format!("mesh of bone `{}` ({}): {message}", bone.name, bone.mesh),
-                )
-            };
-            let mesh = Mesh::from_obj(&mut text.as_bytes())
-                .map_err(|e| invalid(e.to_string()).caused_by(e))?;
-            // Masses come from the enclosed volume, so the mesh must enclose one.
-            let volume = mesh.solid_properties().volume;
-            if !mesh.positions.iter().all(|p| within_bounds(*p)) {
-                return Err(invalid(format!(
-                    "every vertex must be finite and within ±{MAX_COORDINATE_MM} mm"
-                ))
-                .kind(InputErrorKind::OutOfRange));
-            }
-            if !(volume.is_finite() && volume > 0.0) {
-                return Err(invalid(
-                    "must be a closed, outward-facing surface (its volume gives the mass)".into(),
-                ));
-            }
-            Ok(mesh)
+            let embedded = EMBEDDED_MESHES
+                .iter()
+                .find(|(p, _)| *p == bone.mesh)
+                .map(|(_, t)| *t);
+            read_mesh(
+                model,
+                &bone.mesh,
+                &format!("bones[{i}].mesh"),
+                embedded,
+                &format!("bone `{}`", bone.name),
+            )
         })
         .collect()
 }

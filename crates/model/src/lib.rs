@@ -24,13 +24,17 @@ mod model;
 pub mod pose;
 pub mod poses;
 pub mod schema;
+pub mod skin;
 pub mod spline;
 
 pub use diagnostic::{InputError, InputErrorKind};
-pub use embedded::{DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes};
+pub use embedded::{
+    DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes, load_skin,
+};
 pub use mesh::{Mesh, MeshError};
 pub use model::{
     Body, BodyId, Bone, BoneId, ControlPoint, Joint, JointRef, MAX_COORDINATE_MM, MAX_PCSA_CM2,
     Model, Muscle, MuscleGroup, MuscleId, within_bounds,
 };
+pub use skin::Skin;
 pub use spline::SplinePath;

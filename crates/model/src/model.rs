@@ -146,6 +146,8 @@ pub struct Model {
     pub muscles: Vec<Muscle>,
     /// All named groups.
     pub groups: Vec<MuscleGroup>,
+    /// The skin mesh path as written in the model file (relative to it), if it has one.
+    pub skin: Option<String>,
 }
 
 /// A joint's place in the model: its body and its index among that body's joints.
@@ -324,6 +326,7 @@ impl Builder<'_> {
             bodies,
             muscles,
             groups,
+            skin: raw.skin.map(|s| s.value),
         })
     }
 

@@ -23,6 +23,10 @@ pub struct ModelFile {
     /// Named muscle groups.
     #[serde(default)]
     pub groups: Vec<GroupEntry>,
+    /// The skin mesh at rest, relative to the model file (optional: scenes with `skin` need
+    /// it).
+    #[serde(default)]
+    pub skin: Option<Spanned<String>>,
 }
 
 /// One bone of Table B.1.

@@ -8,7 +8,7 @@ use hand_model::{Mesh, Model};
 
 use crate::belly::BellyProfile;
 
-/// One vertex: world position, normal and linear colour.
+/// One vertex: world position, normal, linear colour and ambient factor.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {
@@ -18,6 +18,8 @@ pub struct Vertex {
     pub normal: [f32; 3],
     /// Linear RGB.
     pub color: [f32; 3],
+    /// Ambient occlusion: 1 for open sky.
+    pub ao: f32,
 }
 
 /// Bone colour (linear RGB): an ivory.
@@ -35,6 +37,8 @@ const TUBE_STEPS: usize = 3;
 pub struct HandGeometry {
     model: Model,
     meshes: Vec<Mesh>,
+    /// Per bone, each vertex's ambient factor, baked over its body's bones.
+    ambient: Vec<Vec<f32>>,
     indices: Vec<u32>,
     vertex_count: usize,
     /// Per muscle, its belly and tendon radii along the path.
@@ -60,9 +64,21 @@ impl HandGeometry {
             ring_strip_indices(base, rings, TUBE_SIDES, &mut indices);
             base += (rings * TUBE_SIDES) as u32;
         }
+        // Each body's bones occlude one another rigidly.
+        let mut ambient = vec![Vec::new(); meshes.len()];
+        for body in 0..model.bodies.len() {
+            let bones: Vec<usize> = (0..model.bones.len())
+                .filter(|&b| model.bones[b].body == body)
+                .collect();
+            let group: Vec<&Mesh> = bones.iter().map(|&b| &meshes[b]).collect();
+            for (b, ao) in bones.iter().zip(crate::ao::bake(&group)) {
+                ambient[*b] = ao;
+            }
+        }
         let mut geometry = Self {
             model: model.clone(),
             meshes,
+            ambient,
             indices,
             vertex_count: base as usize,
             profiles: Vec::new(),
@@ -89,6 +105,24 @@ impl HandGeometry {
         self.vertex_count
     }
 
+    /// How many bodies the model has.
+    pub fn body_count(&self) -> usize {
+        self.model.bodies.len()
+    }
+
+    /// Every bone vertex at rest.
+    pub fn rest_points(&self) -> Vec<Vec3> {
+        self.meshes
+            .iter()
+            .flat_map(|m| m.positions.iter().copied())
+            .collect()
+    }
+
+    /// The hand's long axis (wrist to middle MCP), or x for a model without those joints.
+    pub fn long_axis(&self) -> Vec3 {
+        hand_model::frame::HandFrame::of(&self.model).map_or(Vec3::X, |f| f.long)
+    }
+
     /// The box (lowest, highest corner) around every bone and muscle control point at rest.
     pub fn rest_bounds(&self) -> (Vec3, Vec3) {
         let bones = self.meshes.iter().flat_map(|m| m.positions.iter().copied());
@@ -105,23 +139,20 @@ impl HandGeometry {
     pub fn fill(&mut self, bodies: &[RigidTransform], colors: &[[f32; 3]], out: &mut Vec<Vertex>) {
         out.clear();
         out.reserve(self.vertex_count);
-        for (bone, mesh) in self.model.bones.iter().zip(&self.meshes) {
+        for ((bone, mesh), ambient) in self.model.bones.iter().zip(&self.meshes).zip(&self.ambient)
+        {
             let t = bodies[bone.body];
-            out.extend(
-                mesh.positions
-                    .iter()
-                    .zip(&mesh.normals)
-                    .map(|(p, n)| Vertex {
-                        position: t.apply(*p).to_array(),
-                        normal: (t.rotation * *n).to_array(),
-                        color: BONE.to_array(),
-                    }),
-            );
+            out.extend(mesh.positions.iter().zip(&mesh.normals).zip(ambient).map(
+                |((p, n), ao)| Vertex {
+                    position: t.apply(*p).to_array(),
+                    normal: (t.rotation * *n).to_array(),
+                    color: BONE.to_array(),
+                    ao: *ao,
+                },
+            ));
         }
         for i in 0..self.model.muscles.len() {
-            self.sample_muscle(i, bodies);
-            let length = polyline_length(&self.samples);
-            self.profiles[i].radii(length, &mut self.radii);
+            self.sample_tube(i, bodies);
             let color = colors
                 .get(i)
                 .copied()
@@ -132,6 +163,25 @@ impl HandGeometry {
 }
 
 impl HandGeometry {
+    /// Every muscle's tube with bodies at `bodies`, model order: the centreline's samples
+    /// (insertion first) and the tube's radius at each (mm).
+    pub fn muscle_tubes(&mut self, bodies: &[RigidTransform]) -> Vec<(Vec<Vec3>, Vec<f32>)> {
+        (0..self.model.muscles.len())
+            .map(|i| {
+                self.sample_tube(i, bodies);
+                (self.samples.clone(), self.radii.clone())
+            })
+            .collect()
+    }
+
+    /// Samples muscle `i`'s centreline and radii for bodies at `bodies` into the scratch
+    /// buffers.
+    fn sample_tube(&mut self, i: usize, bodies: &[RigidTransform]) {
+        self.sample_muscle(i, bodies);
+        let length = polyline_length(&self.samples);
+        self.profiles[i].radii(length, &mut self.radii);
+    }
+
     /// Samples muscle `i`'s path for bodies at `bodies` into the scratch buffers.
     fn sample_muscle(&mut self, i: usize, bodies: &[RigidTransform]) {
         let muscle = &self.model.muscles[i];
@@ -172,6 +222,7 @@ fn sweep_tube(samples: &[Vec3], radii: &[f32], color: [f32; 3], out: &mut Vec<Ve
                 position: (*p + radial * *radius).to_array(),
                 normal: radial.to_array(),
                 color,
+                ao: 1.0,
             });
         }
     }

@@ -1,46 +1,30 @@
-//! The off-screen frame, top to bottom: geometry upload, one render pass into a multisampled
-//! target resolved to an sRGB texture, a copy into a readback buffer, and the pixels mapped out.
+//! The off-screen frame, top to bottom: geometry upload, the key light's shadow passes, one
+//! render pass into a multisampled target resolved to an sRGB texture (the floor, the
+//! anatomy, then the skin), a copy into a readback buffer, and the pixels mapped out.
 
 use std::borrow::Cow;
 
 use glam::Vec3;
+use hand_model::Skin;
 use hand_model::pose::RigidTransform;
 use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
+use crate::floor::{FLOOR_SHADOW_DENSITY, Floor, floor_behind};
 use crate::geometry::{HandGeometry, Vertex};
 use crate::gpu::{Gpu, RenderError, padded_row_bytes, readback_bytes};
-use crate::shadow::{ShadowMap, light_view_projection};
+use crate::pipelines::{OVER, PipelineSpec, build};
+use crate::settings::{
+    Background, RenderSettings, SKIN_OPACITY, SkinMode, srgb_to_linear, unpremultiply,
+};
+use crate::shadow::{SHADOW_BIAS, ShadowMaps, light_view_projection};
+use crate::skin_buffers::{MAX_SKIN_BODIES, SkinBuffers, body_motions};
 
-/// The colour target format: 8-bit RGBA, sRGB-encoded.
+/// The colour target format: 8-bit RGBA, sRGB-encoded, premultiplied by alpha.
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// What fills the image behind the hand.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Background {
-    /// An sRGB colour.
-    Color([u8; 3]),
-    /// Alpha 0 (PNG with real alpha, for compositing).
-    Transparent,
-}
-
-/// Image settings.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RenderSettings {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-    /// Samples per pixel: 1 or 4.
-    pub msaa: u32,
-    /// The background.
-    pub background: Background,
-    /// Whether the key light casts shadows (a depth pass from the light each frame).
-    pub shadows: bool,
-}
-
-/// The uniform block of `shaders/hand.wgsl`.
+/// The uniform block `Frame` of `shaders/hand.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct FrameUniform {
@@ -49,6 +33,21 @@ struct FrameUniform {
     eye: [f32; 4],
     key_dir: [f32; 4],
     fill_dir: [f32; 4],
+    skin: [f32; 4],
+    floor_normal: [f32; 4],
+    floor_corners: [[f32; 4]; 4],
+    flags: [f32; 4],
+}
+
+/// Every pipeline a frame may use.
+struct Pipelines {
+    anatomy: wgpu::RenderPipeline,
+    anatomy_shadow: wgpu::RenderPipeline,
+    skin_shadow: wgpu::RenderPipeline,
+    skin_opaque: wgpu::RenderPipeline,
+    skin_back: wgpu::RenderPipeline,
+    skin_front: wgpu::RenderPipeline,
+    floor: wgpu::RenderPipeline,
 }
 
 /// A renderer for one model at one image size.
@@ -56,16 +55,22 @@ pub struct Renderer {
     gpu: Gpu,
     settings: RenderSettings,
     geometry: HandGeometry,
-    pipeline: wgpu::RenderPipeline,
-    shadow: ShadowMap,
+    pipelines: Pipelines,
+    shadow: ShadowMaps,
     uniform: wgpu::Buffer,
+    bodies_uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     shadow_bind_group: wgpu::BindGroup,
     /// The box the light's view is fitted to: the model at rest.
     light_bounds: (Vec3, Vec3),
+    /// Points of the model at rest, which the floor lies behind.
+    rest_points: Vec<Vec3>,
+    /// The hand's long axis, which the floor runs along.
+    long_axis: Vec3,
     vertex_buffer: wgpu::Buffer,
     index_buffer: wgpu::Buffer,
     index_count: u32,
+    skin: Option<SkinBuffers>,
     multisampled: Option<wgpu::TextureView>,
     resolved: wgpu::Texture,
     resolved_view: wgpu::TextureView,
@@ -76,23 +81,59 @@ pub struct Renderer {
     vertices: Vec<Vertex>,
 }
 
-fn srgb_to_linear(c: u8) -> f64 {
-    let c = f64::from(c) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
+/// A uniform buffer binding visible to both stages.
+fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// A depth texture binding for the fragment stage.
+fn depth_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Depth,
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
     }
 }
 
 impl Renderer {
-    /// Sets up pipeline, targets and buffers for `geometry` at `settings`.
+    /// Sets up pipelines, targets and buffers for `geometry` (and `skin`, which
+    /// `settings.skin` other than off needs) at `settings`.
     pub fn new(
         gpu: Gpu,
         geometry: HandGeometry,
+        skin: Option<&Skin>,
         settings: RenderSettings,
     ) -> Result<Self, RenderError> {
         gpu.check_frame_size(settings.width, settings.height)?;
+        let skin = match (settings.skin, skin) {
+            (SkinMode::Off, _) => None,
+            (_, Some(skin)) => Some(skin),
+            (_, None) => {
+                return Err(RenderError::Gpu(
+                    "a skin was asked for, but none given".into(),
+                ));
+            }
+        };
+        if skin.is_some() && geometry.body_count() > MAX_SKIN_BODIES {
+            return Err(RenderError::Gpu(format!(
+                "the skin follows at most {MAX_SKIN_BODIES} bodies; the model has {}",
+                geometry.body_count()
+            )));
+        }
         let device = &gpu.device;
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("hand.wgsl"),
@@ -106,69 +147,46 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let uniform_entry = wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        // The shadow pass reads only the uniform; the main pass also the shadow map.
+        let bodies_uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("body motions"),
+            size: (2 * MAX_SKIN_BODIES * 16) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin == SkinMode::Translucent);
+        // The shadow passes read the uniforms; the main pass also the shadow maps.
         let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow"),
-            entries: &[uniform_entry],
+            entries: &[uniform_entry(0), uniform_entry(3)],
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &[
-                uniform_entry,
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                uniform_entry(0),
+                depth_texture_entry(1),
                 wgpu::BindGroupLayoutEntry {
                     binding: 2,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                     count: None,
                 },
+                uniform_entry(3),
+                depth_texture_entry(4),
             ],
         });
-        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3];
-        let vertex_layout = wgpu::VertexBufferLayout {
-            array_stride: std::mem::size_of::<Vertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &attributes,
-        };
-        let shadow_pipeline_layout =
-            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("shadow"),
-                bind_group_layouts: &[Some(&shadow_layout)],
-                immediate_size: 0,
-            });
-        let shadow = ShadowMap::new(
-            device,
-            &shader,
-            &shadow_pipeline_layout,
-            vertex_layout.clone(),
-            DEPTH_FORMAT,
-        );
         let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow"),
             layout: &shadow_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform.as_entire_binding(),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: bodies_uniform.as_entire_binding(),
+                },
+            ],
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
@@ -180,59 +198,23 @@ impl Renderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&shadow.view),
+                    resource: wgpu::BindingResource::TextureView(&shadow.anatomy),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(&shadow.sampler),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: bodies_uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&shadow.skin),
+                },
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("hand"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("hand"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(vertex_layout)],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                // Bones are closed and tubes nearly so: their back faces are never seen.
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: settings.msaa,
-                mask: !0,
-                alpha_to_coverage_enabled: false,
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: Some(wgpu::BlendState::REPLACE),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipelines = Self::pipelines(device, &shader, &layout, &shadow_layout, settings.msaa);
         let vertex_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("vertices"),
             size: (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
@@ -290,21 +272,30 @@ impl Renderer {
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
         // Out of memory or invalid: wgpu reports it to the error handler, not here.
         gpu.check()?;
+        let rest_points = match skin {
+            Some(s) => s.mesh.positions.clone(),
+            None => geometry.rest_points(),
+        };
         Ok(Self {
             index_count: geometry.indices().len() as u32,
             light_bounds: geometry.rest_bounds(),
+            long_axis: geometry.long_axis(),
+            rest_points,
             gpu,
             settings,
             geometry,
-            pipeline,
+            pipelines,
             shadow,
             shadow_bind_group,
             uniform,
+            bodies_uniform,
             bind_group,
             vertex_buffer,
             index_buffer,
+            skin: skin_buffers,
             multisampled,
             resolved_view: resolved.create_view(&Default::default()),
             resolved,
@@ -315,8 +306,106 @@ impl Renderer {
         })
     }
 
+    fn pipelines(
+        device: &wgpu::Device,
+        shader: &wgpu::ShaderModule,
+        layout: &wgpu::BindGroupLayout,
+        shadow_layout: &wgpu::BindGroupLayout,
+        samples: u32,
+    ) -> Pipelines {
+        let pipeline_layout = |label: &str, group: &wgpu::BindGroupLayout| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(group)],
+                immediate_size: 0,
+            })
+        };
+        let main = pipeline_layout("hand", layout);
+        let depth_only = pipeline_layout("shadow", shadow_layout);
+        let attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x3, 3 => Float32
+        ];
+        let anatomy_layout = wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &attributes,
+        };
+        let base = PipelineSpec {
+            label: "anatomy",
+            vertex: "vs_main",
+            fragment: Some("fs_main"),
+            buffer: Some(anatomy_layout.clone()),
+            // Bones and the skin are closed and tubes nearly so: back faces are never seen.
+            cull: Some(wgpu::Face::Back),
+            depth_write: true,
+            depth_test: true,
+            blend: wgpu::BlendState::REPLACE,
+            samples,
+            bias: Default::default(),
+        };
+        let shadow = |label, vertex, buffer| PipelineSpec {
+            label,
+            vertex,
+            fragment: None,
+            buffer: Some(buffer),
+            samples: 1,
+            bias: SHADOW_BIAS,
+            ..base.clone()
+        };
+        let skin = |label, cull, depth_write, blend| PipelineSpec {
+            label,
+            vertex: "vs_skin",
+            fragment: Some("fs_skin"),
+            buffer: Some(SkinBuffers::layout()),
+            cull: Some(cull),
+            depth_write,
+            blend,
+            ..base.clone()
+        };
+        let make = |layout: &wgpu::PipelineLayout, spec| {
+            build(device, shader, layout, COLOR_FORMAT, DEPTH_FORMAT, spec)
+        };
+        Pipelines {
+            anatomy_shadow: make(
+                &depth_only,
+                shadow("anatomy shadow", "vs_shadow", anatomy_layout.clone()),
+            ),
+            skin_shadow: make(
+                &depth_only,
+                shadow("skin shadow", "vs_skin_shadow", SkinBuffers::layout()),
+            ),
+            skin_opaque: make(
+                &main,
+                skin(
+                    "opaque skin",
+                    wgpu::Face::Back,
+                    true,
+                    wgpu::BlendState::REPLACE,
+                ),
+            ),
+            skin_back: make(&main, skin("skin far side", wgpu::Face::Front, false, OVER)),
+            skin_front: make(&main, skin("skin near side", wgpu::Face::Back, false, OVER)),
+            floor: make(
+                &main,
+                PipelineSpec {
+                    label: "floor",
+                    vertex: "vs_floor",
+                    fragment: Some("fs_floor"),
+                    buffer: None,
+                    cull: None,
+                    depth_write: false,
+                    depth_test: false,
+                    blend: OVER,
+                    ..base.clone()
+                },
+            ),
+            anatomy: make(&main, base),
+        }
+    }
+
     /// Draws the hand with bodies at `bodies` (motion from rest), muscles in `colors` (linear RGB),
-    /// seen by `camera`, and returns the image as tightly packed RGBA8 rows, top row first.
+    /// seen by `camera`, and returns the image as tightly packed RGBA8 rows, top row first
+    /// (straight alpha).
     pub fn render(
         &mut self,
         bodies: &[RigidTransform],
@@ -327,13 +416,23 @@ impl Renderer {
         self.geometry.fill(bodies, colors, &mut self.vertices);
         let queue = &self.gpu.queue;
         queue.write_buffer(&self.vertex_buffer, 0, bytemuck::cast_slice(&self.vertices));
+        if self.skin.is_some() {
+            queue.write_buffer(
+                &self.bodies_uniform,
+                0,
+                bytemuck::cast_slice(&body_motions(bodies)),
+            );
+        }
+        let floor = (s.floor && s.shadows)
+            .then(|| floor_behind(camera, self.rest_points.iter().copied(), self.long_axis));
         queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&frame_uniform(
                 camera,
-                s.width as f32 / s.height as f32,
+                &s,
                 s.shadows.then_some(self.light_bounds),
+                floor,
             )),
         );
 
@@ -344,70 +443,9 @@ impl Renderer {
                 label: Some("frame"),
             });
         if s.shadows {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadow.view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.shadow.pipeline);
-            pass.set_bind_group(0, &self.shadow_bind_group, &[]);
-            pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
-            pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..self.index_count, 0, 0..1);
+            self.shadow_passes(&mut encoder);
         }
-        {
-            let (view, resolve_target) = match &self.multisampled {
-                Some(ms) => (ms, Some(&self.resolved_view)),
-                None => (&self.resolved_view, None),
-            };
-            let clear = match s.background {
-                Background::Color([r, g, b]) => wgpu::Color {
-                    r: srgb_to_linear(r),
-                    g: srgb_to_linear(g),
-                    b: srgb_to_linear(b),
-                    a: 1.0,
-                },
-                Background::Transparent => wgpu::Color::TRANSPARENT,
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("hand"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
-            pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..self.index_count, 0, 0..1);
-        }
+        self.main_pass(&mut encoder, floor.is_some());
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &self.resolved,
@@ -429,8 +467,109 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-        queue.submit([encoder.finish()]);
+        self.gpu.queue.submit([encoder.finish()]);
+        let mut pixels = self.read_back()?;
+        if s.background == Background::Transparent {
+            unpremultiply(&mut pixels);
+        }
+        Ok(pixels)
+    }
 
+    /// The key light's depth: the anatomy (with an opaque skin) into one map, a translucent
+    /// skin into its own.
+    fn shadow_passes(&self, encoder: &mut wgpu::CommandEncoder) {
+        {
+            let mut pass = depth_pass(encoder, &self.shadow.anatomy);
+            pass.set_bind_group(0, &self.shadow_bind_group, &[]);
+            pass.set_pipeline(&self.pipelines.anatomy_shadow);
+            pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
+            pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..self.index_count, 0, 0..1);
+            if let (Some(skin), SkinMode::Opaque) = (&self.skin, self.settings.skin) {
+                self.draw_skin(&mut pass, skin, &self.pipelines.skin_shadow);
+            }
+        }
+        if let (Some(skin), SkinMode::Translucent) = (&self.skin, self.settings.skin) {
+            let mut pass = depth_pass(encoder, &self.shadow.skin);
+            pass.set_bind_group(0, &self.shadow_bind_group, &[]);
+            self.draw_skin(&mut pass, skin, &self.pipelines.skin_shadow);
+        }
+    }
+
+    /// The floor's shadow first (under everything), the anatomy, then the skin: opaque, or
+    /// translucent as its far side and then its near side blended over the anatomy.
+    fn main_pass(&self, encoder: &mut wgpu::CommandEncoder, floor: bool) {
+        let (view, resolve_target) = match &self.multisampled {
+            Some(ms) => (ms, Some(&self.resolved_view)),
+            None => (&self.resolved_view, None),
+        };
+        let clear = match self.settings.background {
+            Background::Color([r, g, b]) => wgpu::Color {
+                r: f64::from(srgb_to_linear(r)),
+                g: f64::from(srgb_to_linear(g)),
+                b: f64::from(srgb_to_linear(b)),
+                a: 1.0,
+            },
+            Background::Transparent => wgpu::Color::TRANSPARENT,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("hand"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        if floor {
+            pass.set_pipeline(&self.pipelines.floor);
+            pass.draw(0..6, 0..1);
+        }
+        pass.set_pipeline(&self.pipelines.anatomy);
+        pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
+        pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..self.index_count, 0, 0..1);
+        if let Some(skin) = &self.skin {
+            match self.settings.skin {
+                SkinMode::Opaque => self.draw_skin(&mut pass, skin, &self.pipelines.skin_opaque),
+                _ => {
+                    self.draw_skin(&mut pass, skin, &self.pipelines.skin_back);
+                    self.draw_skin(&mut pass, skin, &self.pipelines.skin_front);
+                }
+            }
+        }
+    }
+
+    fn draw_skin(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        skin: &SkinBuffers,
+        pipeline: &wgpu::RenderPipeline,
+    ) {
+        pass.set_pipeline(pipeline);
+        pass.set_vertex_buffer(0, skin.vertices.slice(..));
+        pass.set_index_buffer(skin.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..skin.index_count, 0, 0..1);
+    }
+
+    /// Waits for the frame and copies its rows out of the readback buffer.
+    fn read_back(&self) -> Result<Vec<u8>, RenderError> {
+        let s = self.settings;
         let slice = self.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -459,24 +598,65 @@ impl Renderer {
     }
 }
 
-/// The camera and the lights: a key light from above and behind the camera's right shoulder,
-/// casting shadows over the model's rest bounds `light_bounds` when given (the key
-/// direction's `w` says so to the shader), a weaker fill from the lower left.
-fn frame_uniform(camera: &Camera, aspect: f32, light_bounds: Option<(Vec3, Vec3)>) -> FrameUniform {
+/// A depth-only pass into the shadow map `view`, cleared to the far plane.
+fn depth_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("shadow"),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// The camera, the lights, the skin's colour and the floor: a key light from above and
+/// behind the camera's right shoulder, casting shadows over the model's rest bounds
+/// `light_bounds` when given (the key direction's `w` says so to the shader), a weaker fill
+/// from the lower left.
+fn frame_uniform(
+    camera: &Camera,
+    settings: &RenderSettings,
+    light_bounds: Option<(Vec3, Vec3)>,
+    floor: Option<Floor>,
+) -> FrameUniform {
+    let aspect = settings.width as f32 / settings.height as f32;
     let forward = (camera.target - camera.eye).normalize();
     let right = forward.cross(camera.up).normalize();
     let up = right.cross(forward);
     let key: Vec3 = (-forward + up * 0.8 + right * 0.6).normalize();
     let fill: Vec3 = (-forward - up * 0.3 - right * 0.8).normalize();
+    let [r, g, b] = settings.skin_color.map(srgb_to_linear);
+    let opacity = match settings.skin {
+        SkinMode::Translucent => SKIN_OPACITY,
+        _ => 1.0,
+    };
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    let floor = floor.unwrap_or(Floor {
+        normal: Vec3::Z,
+        corners: [Vec3::ZERO; 4],
+    });
     FrameUniform {
         view_proj: camera.view_projection(aspect).to_cols_array_2d(),
         light_view_proj: light_bounds
             .map_or(glam::Mat4::IDENTITY, |b| light_view_projection(key, b))
             .to_cols_array_2d(),
         eye: camera.eye.extend(1.0).to_array(),
-        key_dir: key
-            .extend(if light_bounds.is_some() { 1.0 } else { 0.0 })
-            .to_array(),
+        key_dir: key.extend(flag(light_bounds.is_some())).to_array(),
         fill_dir: fill.extend(0.0).to_array(),
+        skin: [r, g, b, opacity],
+        floor_normal: floor.normal.extend(FLOOR_SHADOW_DENSITY).to_array(),
+        floor_corners: floor.corners.map(|c| c.extend(1.0).to_array()),
+        flags: [flag(settings.skin == SkinMode::Translucent), 0.0, 0.0, 0.0],
     }
 }

@@ -1,5 +1,5 @@
-//! The key light's shadow map: the scene's depth seen from the light, drawn before each
-//! frame, so bones and muscles shadow one another; the main pass samples it with four
+//! The key light's shadow maps: the scene's depth seen from the light, drawn before each
+//! frame, so bones, muscles and skin shadow one another; the main pass samples it with four
 //! bilinear comparison taps, a 3x3-texel percentage-closer filter, for soft edges. At 1024
 //! texels and one tap, bones lit at a grazing angle showed stair-stepped shadow edges in a
 //! 960x540 hand frame; 2048 texels and four taps remove them.
@@ -36,41 +36,41 @@ pub fn light_view_projection(key_dir: Vec3, (lo, hi): (Vec3, Vec3)) -> Mat4 {
     projection * view
 }
 
-/// The shadow map's depth texture, the sampler that compares against it, and the depth-only
-/// pipeline that draws it.
-pub struct ShadowMap {
-    /// Where the light's depth is drawn.
-    pub view: wgpu::TextureView,
-    /// The comparison sampler the main pass reads it with.
+/// The key light's two shadow maps, the anatomy's (bones, muscles and an opaque skin) and a
+/// translucent skin's, and the sampler that compares against them. A translucent skin keeps
+/// its own map so that it does not darken the bones it shows: only the skin and the floor
+/// read both.
+pub struct ShadowMaps {
+    /// Where the anatomy's depth from the light is drawn.
+    pub anatomy: wgpu::TextureView,
+    /// Where a translucent skin's depth from the light is drawn.
+    pub skin: wgpu::TextureView,
+    /// The comparison sampler the main pass reads them with.
     pub sampler: wgpu::Sampler,
-    /// Draws the scene's depth from the light.
-    pub pipeline: wgpu::RenderPipeline,
 }
 
-impl ShadowMap {
-    /// The map and its pipeline, drawing `vs_shadow` of `shader` with `layout`'s bindings
-    /// from vertices laid out as `buffer`.
-    pub fn new(
-        device: &wgpu::Device,
-        shader: &wgpu::ShaderModule,
-        layout: &wgpu::PipelineLayout,
-        buffer: wgpu::VertexBufferLayout<'_>,
-        format: wgpu::TextureFormat,
-    ) -> Self {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow map"),
-            size: wgpu::Extent3d {
-                width: SHADOW_MAP_SIZE,
-                height: SHADOW_MAP_SIZE,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
+impl ShadowMaps {
+    /// Both maps in depth `format`; the skin's is one texel when no translucent skin needs it.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, skin_map: bool) -> Self {
+        let map = |label: &str, size: u32| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size,
+                        height: size,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("shadow compare"),
             mag_filter: wgpu::FilterMode::Linear,
@@ -78,44 +78,23 @@ impl ShadowMap {
             compare: Some(wgpu::CompareFunction::LessEqual),
             ..Default::default()
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("shadow"),
-            layout: Some(layout),
-            vertex: wgpu::VertexState {
-                module: shader,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &[Some(buffer)],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                // Against shadow acne on surfaces facing the light.
-                bias: wgpu::DepthBiasState {
-                    constant: 2,
-                    slope_scale: 2.0,
-                    clamp: 0.0,
-                },
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
         Self {
-            view: texture.create_view(&Default::default()),
+            anatomy: map("anatomy shadow map", SHADOW_MAP_SIZE),
+            skin: map(
+                "skin shadow map",
+                if skin_map { SHADOW_MAP_SIZE } else { 1 },
+            ),
             sampler,
-            pipeline,
         }
     }
 }
+
+/// Depth bias of the shadow passes, against shadow acne on surfaces facing the light.
+pub const SHADOW_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState {
+    constant: 2,
+    slope_scale: 2.0,
+    clamp: 0.0,
+};
 
 #[cfg(test)]
 mod tests {

@@ -69,7 +69,7 @@ pub fn model_yaml(data: &Appendix, anatomy: &Anatomy) -> String {
     );
     let _ = writeln!(
         o,
-        "name: thesis-left-hand\nbone_density: {BONE_DENSITY:e}\n\nbones:"
+        "name: thesis-left-hand\nbone_density: {BONE_DENSITY:e}\n# The skin at rest, generated from the bones and muscles below by\n# `cargo run --release -p hand-tools --bin make-skin`.\nskin: ../skin/skin.obj\n\nbones:"
     );
     for b in &data.bones {
         let body = anatomy

@@ -1,5 +1,5 @@
 //! Maintainer tools that (re)generate the shipped assets: the model file from the thesis's
-//! appendix text, and the bone meshes from the model.
+//! appendix text, the bone meshes from the model, and the skin around them.
 #![deny(missing_docs)]
 
 pub mod anatomical;
@@ -14,3 +14,5 @@ pub mod pcsa;
 pub mod register;
 pub mod remesh;
 pub mod skeleton;
+pub mod skin;
+pub mod voxels;

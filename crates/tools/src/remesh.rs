@@ -52,8 +52,16 @@ pub fn rebuild_closed(mesh: &Mesh, voxel: f32) -> Mesh {
             magnitude
         }
     });
+    polygonise(&sdf, &shape, origin, voxel)
+}
+
+/// The closed surface where `sdf` (sampled on `shape`'s grid, `voxel` mm apart from
+/// `origin`; negative inside) crosses zero, wound outwards, every vertex manifold, with smooth
+/// normals. The caller keeps checkerboard faces out of the signs (see [`fill_ambiguous_faces`]).
+pub fn polygonise(sdf: &[f32], shape: &RuntimeShape<u32, 3>, origin: Vec3, voxel: f32) -> Mesh {
+    let dims = UVec3::from_array(shape.as_array());
     let mut buffer = SurfaceNetsBuffer::default();
-    surface_nets(&sdf, &shape, [0; 3], (dims - 1).to_array(), &mut buffer);
+    surface_nets(sdf, shape, [0; 3], (dims - 1).to_array(), &mut buffer);
     let mut out = Mesh {
         positions: buffer
             .positions
@@ -128,7 +136,7 @@ fn split_pinched_vertices(mesh: &mut Mesh) {
 /// Fills grid faces whose corners alternate inside and outside (a checkerboard face): naive
 /// surface nets would join four triangles on one edge there. Filling only ever adds inside
 /// points, so the loop ends.
-fn fill_ambiguous_faces(shape: &RuntimeShape<u32, 3>, inside: &mut [bool]) {
+pub fn fill_ambiguous_faces(shape: &RuntimeShape<u32, 3>, inside: &mut [bool]) {
     let [nx, ny, nz] = shape.as_array();
     let steps = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
     let mut changed = true;
@@ -174,7 +182,7 @@ fn cube_corners(shape: &RuntimeShape<u32, 3>, [x, y, z]: [u32; 3]) -> [u32; 8] {
 }
 
 /// `f` over `0..n` on every available core, in order.
-fn parallel_map<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
+pub fn parallel_map<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
     let threads = std::thread::available_parallelism().map_or(1, |t| t.get()) as u32;
     let chunk = n.div_ceil(threads).max(1);
     std::thread::scope(|s| {

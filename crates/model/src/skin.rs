@@ -1,0 +1,350 @@
+//! The skin: one closed surface at rest, bound to the rigid bodies it covers and deformed by
+//! dual-quaternion skinning (Kavan, Collins, Zara and O'Sullivan, "Geometric skinning with
+//! approximate dual quaternion blending", ACM TOG 2008).
+//!
+//! Each vertex follows the body whose bones lie nearest to it; near a joint it blends with the
+//! body across that joint, by a smoothstep along the child's long axis over a band
+//! [`BLEND_FRACTION`] of the shorter neighbouring segment on either side of the pivot. Dual
+//! quaternions blend the two motions as one screw, so a bent knuckle keeps its girth where
+//! linear blending would pinch it (the candy-wrapper collapse). The renderer does the same in
+//! its vertex shader; [`Skin::deform`] is the reference the geometry tests hold it to.
+
+use std::collections::HashMap;
+
+use glam::{IVec3, Quat, Vec3};
+
+use crate::Mesh;
+use crate::model::Model;
+use crate::pose::RigidTransform;
+
+/// Bodies a vertex may follow.
+pub const MAX_INFLUENCES: usize = 4;
+
+/// Half the width of a joint's blend band, as a fraction of the shorter of the two segments
+/// it joins (pivot to pivot): 0.35 gives the wrist about 33 mm, an MCP about 20 mm and a PIP
+/// about 9 mm. Narrower bands fold the palmar skin of a fully flexed joint (the band's twist
+/// rate times the skin's distance from the axis passes 1); wider ones let the skin of a
+/// segment slide over its bone.
+pub const BLEND_FRACTION: f32 = 0.35;
+
+/// The bodies a skin vertex follows and how much: weights sum to 1, unused slots weigh 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Influence {
+    /// Body indices.
+    pub bodies: [u32; MAX_INFLUENCES],
+    /// Weights, in the order of `bodies`.
+    pub weights: [f32; MAX_INFLUENCES],
+}
+
+/// A skin mesh at rest with each vertex's influences.
+#[derive(Clone, Debug)]
+pub struct Skin {
+    /// The surface at rest (closed, outward-wound).
+    pub mesh: Mesh,
+    /// One per vertex of `mesh`.
+    pub influences: Vec<Influence>,
+}
+
+/// A unit dual quaternion: a rigid motion as `real + eps dual`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DualQuat {
+    /// The rotation.
+    pub real: Quat,
+    /// Half the translation times the rotation.
+    pub dual: Quat,
+}
+
+impl DualQuat {
+    /// The dual quaternion of a rigid motion.
+    pub fn from_rigid(t: &RigidTransform) -> Self {
+        let translation = Quat::from_xyzw(t.translation.x, t.translation.y, t.translation.z, 0.0);
+        Self {
+            real: t.rotation,
+            dual: translation * t.rotation * 0.5,
+        }
+    }
+
+    /// The rigid motion of the normalised weighted sum of `motions` (each weight's sign
+    /// flipped where a rotation lies in the other hemisphere from the first, so that blends
+    /// take the short way round).
+    pub fn blend(motions: impl IntoIterator<Item = (Self, f32)>) -> RigidTransform {
+        let mut real = Quat::from_xyzw(0.0, 0.0, 0.0, 0.0);
+        let mut dual = real;
+        let mut pivot: Option<Quat> = None;
+        for (q, w) in motions {
+            let reference = *pivot.get_or_insert(q.real);
+            let w = if reference.dot(q.real) < 0.0 { -w } else { w };
+            real = real + q.real * w;
+            dual = dual + q.dual * w;
+        }
+        let norm = real.length();
+        if norm < 1e-9 {
+            return RigidTransform::IDENTITY;
+        }
+        let (real, dual) = (real * (1.0 / norm), dual * (1.0 / norm));
+        // With a unit real part, dual = t real / 2 + (a part along real, which the
+        // normalisation of a true dual quaternion removes): t = 2 dual conj(real).
+        let t = (dual * real.conjugate()) * 2.0;
+        RigidTransform {
+            rotation: real,
+            translation: Vec3::new(t.x, t.y, t.z),
+        }
+    }
+}
+
+impl Skin {
+    /// Binds `mesh` to the bodies of `model` whose bones are `bones` (bone order, at rest).
+    pub fn bind(model: &Model, bones: &[Mesh], mesh: Mesh) -> Self {
+        let joints = joint_bands(model);
+        let nearest = NearestBody::new(model, bones);
+        let n_bodies = model.bodies.len();
+        // Dense weights per vertex over the bodies: the nearest body, blended across the
+        // joint nearest the vertex among its body's own and its children's.
+        let mut weights: Vec<f32> = vec![0.0; mesh.positions.len() * n_bodies];
+        for (v, &p) in mesh.positions.iter().enumerate() {
+            let body = nearest.body_of(p);
+            let row = &mut weights[v * n_bodies..(v + 1) * n_bodies];
+            let joint = joints
+                .iter()
+                .filter(|j| j.child == body || j.parent == body)
+                .min_by(|a, b| {
+                    a.centre
+                        .distance_squared(p)
+                        .total_cmp(&b.centre.distance_squared(p))
+                });
+            match joint {
+                Some(j) => {
+                    let w = smoothstep((p - j.centre).dot(j.long) / j.half_width);
+                    row[j.child] += w;
+                    row[j.parent] += 1.0 - w;
+                }
+                None => row[body] = 1.0,
+            }
+        }
+        let influences = weights
+            .chunks_exact(n_bodies)
+            .map(strongest_influences)
+            .collect();
+        Self { mesh, influences }
+    }
+
+    /// The skin with bodies moved by `bodies` (each body's motion from rest): positions and
+    /// normals by dual-quaternion blending, the triangles unchanged.
+    pub fn deform(&self, bodies: &[RigidTransform]) -> Mesh {
+        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+        let mut out = self.mesh.clone();
+        for ((p, n), inf) in out
+            .positions
+            .iter_mut()
+            .zip(out.normals.iter_mut())
+            .zip(&self.influences)
+        {
+            let t = self.blended(&motions, inf);
+            *p = t.apply(*p);
+            *n = t.rotation * *n;
+        }
+        out
+    }
+
+    /// The blended motion of one vertex's influences.
+    pub fn blended(&self, motions: &[DualQuat], influence: &Influence) -> RigidTransform {
+        DualQuat::blend(
+            influence
+                .bodies
+                .iter()
+                .zip(influence.weights)
+                .filter(|(_, w)| *w > 0.0)
+                .map(|(b, w)| (motions[*b as usize], w)),
+        )
+    }
+}
+
+/// The [`MAX_INFLUENCES`] heaviest of one vertex's weights over every body, renormalised
+/// (ties to the lower body index).
+fn strongest_influences(row: &[f32]) -> Influence {
+    let mut order: Vec<usize> = (0..row.len()).collect();
+    order.sort_by(|&a, &b| row[b].total_cmp(&row[a]).then(a.cmp(&b)));
+    let mut influence = Influence {
+        bodies: [0; MAX_INFLUENCES],
+        weights: [0.0; MAX_INFLUENCES],
+    };
+    for (slot, &body) in order.iter().take(MAX_INFLUENCES).enumerate() {
+        influence.bodies[slot] = body as u32;
+        influence.weights[slot] = row[body];
+    }
+    let total: f32 = influence.weights.iter().sum();
+    if total > 0.0 {
+        for w in &mut influence.weights {
+            *w /= total;
+        }
+    } else {
+        influence.weights[0] = 1.0;
+    }
+    influence
+}
+
+/// `3x^2 - 2x^3` of `s` mapped from [-1, 1] to [0, 1].
+fn smoothstep(s: f32) -> f32 {
+    let x = ((s + 1.0) * 0.5).clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// Where a joint's skin blends between its parent and child bodies.
+#[derive(Clone, Copy, Debug)]
+struct JointBand {
+    parent: usize,
+    child: usize,
+    /// The pivot (the child's first joint).
+    centre: Vec3,
+    /// The child's long axis, pointing away from the parent.
+    long: Vec3,
+    /// Half the band's width (mm).
+    half_width: f32,
+}
+
+/// One band per body with a parent.
+fn joint_bands(model: &Model) -> Vec<JointBand> {
+    let pivot = |b: usize| model.bodies[b].joints.first().map(|j| j.position);
+    // Where a body's segment ends: the mean of its children's pivots.
+    let far_end = |b: usize| {
+        let ends: Vec<Vec3> = (0..model.bodies.len())
+            .filter(|&c| model.bodies[c].parent == Some(b))
+            .filter_map(pivot)
+            .collect();
+        (!ends.is_empty()).then(|| ends.iter().sum::<Vec3>() / ends.len() as f32)
+    };
+    (0..model.bodies.len())
+        .filter_map(|child| {
+            let parent = model.bodies[child].parent?;
+            let centre = pivot(child)?;
+            // The parent's segment: from its own pivot, or for the fixed root its bones'
+            // pivot (the elbow, Table B.1).
+            let parent_start = pivot(parent).or_else(|| {
+                model.bodies[parent]
+                    .bones
+                    .first()
+                    .map(|&b| model.bones[b].pivot)
+            })?;
+            let parent_length = parent_start.distance(centre);
+            let (long, child_length) = match far_end(child) {
+                Some(end) => ((end - centre).normalize_or_zero(), end.distance(centre)),
+                // A last segment carries on its parent's direction, about as long.
+                None => ((centre - parent_start).normalize_or_zero(), parent_length),
+            };
+            let half_width = BLEND_FRACTION * parent_length.min(child_length);
+            (long != Vec3::ZERO && half_width > 0.0).then_some(JointBand {
+                parent,
+                child,
+                centre,
+                long,
+                half_width,
+            })
+        })
+        .collect()
+}
+
+/// The body of the nearest bone vertex, found through a hash grid of the vertices.
+struct NearestBody {
+    cell: f32,
+    cells: HashMap<IVec3, Vec<(Vec3, usize)>>,
+}
+
+impl NearestBody {
+    /// Cell size (mm): about the skin's thickness, so most searches end one ring out.
+    const CELL_MM: f32 = 8.0;
+    /// Rings searched at most (a vertex further than this from every bone follows the root).
+    const MAX_RINGS: i32 = 12;
+
+    fn new(model: &Model, bones: &[Mesh]) -> Self {
+        let mut cells: HashMap<IVec3, Vec<(Vec3, usize)>> = HashMap::new();
+        for (bone, mesh) in model.bones.iter().zip(bones) {
+            for &p in &mesh.positions {
+                cells
+                    .entry(Self::key(p, Self::CELL_MM))
+                    .or_default()
+                    .push((p, bone.body));
+            }
+        }
+        Self {
+            cell: Self::CELL_MM,
+            cells,
+        }
+    }
+
+    fn key(p: Vec3, cell: f32) -> IVec3 {
+        (p / cell).floor().as_ivec3()
+    }
+
+    fn body_of(&self, p: Vec3) -> usize {
+        let centre = Self::key(p, self.cell);
+        let mut best = (f32::INFINITY, 0usize);
+        for ring in 0..=Self::MAX_RINGS {
+            for z in -ring..=ring {
+                for y in -ring..=ring {
+                    for x in -ring..=ring {
+                        if x.abs().max(y.abs()).max(z.abs()) != ring {
+                            continue;
+                        }
+                        let Some(points) = self.cells.get(&(centre + IVec3::new(x, y, z))) else {
+                            continue;
+                        };
+                        for &(q, body) in points {
+                            let d = q.distance_squared(p);
+                            // Ties go to the lower body index, so the result does not depend
+                            // on the hash map's order.
+                            if d < best.0 || (d == best.0 && body < best.1) {
+                                best = (d, body);
+                            }
+                        }
+                    }
+                }
+            }
+            // Everything within `ring` cells is searched: a nearer point would be in them.
+            if best.0.sqrt() <= ring as f32 * self.cell {
+                break;
+            }
+        }
+        best.1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_single_motion_comes_back_unchanged() {
+        let t = RigidTransform::about_axis(Vec3::new(10.0, -4.0, 2.0), Vec3::Z, 0.9);
+        let back = DualQuat::blend([(DualQuat::from_rigid(&t), 1.0)]);
+        let p = Vec3::new(3.0, 7.0, -1.0);
+        assert!((back.apply(p) - t.apply(p)).length() < 1e-4);
+    }
+
+    #[test]
+    fn an_even_blend_of_two_turns_about_one_pivot_is_the_half_turn() {
+        // Dual quaternions interpolate the screw: half of a 90 degree turn about a pivot is
+        // 45 degrees about the same pivot, so a point keeps its distance from the pivot.
+        let pivot = Vec3::new(50.0, 20.0, 0.0);
+        let a = RigidTransform::IDENTITY;
+        let b = RigidTransform::about_axis(pivot, Vec3::Z, std::f32::consts::FRAC_PI_2);
+        let half = DualQuat::blend([
+            (DualQuat::from_rigid(&a), 0.5),
+            (DualQuat::from_rigid(&b), 0.5),
+        ]);
+        let expected = RigidTransform::about_axis(pivot, Vec3::Z, std::f32::consts::FRAC_PI_4);
+        let p = pivot + Vec3::new(0.0, 12.0, 3.0);
+        assert!((half.apply(p) - expected.apply(p)).length() < 1e-3);
+        assert!((half.apply(p).distance(pivot) - p.distance(pivot)).abs() < 1e-3);
+    }
+
+    #[test]
+    fn blends_take_the_short_way_round() {
+        let t = RigidTransform::about_axis(Vec3::ZERO, Vec3::X, 0.4);
+        let mut flipped = DualQuat::from_rigid(&t);
+        flipped.real = -flipped.real;
+        flipped.dual = -flipped.dual;
+        let blended = DualQuat::blend([(DualQuat::from_rigid(&t), 0.5), (flipped, 0.5)]);
+        let p = Vec3::new(1.0, 2.0, 3.0);
+        assert!((blended.apply(p) - t.apply(p)).length() < 1e-4);
+    }
+}

@@ -1,0 +1,92 @@
+//! The skin on the GPU: its rest-pose vertices with their bodies, weights and baked ambient
+//! occlusion, drawn by the vertex shader's dual-quaternion skinning, and each frame's body
+//! motions as dual quaternions.
+
+use hand_model::Skin;
+use hand_model::pose::RigidTransform;
+use hand_model::skin::DualQuat;
+use wgpu::util::DeviceExt;
+
+/// Bodies the skin's uniform block holds (two vec4 each; `Bodies` in `shaders/hand.wgsl`).
+pub const MAX_SKIN_BODIES: usize = 64;
+
+/// The skin's vertex: rest position and normal, ambient factor, bodies and weights.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct SkinVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    ao: f32,
+    bodies: [u32; 4],
+    weights: [f32; 4],
+}
+
+/// The vertex attributes of [`SkinVertex`], by the shader's locations.
+pub const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Uint32x4, 4 => Float32x4
+];
+
+/// The skin's static buffers.
+pub struct SkinBuffers {
+    /// Rest-pose vertices.
+    pub vertices: wgpu::Buffer,
+    /// Triangles.
+    pub indices: wgpu::Buffer,
+    /// Indices in `indices`.
+    pub index_count: u32,
+}
+
+impl SkinBuffers {
+    /// Uploads `skin` with its ambient occlusion baked at rest.
+    pub fn new(device: &wgpu::Device, skin: &Skin) -> Self {
+        let ambient = crate::ao::bake(&[&skin.mesh]).remove(0);
+        let vertices: Vec<SkinVertex> = skin
+            .mesh
+            .positions
+            .iter()
+            .zip(&skin.mesh.normals)
+            .zip(&skin.influences)
+            .zip(ambient)
+            .map(|(((p, n), inf), ao)| SkinVertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                ao,
+                bodies: inf.bodies,
+                weights: inf.weights,
+            })
+            .collect();
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("skin vertices"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("skin indices"),
+                contents: bytemuck::cast_slice(&skin.mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: skin.mesh.indices.len() as u32,
+        }
+    }
+
+    /// The layout of [`SkinBuffers::vertices`].
+    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<SkinVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &SKIN_ATTRIBUTES,
+        }
+    }
+}
+
+/// Each body's motion as a dual quaternion (real, dual), padded to [`MAX_SKIN_BODIES`].
+pub fn body_motions(bodies: &[RigidTransform]) -> Vec<[f32; 4]> {
+    let mut out = vec![[0.0; 4]; 2 * MAX_SKIN_BODIES];
+    for (i, t) in bodies.iter().take(MAX_SKIN_BODIES).enumerate() {
+        let q = DualQuat::from_rigid(t);
+        out[2 * i] = q.real.to_array();
+        out[2 * i + 1] = q.dual.to_array();
+    }
+    out
+}

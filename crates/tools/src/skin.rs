@@ -1,0 +1,583 @@
+//! The skin: a closed surface grown around the rest-pose bones and muscle tubes, as the zero
+//! set of an implicit field, polygonised by surface nets, smoothed and decimated.
+//!
+//! The field is a smooth union of one distance field per source (a bone, or a muscle's tube
+//! within one part of the hand), each offset outwards by the soft tissue that covers it
+//! ([`tissue`]). Sources are grouped by part (the forearm, the palm, each digit): smooth
+//! unions blend the sources of a part, each digit into the palm and the hand into the forearm,
+//! while two digits only ever meet in a hard union, so fingers lying side by side keep the
+//! cleft between them.
+
+use anyhow::{Result, anyhow, bail};
+use glam::{UVec3, Vec3};
+use hand_model::frame::HandFrame;
+use hand_model::mesh::bounds;
+use hand_model::mesh_query::closest_on_triangle;
+use hand_model::pose::RigidTransform;
+use hand_model::{Mesh, Model};
+use hand_render_gpu::HandGeometry;
+
+use crate::decimate::decimate;
+use crate::remesh::{fill_ambiguous_faces, polygonise};
+use crate::skeleton::{BoneRole, DIGITS, Segment, bone_targets};
+use crate::voxels::{Grid, Region};
+
+/// Grid spacing of the field (mm): a finger is 10 samples across.
+pub const VOXEL_MM: f32 = 1.5;
+/// The shipped skin's triangle budget: about a third of the bones', enough that the
+/// silhouette of a finger (16-20 mm across) is a smooth curve at 1280x720.
+pub const TRIANGLE_BUDGET: usize = 20_000;
+/// Taubin smoothing passes (lambda 0.5, mu -0.53) that take the voxel steps out of the
+/// surface without shrinking it.
+const SMOOTHING_PASSES: usize = 12;
+/// Blend radii of the smooth unions (mm): within the forearm (bellies and both bones into one
+/// limb), within the palm (across the metacarpals), within a digit, a digit into the palm, and
+/// the hand into the forearm at the wrist.
+const BLEND_FOREARM: f32 = 12.0;
+const BLEND_PALM: f32 = 9.0;
+const BLEND_DIGIT: f32 = 3.0;
+const BLEND_DIGIT_INTO_PALM: f32 = 5.0;
+const BLEND_WRIST: f32 = 14.0;
+/// Skin and fat over a muscle belly in the forearm and over a tendon in the hand (mm).
+const COVER_FOREARM: f32 = 3.5;
+const COVER_HAND: f32 = 1.2;
+
+/// The soft tissue over a bone (mm): skin and subcutaneous tissue, with the muscles the model
+/// lacks (the thenar and hypothenar muscles, the interossei) folded in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tissue {
+    /// On the palmar side.
+    pub palmar: f32,
+    /// On the dorsal side.
+    pub dorsal: f32,
+    /// Past the distal end (the fingertip); 0 where the bone ends inside its neighbour.
+    pub tip: f32,
+}
+
+/// The soft tissue over a bone of `role`. Values lie within the ranges reported for adult
+/// hands by ultrasound and MRI: dorsal skin and subcutis 1.5-3 mm over the fingers and 3-4 mm
+/// over the metacarpals; the fingertip pulp 5-7 mm; the palmar pad 8-10 mm over the
+/// metacarpals; the thenar eminence 12-15 mm and the hypothenar 10-12 mm thick; 4-6 mm of
+/// subcutaneous tissue over the distal forearm.
+pub fn tissue(role: BoneRole) -> Tissue {
+    let t = |palmar, dorsal, tip| Tissue {
+        palmar,
+        dorsal,
+        tip,
+    };
+    match role {
+        BoneRole::Phalanx {
+            segment: Segment::Distal,
+            ..
+        } => t(6.0, 1.8, 3.5),
+        BoneRole::Phalanx { digit: 0, .. } => t(5.0, 2.2, 0.0),
+        BoneRole::Phalanx { .. } => t(4.0, 2.0, 0.0),
+        BoneRole::Metacarpal { digit: 0 } => t(13.0, 3.0, 0.0),
+        BoneRole::Metacarpal { digit: 4 } => t(11.0, 3.0, 0.0),
+        BoneRole::Metacarpal { .. } => t(9.0, 3.0, 0.0),
+        BoneRole::Carpal { .. } => t(9.0, 4.0, 0.0),
+        BoneRole::Sesamoid => t(3.0, 3.0, 0.0),
+        BoneRole::Radius | BoneRole::Ulna => t(5.0, 5.0, 0.0),
+    }
+}
+
+/// A part of the hand whose sources blend into one another.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    Forearm,
+    Palm,
+    Digit(usize),
+}
+
+impl Part {
+    fn slot(self) -> usize {
+        match self {
+            Part::Forearm => 0,
+            Part::Palm => 1,
+            Part::Digit(d) => 2 + d,
+        }
+    }
+
+    fn blend(self) -> f32 {
+        match self {
+            Part::Forearm => BLEND_FOREARM,
+            Part::Palm => BLEND_PALM,
+            Part::Digit(_) => BLEND_DIGIT,
+        }
+    }
+}
+
+/// What the generator made, for its report.
+#[derive(Clone, Debug)]
+pub struct Skin {
+    /// The closed, outward-wound skin at rest.
+    pub mesh: Mesh,
+    /// Triangles straight out of surface nets, before decimation.
+    pub raw_triangles: usize,
+    /// The enclosed volume (mm^3).
+    pub volume: f32,
+}
+
+/// The skin of `model` around its bone `meshes` (bone order) at rest.
+pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
+    let frame = HandFrame::of(model)?;
+    let targets = bone_targets(model).map_err(|e| anyhow!(e))?;
+    let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
+    let tubes = HandGeometry::new(model, meshes.to_vec()).muscle_tubes(&rest);
+    let part_of_body = body_parts(model, &targets);
+
+    // Muscle origins reach past the bones (above the elbow): the grid holds both.
+    let (lo, hi) = bounds(
+        meshes
+            .iter()
+            .flat_map(|m| m.positions.iter().copied())
+            .chain(
+                tubes
+                    .iter()
+                    .flat_map(|(samples, _)| samples.iter().copied()),
+            ),
+    );
+    let reach = 15.0 + BLEND_WRIST;
+    let grid = Grid::around(lo, hi, reach, VOXEL_MM);
+    let mut parts = vec![vec![f32::INFINITY; grid.len()]; 2 + DIGITS.len()];
+
+    for ((bone, mesh), target) in model.bones.iter().zip(meshes).zip(&targets) {
+        let part = part_of_body[bone.body];
+        let tissue = tissue(target.role);
+        let body = &model.bodies[bone.body];
+        // Dorsal is long x hinge axis for a phalanx (its axis is dorsal x long).
+        let dorsal = match (target.role, body.joints.first()) {
+            (BoneRole::Phalanx { .. }, Some(j)) => target.axis().cross(j.axis).normalize(),
+            _ => frame.dorsal,
+        };
+        let thickness = |u: Vec3| {
+            let side = smoothstep(-0.7, 0.7, u.dot(dorsal));
+            let t = tissue.palmar + (tissue.dorsal - tissue.palmar) * side;
+            let tip = smoothstep(0.3, 0.9, u.dot(target.axis()));
+            t + (tissue.tip - t).max(0.0) * tip
+        };
+        let band = tissue.palmar.max(tissue.dorsal).max(tissue.tip) + part.blend() + 2.0;
+        let (region, field) = bone_field(&grid, mesh, band, thickness);
+        blend_into(
+            &grid,
+            &mut parts[part.slot()],
+            &region,
+            &field,
+            part.blend(),
+        );
+    }
+    for (muscle, (samples, radii)) in model.muscles.iter().zip(&tubes) {
+        // Each segment belongs to the part of the body its nearest control point rides on.
+        let part_of = |p: Vec3| {
+            let nearest = muscle
+                .points
+                .iter()
+                .min_by(|a, b| a.rest.distance(p).total_cmp(&b.rest.distance(p)))
+                .expect("a muscle has control points");
+            part_of_body[nearest.body]
+        };
+        let segments: Vec<(usize, Part)> = (0..samples.len().saturating_sub(1))
+            .map(|k| (k, part_of((samples[k] + samples[k + 1]) / 2.0)))
+            .collect();
+        for part in (0..2 + DIGITS.len()).filter_map(|s| {
+            segments
+                .iter()
+                .find(|(_, p)| p.slot() == s)
+                .map(|(_, p)| *p)
+        }) {
+            let cover = if part == Part::Forearm {
+                COVER_FOREARM
+            } else {
+                COVER_HAND
+            };
+            let mine: Vec<usize> = segments
+                .iter()
+                .filter(|(_, p)| *p == part)
+                .map(|(k, _)| *k)
+                .collect();
+            let (region, field) = tube_field(&grid, samples, radii, &mine, cover, part.blend());
+            blend_into(
+                &grid,
+                &mut parts[part.slot()],
+                &region,
+                &field,
+                part.blend(),
+            );
+        }
+    }
+
+    // The hand: each digit blended into the palm, digits against one another hard.
+    let mut field: Vec<f32> = (0..grid.len())
+        .map(|i| {
+            let palm = parts[1][i];
+            let hand = (0..DIGITS.len())
+                .map(|d| smooth_min(palm, parts[2 + d][i], BLEND_DIGIT_INTO_PALM))
+                .fold(palm, f32::min);
+            smooth_min(parts[0][i], hand, BLEND_WRIST)
+        })
+        .collect();
+    drop(parts);
+    let mut inside = enclosed(&grid, &field);
+    let shape = grid.shape();
+    fill_ambiguous_faces(&shape, &mut inside);
+    for (f, inside) in field.iter_mut().zip(&inside) {
+        // Cavities (deep inside a thick bone, where its distance exceeds its tissue) are
+        // solid; infinite values become a bounded distance for surface nets.
+        let magnitude = if f.is_finite() { f.abs() } else { 2.0 * reach };
+        *f = if *inside {
+            -magnitude.max(1e-3)
+        } else {
+            magnitude.max(1e-3)
+        };
+    }
+    let surface = largest_component(&polygonise(&field, &shape, grid.origin, grid.voxel));
+    let raw_triangles = surface.indices.len() / 3;
+    let smoothed = taubin_smooth(&surface, SMOOTHING_PASSES);
+    let (mesh, _) = decimate(&smoothed, TRIANGLE_BUDGET)
+        .ok_or(anyhow!("no triangle budget kept the skin closed"))?;
+    if !mesh.is_watertight() {
+        bail!("the skin is not closed");
+    }
+    let volume = mesh.solid_properties().volume;
+    Ok(Skin {
+        mesh,
+        raw_triangles,
+        volume,
+    })
+}
+
+/// Each body's part of the hand: the fixed root is the forearm, the body of the metacarpals
+/// the palm, and a phalanx's body its digit.
+fn body_parts(model: &Model, targets: &[crate::skeleton::BoneTarget]) -> Vec<Part> {
+    let mut parts = vec![Part::Palm; model.bodies.len()];
+    for (bone, target) in model.bones.iter().zip(targets) {
+        parts[bone.body] = match target.role {
+            BoneRole::Phalanx { digit, .. } => Part::Digit(digit),
+            BoneRole::Radius | BoneRole::Ulna => Part::Forearm,
+            _ => Part::Palm,
+        };
+    }
+    parts
+}
+
+/// The polynomial smooth minimum of `a` and `b` with blend radius `k` (Quilez): equal to
+/// `min(a, b)` where they differ by more than `k`.
+pub fn smooth_min(a: f32, b: f32, k: f32) -> f32 {
+    let h = (k - (a - b).abs()).max(0.0) / k;
+    a.min(b) - h * h * k * 0.25
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Smooth-unions a source's `field` over `region` into a part's field.
+fn blend_into(grid: &Grid, part: &mut [f32], region: &Region, field: &[f32], k: f32) {
+    for (p, &f) in region.points().zip(field) {
+        if f.is_finite() {
+            let i = grid.index(p);
+            part[i] = if part[i].is_finite() {
+                smooth_min(part[i], f, k)
+            } else {
+                f
+            };
+        }
+    }
+}
+
+/// A bone's offset distance field within `band` mm of `mesh`: the distance to the nearest
+/// point of the surface less the tissue `thickness` in the direction from that point, by
+/// exact closest points next to the triangles propagated outwards (Danielsson's vector
+/// distance transform, two sweeps each way).
+fn bone_field(
+    grid: &Grid,
+    mesh: &Mesh,
+    band: f32,
+    thickness: impl Fn(Vec3) -> f32,
+) -> (Region, Vec<f32>) {
+    let (lo, hi) = bounds(mesh.positions.iter().copied());
+    let region = grid.region(lo, hi, band);
+    let mut closest = vec![Vec3::splat(f32::INFINITY); region.len()];
+    let mut best = vec![f32::INFINITY; region.len()];
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]);
+        let (tlo, thi) = bounds([a, b, c]);
+        let Some(near) = grid.region(tlo, thi, grid.voxel).intersect(&region) else {
+            continue;
+        };
+        for p in near.points() {
+            let x = grid.point(p);
+            let q = closest_on_triangle(x, a, b, c);
+            let d = q.distance_squared(x);
+            let k = region.local(p);
+            if d < best[k] {
+                best[k] = d;
+                closest[k] = q;
+            }
+        }
+    }
+    propagate_closest(grid, &region, &mut closest, &mut best);
+    let field = region
+        .points()
+        .zip(&closest)
+        .map(|(p, &c)| {
+            if !c.is_finite() {
+                return f32::INFINITY;
+            }
+            let x = grid.point(p);
+            let d = x.distance(c);
+            if d > band {
+                f32::INFINITY
+            } else if d < 1e-4 {
+                -thickness(Vec3::ZERO)
+            } else {
+                d - thickness((x - c) / d)
+            }
+        })
+        .collect();
+    (region, field)
+}
+
+/// Sweeps closest points from each grid point to its neighbours, forwards then backwards,
+/// twice: each point ends with (nearly always) the nearest of the seeded surface points.
+fn propagate_closest(grid: &Grid, region: &Region, closest: &mut [Vec3], best: &mut [f32]) {
+    let d = region.dims().as_ivec3();
+    let offsets: Vec<glam::IVec3> = (-1..=1)
+        .flat_map(|z| (-1..=1).flat_map(move |y| (-1..=1).map(move |x| glam::IVec3::new(x, y, z))))
+        .filter(|o| *o != glam::IVec3::ZERO)
+        .collect();
+    let points: Vec<UVec3> = region.points().collect();
+    for _ in 0..2 {
+        for forwards in [true, false] {
+            let order: Box<dyn Iterator<Item = usize>> = if forwards {
+                Box::new(0..points.len())
+            } else {
+                Box::new((0..points.len()).rev())
+            };
+            for k in order {
+                let p = points[k];
+                let q = (p - region.lo).as_ivec3();
+                let x = grid.point(p);
+                for o in &offsets {
+                    let n = q + *o;
+                    if n.cmplt(glam::IVec3::ZERO).any() || n.cmpge(d).any() {
+                        continue;
+                    }
+                    let j = (n.x + d.x * (n.y + d.y * n.z)) as usize;
+                    let c = closest[j];
+                    if c.x.is_finite() {
+                        let dist = c.distance_squared(x);
+                        if dist < best[k] {
+                            best[k] = dist;
+                            closest[k] = c;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A muscle's offset distance field around its segments `segments` (segment `k` runs from
+/// sample `k` to `k + 1`): the distance to the tube's surface plus `cover` mm of skin, within
+/// the blend radius `k` of it.
+fn tube_field(
+    grid: &Grid,
+    samples: &[Vec3],
+    radii: &[f32],
+    segments: &[usize],
+    cover: f32,
+    k: f32,
+) -> (Region, Vec<f32>) {
+    let ends = segments.iter().flat_map(|&s| [samples[s], samples[s + 1]]);
+    let (lo, hi) = bounds(ends);
+    let widest = radii.iter().copied().fold(0.0, f32::max);
+    let band = widest + cover + k + grid.voxel;
+    let region = grid.region(lo, hi, band);
+    let mut field = vec![f32::INFINITY; region.len()];
+    for &s in segments {
+        let (a, b) = (samples[s], samples[s + 1]);
+        let (ra, rb) = (radii[s], radii[s + 1]);
+        let reach = ra.max(rb) + cover + k + grid.voxel;
+        let (slo, shi) = bounds([a, b]);
+        let Some(near) = grid.region(slo, shi, reach).intersect(&region) else {
+            continue;
+        };
+        let ab = b - a;
+        let length2 = ab.length_squared().max(1e-9);
+        for p in near.points() {
+            let x = grid.point(p);
+            let t = ((x - a).dot(ab) / length2).clamp(0.0, 1.0);
+            let f = x.distance(a + ab * t) - (ra + (rb - ra) * t) - cover;
+            let j = region.local(p);
+            field[j] = field[j].min(f);
+        }
+    }
+    (region, field)
+}
+
+/// Which grid points are enclosed: every point not reachable from the grid's boundary through
+/// points where `field` is positive.
+fn enclosed(grid: &Grid, field: &[f32]) -> Vec<bool> {
+    let mut outside = vec![false; grid.len()];
+    let d = grid.dims;
+    let mut stack: Vec<UVec3> = Vec::new();
+    let full = Region {
+        lo: UVec3::ZERO,
+        hi: d - 1,
+    };
+    for p in full.points() {
+        let on_boundary = p.cmpeq(UVec3::ZERO).any() || p.cmpeq(d - 1).any();
+        if on_boundary && field[grid.index(p)] > 0.0 {
+            outside[grid.index(p)] = true;
+            stack.push(p);
+        }
+    }
+    while let Some(p) = stack.pop() {
+        for axis in 0..3 {
+            for step in [-1i32, 1] {
+                let mut q = p.as_ivec3();
+                q[axis] += step;
+                if q.cmplt(glam::IVec3::ZERO).any() || q.cmpge(d.as_ivec3()).any() {
+                    continue;
+                }
+                let q = q.as_uvec3();
+                let i = grid.index(q);
+                if !outside[i] && field[i] > 0.0 {
+                    outside[i] = true;
+                    stack.push(q);
+                }
+            }
+        }
+    }
+    outside.iter().map(|o| !o).collect()
+}
+
+/// The connected piece of `mesh` with the most triangles (surface nets can leave specks
+/// where two fields graze each other).
+fn largest_component(mesh: &Mesh) -> Mesh {
+    let n = mesh.positions.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for t in mesh.indices.chunks_exact(3) {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2])] {
+            let (ra, rb) = (root(&mut parent, a as usize), root(&mut parent, b as usize));
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    }
+    let mut count = vec![0usize; n];
+    for t in mesh.indices.chunks_exact(3) {
+        count[root(&mut parent, t[0] as usize)] += 1;
+    }
+    let biggest = (0..n)
+        .max_by_key(|&i| (count[i], std::cmp::Reverse(i)))
+        .unwrap_or(0);
+    let indices: Vec<u32> = mesh
+        .indices
+        .chunks_exact(3)
+        .filter(|t| root(&mut parent, t[0] as usize) == biggest)
+        .flatten()
+        .copied()
+        .collect();
+    let mut remap = vec![u32::MAX; n];
+    let mut positions = Vec::new();
+    let indices = indices
+        .iter()
+        .map(|&i| {
+            if remap[i as usize] == u32::MAX {
+                remap[i as usize] = positions.len() as u32;
+                positions.push(mesh.positions[i as usize]);
+            }
+            remap[i as usize]
+        })
+        .collect();
+    Mesh::from_triangles(positions, indices)
+}
+
+/// Taubin's lambda-mu smoothing ("A signal processing approach to fair surface design",
+/// SIGGRAPH 1995) over the uniform umbrella operator: `passes` pairs of a shrinking and an
+/// inflating step, which smooth without the shrinkage of plain Laplacian smoothing.
+fn taubin_smooth(mesh: &Mesh, passes: usize) -> Mesh {
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
+    for t in mesh.indices.chunks_exact(3) {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if !neighbours[a as usize].contains(&b) {
+                neighbours[a as usize].push(b);
+                neighbours[b as usize].push(a);
+            }
+        }
+    }
+    let mut positions = mesh.positions.clone();
+    for _ in 0..passes {
+        for factor in [0.5f32, -0.53] {
+            let previous = positions.clone();
+            for (p, around) in positions.iter_mut().zip(&neighbours) {
+                if around.is_empty() {
+                    continue;
+                }
+                let mean = around.iter().map(|&j| previous[j as usize]).sum::<Vec3>()
+                    / around.len() as f32;
+                *p += (mean - *p) * factor;
+            }
+        }
+    }
+    Mesh::from_triangles(positions, mesh.indices.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smooth_min_is_min_away_from_the_blend_and_below_it_within() {
+        assert_eq!(smooth_min(1.0, 5.0, 2.0), 1.0);
+        assert!(smooth_min(1.0, 1.0, 2.0) < 1.0);
+        assert!((smooth_min(1.0, 1.0, 2.0) - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_bone_field_offsets_a_cube_by_its_tissue() {
+        let cube: Vec<Vec3> = (0..8)
+            .map(|k| Vec3::new((k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32) * 10.0)
+            .collect();
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let indices = quads
+            .iter()
+            .flat_map(|q| [q[0], q[1], q[2], q[0], q[2], q[3]])
+            .collect();
+        let mesh = Mesh::from_triangles(cube, indices);
+        let grid = Grid::around(Vec3::ZERO, Vec3::splat(10.0), 8.0, 0.5);
+        // 2 mm of tissue on +z, 4 mm elsewhere.
+        let (region, field) = bone_field(&grid, &mesh, 6.0, |u| if u.z > 0.9 { 2.0 } else { 4.0 });
+        let at = |x: Vec3| {
+            region
+                .points()
+                .zip(&field)
+                .min_by(|a, b| {
+                    grid.point(a.0)
+                        .distance(x)
+                        .total_cmp(&grid.point(b.0).distance(x))
+                })
+                .map(|(p, f)| (grid.point(p), *f))
+                .unwrap()
+        };
+        let (p, f) = at(Vec3::new(5.0, 5.0, 13.0));
+        assert!((f - (p.z - 10.0 - 2.0)).abs() < 1e-3, "{p} {f}");
+        let (p, f) = at(Vec3::new(-3.0, 5.0, 5.0));
+        assert!((f - (-p.x - 4.0)).abs() < 1e-3, "{p} {f}");
+    }
+}
