@@ -29,6 +29,17 @@ fn rest(preset: &str) -> String {
     format!("duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: {preset}\n")
 }
 
+/// The studio look: a translucent skin, shadows and the floor that catches them, composited
+/// over nothing.
+const STUDIO: &str = "skin: translucent\nshadows: on\nfloor: shadow\nbackground: transparent\n";
+
+/// A clip that closes the hand into the pose library's fist.
+fn fist() -> String {
+    "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\n\
+     poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n"
+        .to_owned()
+}
+
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
@@ -137,4 +148,9 @@ golden! {
     fist_shadows => "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nshadows: on\n\
         poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n";
     rest_dorsal_shadows => "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: dorsal\nshadows: on\n";
+    rest_dorsal_studio => format!("{}{STUDIO}", rest("dorsal"));
+    rest_three_quarter_studio => format!("{}{STUDIO}", rest("three-quarter"));
+    fist_radial_studio => format!("{}camera: radial\n{STUDIO}", fist());
+    fist_three_quarter_studio => format!("{}camera: three-quarter\n{STUDIO}", fist());
+    rest_opaque_skin_transparent => format!("{}skin: opaque\nshadows: on\nfloor: shadow\nbackground: transparent\n", rest("palmar"));
 }

@@ -74,8 +74,8 @@ impl DualQuat {
         for (q, w) in motions {
             let reference = *pivot.get_or_insert(q.real);
             let w = if reference.dot(q.real) < 0.0 { -w } else { w };
-            real = real + q.real * w;
-            dual = dual + q.dual * w;
+            real += q.real * w;
+            dual += q.dual * w;
         }
         let norm = real.length();
         if norm < 1e-9 {

@@ -158,7 +158,7 @@ fn the_rest_skin_is_closed_and_manifold() {
         );
     }
     // A closed orientable surface: V - E + F = 2 - 2 genus. The shipped skin has one handle
-    // (where the curled rest pose's thumb tip meets the index finger's side).
+    // (a tunnel where two parts of the rest pose touch; not yet located).
     let (v, f) = (mesh.positions.len() as i64, (mesh.indices.len() / 3) as i64);
     let euler = v - f * 3 / 2 + f;
     assert!(euler <= 2 && euler % 2 == 0, "Euler characteristic {euler}");

@@ -63,7 +63,7 @@ pub fn bake(group: &[&Mesh]) -> Vec<Vec<f32>> {
                         let (q, m, area) = discs[j];
                         let d = q - p;
                         let r2 = d.length_squared();
-                        if r2 < 1e-6 || r2 > AO_RADIUS_MM * AO_RADIUS_MM {
+                        if !(1e-6..=AO_RADIUS_MM * AO_RADIUS_MM).contains(&r2) {
                             continue;
                         }
                         let r = r2.sqrt();
