@@ -166,6 +166,17 @@ fn visibility_in(map: texture_depth_2d, world: vec3<f32>, n: vec3<f32>) -> f32 {
     return select(1.0, lit, inside);
 }
 
+// One bilinear comparison tap (a 2x2-texel filter): a quarter of `visibility_in`'s cost, for
+// the skin, whose shadows on itself are broad and soft anyway.
+fn visibility_tap(map: texture_depth_2d, world: vec3<f32>, n: vec3<f32>) -> f32 {
+    let p = frame.light_view_proj * vec4<f32>(world + n * 1.2, 1.0);
+    let ndc = p.xyz / p.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    let lit = textureSampleCompareLevel(map, shadow_sampler, uv, min(ndc.z, 1.0));
+    let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+    return select(1.0, lit, inside);
+}
+
 // The key light's visibility for bones and muscles: the skin's own map does not shadow
 // what lies under a translucent skin.
 fn anatomy_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
@@ -175,15 +186,15 @@ fn anatomy_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
     return visibility_in(shadow_map, world, n);
 }
 
-// The key light's visibility for the skin and the floor: everything casts, a translucent
-// skin as fully as an opaque one (the hand's shadow is the hand's, not an X-ray's).
+// The key light's visibility for the skin: everything casts, a translucent skin as fully as
+// an opaque one; one tap per map.
 fn full_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
     if (frame.key_dir.w < 0.5) {
         return 1.0;
     }
-    var v = visibility_in(shadow_map, world, n);
+    var v = visibility_tap(shadow_map, world, n);
     if (frame.flags.x > 0.5) {
-        v = min(v, visibility_in(skin_shadow_map, world, n));
+        v = min(v, visibility_tap(skin_shadow_map, world, n));
     }
     return v;
 }
@@ -245,7 +256,17 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 // so the shell's outline reads while the anatomy shows through its faces.
 @fragment
 fn fs_skin(in: VertexOut) -> @location(0) vec4<f32> {
-    let visibility = full_visibility(in.world, normalize(in.normal));
+    return skin_color(in, full_visibility(in.world, normalize(in.normal)));
+}
+
+// A translucent skin's far side, seen through its near side and the anatomy: lit without
+// the shadow lookups, which would cost as much as the near side's and change little.
+@fragment
+fn fs_skin_far(in: VertexOut) -> @location(0) vec4<f32> {
+    return skin_color(in, 1.0);
+}
+
+fn skin_color(in: VertexOut, visibility: f32) -> vec4<f32> {
     let rgb = shade(in.color, in.world, in.normal, in.ao, visibility, 12.0);
     let v = normalize(frame.eye.xyz - in.world);
     let facing = abs(dot(normalize(in.normal), v));
@@ -257,6 +278,16 @@ fn fs_skin(in: VertexOut) -> @location(0) vec4<f32> {
 // The shadow catcher: black, as opaque as the shadow is dark, nothing where lit.
 @fragment
 fn fs_floor(in: VertexOut) -> @location(0) vec4<f32> {
-    let shadow = 1.0 - full_visibility(in.world, frame.floor_normal.xyz);
+    // The floor's shadow is the one seen whole, so it gets the four-tap filter: of the
+    // translucent skin's map where there is one (the skin holds everything else), else of the
+    // anatomy's (with an opaque skin in it).
+    let n = frame.floor_normal.xyz;
+    var visibility = 1.0;
+    if (frame.flags.x > 0.5) {
+        visibility = visibility_in(skin_shadow_map, in.world, n);
+    } else {
+        visibility = visibility_in(shadow_map, in.world, n);
+    }
+    let shadow = 1.0 - visibility;
     return vec4<f32>(0.0, 0.0, 0.0, shadow * frame.floor_normal.w);
 }

@@ -15,14 +15,17 @@ use crate::scene::Scene;
 /// The benchmark's scene: the demo clip (2 s, 49 frames, a fist and a camera swing).
 const BENCH_SCENE: &str = include_str!("../../scenes/demo.yaml");
 
-/// `(width, height, msaa, shadows, skin)` of each measured case: the default look at two sizes,
-/// the key light's shadows on, then the studio look (a translucent skin over the anatomy,
-/// shadows and the floor that catches them; ambient occlusion is baked, so always on).
-const SETTINGS: [(u32, u32, u32, bool, SkinMode); 4] = [
-    (1280, 720, 4, false, SkinMode::Off),
-    (640, 480, 1, false, SkinMode::Off),
-    (1280, 720, 4, true, SkinMode::Off),
-    (1280, 720, 4, true, SkinMode::Translucent),
+/// `(width, height, msaa, shadows, skin, floor)` of each measured case: the default look at two
+/// sizes, then one pass added at a time at 1280x720 (the key light's shadows; a translucent
+/// skin without them; the studio look, a translucent skin with shadows and the floor that
+/// catches them), so the differences are each pass's cost. Ambient occlusion is baked, so it
+/// is in every case.
+const SETTINGS: [(u32, u32, u32, bool, SkinMode, bool); 5] = [
+    (1280, 720, 4, false, SkinMode::Off, false),
+    (640, 480, 1, false, SkinMode::Off, false),
+    (1280, 720, 4, true, SkinMode::Off, false),
+    (1280, 720, 4, false, SkinMode::Translucent, false),
+    (1280, 720, 4, true, SkinMode::Translucent, true),
 ];
 
 /// Peak resident memory of this process so far (MB), from /proc (Linux only).
@@ -37,14 +40,14 @@ fn peak_memory_mb() -> Option<f64> {
 pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Result<()> {
     let dir = std::env::temp_dir().join(format!("hand-render-bench-{}", std::process::id()));
     let label = Path::new("<bench scene: scenes/demo.yaml>");
-    for (width, height, msaa, shadows, skin) in SETTINGS {
+    for (width, height, msaa, shadows, skin, floor) in SETTINGS {
         let mut scene = Scene::parse(label, BENCH_SCENE, model)?;
         scene.render.settings.width = width;
         scene.render.settings.height = height;
         scene.render.settings.msaa = msaa;
         scene.render.settings.shadows = shadows;
         scene.render.settings.skin = skin;
-        scene.render.settings.floor = skin != SkinMode::Off;
+        scene.render.settings.floor = floor;
         scene.render.settings.background = Background::Color([0x1e, 0x22, 0x28]);
         let outputs = Outputs {
             scene_path: label,
@@ -75,10 +78,12 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
         writeln!(
             out,
             "{width}x{height} msaa {msaa}{}: {:.1} frames/s end to end ({} frames in {:.2} s); per frame: simulate {:.2} ms, draw+readback {:.1} ms, PNG {:.1} ms (overlapped)",
-            match (shadows, skin) {
-                (_, SkinMode::Off) if shadows => " shadows",
-                (_, SkinMode::Off) => "",
-                _ => " translucent skin, shadows, floor",
+            match (shadows, skin, floor) {
+                (true, SkinMode::Off, _) => " shadows",
+                (false, SkinMode::Off, _) => "",
+                (false, _, _) => " translucent skin",
+                (true, _, false) => " translucent skin, shadows",
+                (true, _, true) => " translucent skin, shadows, floor",
             },
             t.frames as f64 / t.total,
             t.frames,

@@ -2,8 +2,9 @@
 //! dual-quaternion skinning (Kavan, Collins, Zara and O'Sullivan, "Geometric skinning with
 //! approximate dual quaternion blending", ACM TOG 2008).
 //!
-//! Each vertex follows the body whose bones lie nearest to it; near a joint it blends with the
-//! body across that joint, by a smoothstep along the child's long axis over a band
+//! Each vertex follows the body whose bones lie nearest to it (and the next nearest too where
+//! the two are within [`CLEFT_BLEND_MM`] of equally near); near a joint it blends with the
+//! body across it (the parent, or the children weighed by nearness), by a smoothstep along the child's long axis over a band
 //! [`BLEND_FRACTION`] of the shorter neighbouring segment on either side of the pivot. Dual
 //! quaternions blend the two motions as one screw, so a bent knuckle keeps its girth where
 //! linear blending would pinch it (the candy-wrapper collapse). The renderer does the same in
@@ -21,11 +22,17 @@ use crate::pose::RigidTransform;
 pub const MAX_INFLUENCES: usize = 4;
 
 /// Half the width of a joint's blend band, as a fraction of the shorter of the two segments
-/// it joins (pivot to pivot): 0.35 gives the wrist about 33 mm, an MCP about 20 mm and a PIP
-/// about 9 mm. Narrower bands fold the palmar skin of a fully flexed joint (the band's twist
-/// rate times the skin's distance from the axis passes 1); wider ones let the skin of a
-/// segment slide over its bone.
-pub const BLEND_FRACTION: f32 = 0.35;
+/// it joins (pivot to pivot): 0.45 gives the wrist about 43 mm, an MCP about 20 mm and a PIP
+/// about 12 mm. Narrower bands fold the palmar skin of a fully flexed joint (the band's twist
+/// rate times the skin's distance from the axis passes 1: at 0.35, 13 triangles turned over
+/// with the wrist extended 70 degrees, against 1 at 0.45); much wider ones let a segment's
+/// skin slide over its bone.
+pub const BLEND_FRACTION: f32 = 0.45;
+
+/// Where two bodies' bones lie within this much of equally near (mm), a vertex follows both,
+/// evenly where they are equally near: the webs and clefts between digits, which would fold
+/// over where two fingers of a fist bend by different angles if each vertex followed one.
+pub const CLEFT_BLEND_MM: f32 = 6.0;
 
 /// The bodies a skin vertex follows and how much: weights sum to 1, unused slots weigh 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,27 +105,22 @@ impl Skin {
         let joints = joint_bands(model);
         let nearest = NearestBody::new(model, bones);
         let n_bodies = model.bodies.len();
-        // Dense weights per vertex over the bodies: the nearest body, blended across the
-        // joint nearest the vertex among its body's own and its children's.
+        // Dense weights per vertex over the bodies: each of the two nearest bodies blended
+        // across the joint nearest the vertex among its own and its children's, the two
+        // mixed by how much nearer the first is.
         let mut weights: Vec<f32> = vec![0.0; mesh.positions.len() * n_bodies];
         for (v, &p) in mesh.positions.iter().enumerate() {
-            let body = nearest.body_of(p);
             let row = &mut weights[v * n_bodies..(v + 1) * n_bodies];
-            let joint = joints
-                .iter()
-                .filter(|j| j.child == body || j.parent == body)
-                .min_by(|a, b| {
-                    a.centre
-                        .distance_squared(p)
-                        .total_cmp(&b.centre.distance_squared(p))
-                });
-            match joint {
-                Some(j) => {
-                    let w = smoothstep((p - j.centre).dot(j.long) / j.half_width);
-                    row[j.child] += w;
-                    row[j.parent] += 1.0 - w;
-                }
-                None => row[body] = 1.0,
+            let ((d1, first), second) = nearest.two_nearest(p);
+            let share = match second {
+                Some((d2, _)) => 0.5 + 0.5 * smoothstep((d2 - d1) / CLEFT_BLEND_MM * 2.0 - 1.0),
+                None => 1.0,
+            };
+            for (body, amount) in [(first, share)]
+                .into_iter()
+                .chain(second.map(|(_, b)| (b, 1.0 - share)))
+            {
+                add_body_weights(&joints, body, p, amount, row);
             }
         }
         let influences = weights
@@ -181,6 +183,33 @@ fn strongest_influences(row: &[f32]) -> Influence {
         influence.weights[0] = 1.0;
     }
     influence
+}
+
+/// Adds `amount` of a vertex at `p` on `body` to `row`, shared across the body's joints: its
+/// own (towards its parent) by the smoothstep along its axis, and its children's by theirs,
+/// each child's weighed by the inverse square of its pivot's distance, so that no weight
+/// jumps where a different joint becomes the nearest.
+fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
+    let share = |j: &JointBand| smoothstep((p - j.centre).dot(j.long) / j.half_width);
+    // How much stays off the parent.
+    let own = joints.iter().find(|j| j.child == body);
+    let kept = own.map_or(1.0, share);
+    if let Some(j) = own {
+        row[j.parent] += amount * (1.0 - kept);
+    }
+    let children: Vec<(&JointBand, f32)> = joints
+        .iter()
+        .filter(|j| j.parent == body)
+        .map(|j| (j, 1.0 / j.centre.distance_squared(p).max(1e-6)))
+        .collect();
+    let total: f32 = children.iter().map(|(_, w)| w).sum();
+    let mut passed = 0.0;
+    for (j, w) in &children {
+        let to_child = kept * share(j) * (w / total);
+        row[j.child] += amount * to_child;
+        passed += to_child;
+    }
+    row[body] += amount * (kept - passed);
 }
 
 /// `3x^2 - 2x^3` of `s` mapped from [-1, 1] to [0, 1].
@@ -275,9 +304,12 @@ impl NearestBody {
         (p / cell).floor().as_ivec3()
     }
 
-    fn body_of(&self, p: Vec3) -> usize {
+    /// The nearest body's distance and index, and the next nearest other body's within
+    /// [`CLEFT_BLEND_MM`] more, if any.
+    fn two_nearest(&self, p: Vec3) -> ((f32, usize), Option<(f32, usize)>) {
         let centre = Self::key(p, self.cell);
-        let mut best = (f32::INFINITY, 0usize);
+        // Per body, its nearest bone vertex's squared distance.
+        let mut nearest: Vec<(f32, usize)> = Vec::new();
         for ring in 0..=Self::MAX_RINGS {
             for z in -ring..=ring {
                 for y in -ring..=ring {
@@ -290,21 +322,27 @@ impl NearestBody {
                         };
                         for &(q, body) in points {
                             let d = q.distance_squared(p);
-                            // Ties go to the lower body index, so the result does not depend
-                            // on the hash map's order.
-                            if d < best.0 || (d == best.0 && body < best.1) {
-                                best = (d, body);
+                            match nearest.iter_mut().find(|(_, b)| *b == body) {
+                                Some(entry) => entry.0 = entry.0.min(d),
+                                None => nearest.push((d, body)),
                             }
                         }
                     }
                 }
             }
             // Everything within `ring` cells is searched: a nearer point would be in them.
-            if best.0.sqrt() <= ring as f32 * self.cell {
+            let best = nearest.iter().map(|e| e.0).fold(f32::INFINITY, f32::min);
+            if best.sqrt() + CLEFT_BLEND_MM <= ring as f32 * self.cell {
                 break;
             }
         }
-        best.1
+        // Ties go to the lower body index, so the result does not depend on the hash map's
+        // order.
+        nearest.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut found = nearest.into_iter().map(|(d, b)| (d.sqrt(), b));
+        let first = found.next().unwrap_or((0.0, 0));
+        let second = found.next().filter(|(d, _)| *d - first.0 < CLEFT_BLEND_MM);
+        (first, second)
     }
 }
 

@@ -229,6 +229,6 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
             100.0 * change
         );
         let share = inverted as f64 / (skin.mesh.indices.len() / 3) as f64;
-        assert!(share < 0.005, "{name}: {inverted} triangles inverted");
+        assert!(share < 0.001, "{name}: {inverted} triangles inverted");
     }
 }

@@ -352,10 +352,10 @@ impl Renderer {
             bias: SHADOW_BIAS,
             ..base.clone()
         };
-        let skin = |label, cull, depth_write, blend| PipelineSpec {
+        let skin = |label, fragment, cull, depth_write, blend| PipelineSpec {
             label,
             vertex: "vs_skin",
-            fragment: Some("fs_skin"),
+            fragment: Some(fragment),
             buffer: Some(SkinBuffers::layout()),
             cull: Some(cull),
             depth_write,
@@ -378,13 +378,26 @@ impl Renderer {
                 &main,
                 skin(
                     "opaque skin",
+                    "fs_skin",
                     wgpu::Face::Back,
                     true,
                     wgpu::BlendState::REPLACE,
                 ),
             ),
-            skin_back: make(&main, skin("skin far side", wgpu::Face::Front, false, OVER)),
-            skin_front: make(&main, skin("skin near side", wgpu::Face::Back, false, OVER)),
+            skin_back: make(
+                &main,
+                skin(
+                    "skin far side",
+                    "fs_skin_far",
+                    wgpu::Face::Front,
+                    false,
+                    OVER,
+                ),
+            ),
+            skin_front: make(
+                &main,
+                skin("skin near side", "fs_skin", wgpu::Face::Back, false, OVER),
+            ),
             floor: make(
                 &main,
                 PipelineSpec {
@@ -423,8 +436,15 @@ impl Renderer {
                 bytemuck::cast_slice(&body_motions(bodies)),
             );
         }
-        let floor = (s.floor && s.shadows)
-            .then(|| floor_behind(camera, self.rest_points.iter().copied(), self.long_axis));
+        let floor = (s.floor && s.shadows).then(|| {
+            floor_behind(
+                camera,
+                self.rest_points.iter().copied(),
+                self.long_axis,
+                lights(camera).0,
+                self.light_bounds,
+            )
+        });
         queue.write_buffer(
             &self.uniform,
             0,
@@ -598,6 +618,18 @@ impl Renderer {
     }
 }
 
+/// The directions towards the key light (above and behind the camera's right shoulder) and
+/// the fill light (lower left), which move with the camera.
+fn lights(camera: &Camera) -> (Vec3, Vec3) {
+    let forward = (camera.target - camera.eye).normalize();
+    let right = forward.cross(camera.up).normalize();
+    let up = right.cross(forward);
+    (
+        (-forward + up * 0.8 + right * 0.6).normalize(),
+        (-forward - up * 0.3 - right * 0.8).normalize(),
+    )
+}
+
 /// A depth-only pass into the shadow map `view`, cleared to the far plane.
 fn depth_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
@@ -620,10 +652,9 @@ fn depth_pass<'e>(
     })
 }
 
-/// The camera, the lights, the skin's colour and the floor: a key light from above and
-/// behind the camera's right shoulder, casting shadows over the model's rest bounds
-/// `light_bounds` when given (the key direction's `w` says so to the shader), a weaker fill
-/// from the lower left.
+/// The camera, the [`lights`], the skin's colour and the floor: the key light casts shadows
+/// over the model's rest bounds `light_bounds` when given (the key direction's `w` says so to
+/// the shader).
 fn frame_uniform(
     camera: &Camera,
     settings: &RenderSettings,
@@ -631,11 +662,7 @@ fn frame_uniform(
     floor: Option<Floor>,
 ) -> FrameUniform {
     let aspect = settings.width as f32 / settings.height as f32;
-    let forward = (camera.target - camera.eye).normalize();
-    let right = forward.cross(camera.up).normalize();
-    let up = right.cross(forward);
-    let key: Vec3 = (-forward + up * 0.8 + right * 0.6).normalize();
-    let fill: Vec3 = (-forward - up * 0.3 - right * 0.8).normalize();
+    let (key, fill) = lights(camera);
     let [r, g, b] = settings.skin_color.map(srgb_to_linear);
     let opacity = match settings.skin {
         SkinMode::Translucent => SKIN_OPACITY,
