@@ -54,6 +54,10 @@ impl Legend {
                 format!("+{:.0} %", STRAIN_AT_FULL_COLOUR * 100.0),
                 |t| diverging(2.0 * t - 1.0),
             ),
+            MuscleColor::Anatomy => anyhow::bail!(
+                "--legend explains a colour map, and `muscle_color: anatomy` shows no quantity: \
+                 use activation, force or length with it, or drop --legend"
+            ),
         };
         let mut panel: Vec<u8> = PANEL
             .iter()

@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 use hand_model::Model;
-use hand_render_gpu::colormap::{diverging, sequential};
+use hand_render_gpu::colormap::{BELLY_RED_BROWN, diverging, sequential};
 use hand_sim::PoseSnapshot;
 
 /// The strain (fraction of rest length) at which the length map saturates: the finger
@@ -21,6 +21,8 @@ pub enum MuscleColor {
     /// Strain from rest length, orange (shortened) through grey to blue (lengthened), full
     /// colour at [`STRAIN_AT_FULL_COLOUR`].
     Length,
+    /// No quantity: the materials of an anatomical plate, bellies red-brown and tendons pale.
+    Anatomy,
 }
 
 /// Turns pose snapshots into per-muscle colours for one colouring.
@@ -51,6 +53,7 @@ impl MusclePainter {
                 MuscleColor::Activation => sequential(m.activation),
                 MuscleColor::Force => sequential(m.tension / peak),
                 MuscleColor::Length => diverging((m.length - rest) / rest / STRAIN_AT_FULL_COLOUR),
+                MuscleColor::Anatomy => BELLY_RED_BROWN,
             })
             .collect()
     }
@@ -107,5 +110,10 @@ mod tests {
             .unwrap()
             .colors(&pulling);
         assert_eq!(force[fdp], sequential(1.0));
+        // The anatomical colouring shows no quantity: every belly is red-brown.
+        let plain = MusclePainter::new(&model, MuscleColor::Anatomy)
+            .unwrap()
+            .colors(&pulling);
+        assert!(plain.iter().all(|c| *c == BELLY_RED_BROWN));
     }
 }

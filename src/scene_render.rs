@@ -236,10 +236,11 @@ impl RenderEntries {
                 ("activation", MuscleColor::Activation),
                 ("force", MuscleColor::Force),
                 ("length", MuscleColor::Length),
+                ("anatomy", MuscleColor::Anatomy),
             ],
             "muscle colouring",
-            "`activation` (the default), `force` (tension as a fraction of peak force) or \
-             `length` (strain from rest)",
+            "`activation` (the default), `force` (tension as a fraction of peak force), \
+             `length` (strain from rest) or `anatomy` (red-brown bellies, pale tendons)",
             err,
         )?;
         let shadows = keyword(

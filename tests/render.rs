@@ -208,3 +208,113 @@ fn an_unknown_shadow_setting_names_the_choices() {
         "{err}"
     );
 }
+
+/// The studio look: a translucent skin, shadows, the floor that catches them, over nothing.
+const STUDIO: &str = "skin: translucent\nshadows: on\nfloor: shadow\nbackground: transparent\n";
+
+/// Pixels of the floor's shadow: black and partly transparent.
+fn shadow_pixels(img: &image::RgbaImage) -> usize {
+    img.pixels()
+        .filter(|p| (20..200).contains(&p[3]) && p[0] < 12 && p[1] < 12 && p[2] < 12)
+        .count()
+}
+
+#[test]
+fn the_studio_look_is_deterministic_and_puts_the_shadow_in_the_alpha() {
+    let dir = Scratch::new("render-studio");
+    let a = render(&dir, "a", &scene(STUDIO));
+    let b = render(&dir, "b", &scene(STUDIO));
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(
+            std::fs::read(x).unwrap(),
+            std::fs::read(y).unwrap(),
+            "{} differs",
+            x.display()
+        );
+    }
+    let img = open(&a[0]);
+    let without_floor = open(&render(&dir, "c", &scene(&STUDIO.replace("floor: shadow\n", "")))[0]);
+    let (with, without) = (shadow_pixels(&img), shadow_pixels(&without_floor));
+    assert!(with > 500, "{with} shadow pixels on the floor");
+    assert!(
+        without * 10 < with,
+        "{without} shadow pixels without a floor"
+    );
+    // Where the floor is lit it leaves nothing: the corners stay clear.
+    for (x, y) in [(0, 0), (319, 0)] {
+        assert_eq!(img.get_pixel(x, y)[3], 0, "corner {x},{y}");
+    }
+    // The skin shows as a partly transparent, skin-coloured shell around the anatomy.
+    let skin = img
+        .pixels()
+        .filter(|p| {
+            (60..230).contains(&p[3]) && i32::from(p[0]) > i32::from(p[2]) + 20 && p[0] > 100
+        })
+        .count();
+    assert!(skin > 1000, "{skin} skin pixels");
+}
+
+#[test]
+fn an_opaque_skin_hides_the_muscles() {
+    let dir = Scratch::new("render-opaque-skin");
+    let bare = open(&render(&dir, "a", &scene("muscle_color: activation\n"))[0]);
+    let skinned = open(&render(&dir, "b", &scene("skin: opaque\n"))[0]);
+    // Active muscles are red, relaxed ones slate blue: blue-dominant pixels are muscle.
+    let blue = |img: &image::RgbaImage| {
+        img.pixels()
+            .filter(|p| i32::from(p[2]) > i32::from(p[0]) + 40)
+            .count()
+    };
+    assert!(
+        blue(&bare) > 300,
+        "{} muscle pixels without a skin",
+        blue(&bare)
+    );
+    assert!(
+        blue(&skinned) * 20 < blue(&bare),
+        "{} muscle pixels show through an opaque skin",
+        blue(&skinned)
+    );
+}
+
+#[test]
+fn bad_skin_and_floor_settings_say_what_would_be_valid() {
+    let dir = Scratch::new("render-skin-bad");
+    for (text, line, wanted) in [
+        ("skin: sometimes\n", 2, "`translucent`"),
+        ("skin_color: red\n", 2, "#rrggbb"),
+        ("floor: shadow\n", 2, "shadows: on"),
+        ("floor: glass\n", 2, "`shadow`"),
+    ] {
+        let scene = dir.file("s.yaml", &format!("duration: 0.1\n{text}"));
+        let out = util::hand_render(&[&scene, Path::new("--no-render")]);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("s.yaml:{line}:")) && err.contains(wanted),
+            "{text}: {err}"
+        );
+    }
+    // A model without a skin: the scene's `skin` is the error, before any work.
+    let yaml = util::hand_render_ok(&[Path::new("model"), Path::new("--yaml")]).stdout;
+    let without: String = String::from_utf8(yaml)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with("skin:"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let model = dir.file("no-skin.yaml", &without);
+    let scene = dir.file("s.yaml", "duration: 0.1\nskin: opaque\n");
+    let out = util::hand_render(&[
+        Path::new("--model"),
+        &model,
+        &scene,
+        Path::new("--no-render"),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("s.yaml:2:") && err.contains("names no skin") && err.contains("skin: off"),
+        "{err}"
+    );
+}

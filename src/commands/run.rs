@@ -7,6 +7,7 @@ use anyhow::{Context, Result, bail};
 use hand_model::InputError;
 use hand_model::diagnostic::InputErrorKind;
 use hand_model::diagnostic::read_text;
+use hand_render_gpu::colormap::TENDON_PALE;
 use hand_render_gpu::{BackendChoice, CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
 use hand_sim::{PoseSnapshot, SimFault};
 
@@ -17,7 +18,7 @@ use crate::frame_pattern::FramePattern;
 use crate::frame_writer::FrameWriter;
 use crate::manifest::{ClipIdentity, FrameEntry, Manifest, sha256_hex};
 use crate::model_source;
-use crate::muscle_color::MusclePainter;
+use crate::muscle_color::{MuscleColor, MusclePainter};
 use crate::output::remove_stale_partials;
 use crate::plan::RunPlan;
 use crate::progress::Progress;
@@ -482,7 +483,10 @@ impl FrameSink {
             Some(m) if m.identity == identity => m.frames,
             _ => Default::default(),
         };
-        let geometry = HandGeometry::new(plan.model, plan.meshes.clone());
+        let mut geometry = HandGeometry::new(plan.model, plan.meshes.clone());
+        if scene.render.muscle_color == MuscleColor::Anatomy {
+            geometry = geometry.with_tendon_color(TENDON_PALE);
+        }
         // Explicit cameras need no framing, and so no pass ahead over the clip.
         let choice = if scene.render.uses_presets() {
             scene.render.framing

@@ -83,6 +83,12 @@ impl BellyProfile {
         }
     }
 
+    /// Per path sample (insertion first), how much of it is belly: 0 on the tendon, 1 in the
+    /// belly, in between along the tapers.
+    pub fn belly_share(&self) -> &[f32] {
+        &self.weights
+    }
+
     /// The resting belly radius (mm).
     pub fn belly_radius(&self) -> f32 {
         self.radius

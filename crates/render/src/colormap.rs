@@ -15,6 +15,11 @@ pub const DIVERGING_NEUTRAL: Vec3 = Vec3::new(0.55, 0.55, 0.55);
 /// Lengthened as far as the map shows: a deep blue.
 pub const DIVERGING_LONG: Vec3 = Vec3::new(0.02, 0.20, 0.75);
 
+/// The anatomical colouring's muscle belly: a red-brown (sRGB about #8b3a2b).
+pub const BELLY_RED_BROWN: [f32; 3] = [0.26, 0.042, 0.024];
+/// The anatomical colouring's tendon: a pale ivory (sRGB about #e6dac6).
+pub const TENDON_PALE: [f32; 3] = [0.79, 0.70, 0.56];
+
 /// The colour of `t` in [0, 1] (clamped; NaN reads as 0).
 pub fn sequential(t: f32) -> [f32; 3] {
     let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };

@@ -43,6 +43,11 @@ pub struct HandGeometry {
     vertex_count: usize,
     /// Per muscle, its belly and tendon radii along the path.
     profiles: Vec<BellyProfile>,
+    /// A colour for every muscle's tendon, blended into its belly's along the tapers; `None`
+    /// draws each muscle in one colour.
+    tendon_color: Option<Vec3>,
+    /// Scratch: the colour of each ring of the muscle being swept.
+    ring_colors: Vec<[f32; 3]>,
     /// Scratch: control points, samples and radii of the muscle being swept.
     points: Vec<Vec3>,
     samples: Vec<Vec3>,
@@ -82,6 +87,8 @@ impl HandGeometry {
             indices,
             vertex_count: base as usize,
             profiles: Vec::new(),
+            tendon_color: None,
+            ring_colors: Vec::new(),
             points: Vec::new(),
             samples: Vec::new(),
             radii: Vec::new(),
@@ -93,6 +100,13 @@ impl HandGeometry {
             geometry.profiles.push(profile);
         }
         geometry
+    }
+
+    /// Draws every tendon in `color` (linear RGB), blended into its belly's colour along the
+    /// taper at the musculotendinous junction.
+    pub fn with_tendon_color(mut self, color: [f32; 3]) -> Self {
+        self.tendon_color = Some(Vec3::from(color));
+        self
     }
 
     /// The triangle list's indices (the same every frame).
@@ -157,7 +171,17 @@ impl HandGeometry {
                 .get(i)
                 .copied()
                 .unwrap_or_else(|| crate::colormap::sequential(0.0));
-            sweep_tube(&self.samples, &self.radii, color, out);
+            self.ring_colors.clear();
+            match self.tendon_color {
+                Some(tendon) => self.ring_colors.extend(
+                    self.profiles[i]
+                        .belly_share()
+                        .iter()
+                        .map(|&w| tendon.lerp(Vec3::from(color), w).to_array()),
+                ),
+                None => self.ring_colors.resize(self.samples.len(), color),
+            }
+            sweep_tube(&self.samples, &self.radii, &self.ring_colors, out);
         }
     }
 }
@@ -197,9 +221,10 @@ fn polyline_length(points: &[Vec3]) -> f32 {
     points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
-/// Rings of [`TUBE_SIDES`] vertices around each sample (radius `radii[k]`), framed by
-/// rotation-minimising (parallel-transported) normals so the tube does not twist.
-fn sweep_tube(samples: &[Vec3], radii: &[f32], color: [f32; 3], out: &mut Vec<Vertex>) {
+/// Rings of [`TUBE_SIDES`] vertices around each sample (radius `radii[k]`, colour
+/// `colors[k]`), framed by rotation-minimising (parallel-transported) normals so the tube does
+/// not twist.
+fn sweep_tube(samples: &[Vec3], radii: &[f32], colors: &[[f32; 3]], out: &mut Vec<Vertex>) {
     let n = samples.len();
     let tangent = |i: usize| {
         let (a, b) = (samples[i.saturating_sub(1)], samples[(i + 1).min(n - 1)]);
@@ -207,7 +232,7 @@ fn sweep_tube(samples: &[Vec3], radii: &[f32], color: [f32; 3], out: &mut Vec<Ve
     };
     let mut previous = tangent(0);
     let mut normal = previous.any_orthonormal_vector();
-    for (i, (p, radius)) in samples.iter().zip(radii).enumerate() {
+    for (i, ((p, radius), color)) in samples.iter().zip(radii).zip(colors).enumerate() {
         let t = tangent(i);
         normal = Quat::from_rotation_arc(previous, t) * normal;
         normal = (normal - t * normal.dot(t))
@@ -221,7 +246,7 @@ fn sweep_tube(samples: &[Vec3], radii: &[f32], color: [f32; 3], out: &mut Vec<Ve
             out.push(Vertex {
                 position: (*p + radial * *radius).to_array(),
                 normal: radial.to_array(),
-                color,
+                color: *color,
                 ao: 1.0,
             });
         }
@@ -345,6 +370,36 @@ mod tests {
             e1 < e0 && e1 >= e0 * crate::belly::BELLY_SWELL.0 - 0.05,
             "{e1} from {e0}"
         );
+    }
+
+    #[test]
+    fn a_tendon_colour_pales_the_tendons_and_leaves_the_bellies() {
+        let model = hand_model::default_model().unwrap();
+        let meshes = hand_model::load_meshes(&model).unwrap();
+        let tendon = [0.9, 0.8, 0.7];
+        let belly = [0.3, 0.05, 0.02];
+        let mut g = HandGeometry::new(&model, meshes).with_tendon_color(tendon);
+        let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
+        let mut v = Vec::new();
+        g.fill(&rest, &vec![belly; model.muscles.len()], &mut v);
+        let bones: usize = g.meshes.iter().map(|m| m.positions.len()).sum();
+        let first = model.muscles[0].path.interval_count() * TUBE_STEPS + 1;
+        let rings: Vec<[f32; 3]> = (0..first)
+            .map(|r| v[bones + r * TUBE_SIDES].color)
+            .collect();
+        // The insertion end is tendon, the widest ring belly.
+        assert_eq!(rings[0], tendon);
+        let widest = (0..first)
+            .max_by(|&a, &b| {
+                let r = |k: usize| {
+                    Vec3::from(v[bones + k * TUBE_SIDES].position).distance(Vec3::from(
+                        v[bones + k * TUBE_SIDES + TUBE_SIDES / 2].position,
+                    ))
+                };
+                r(a).total_cmp(&r(b))
+            })
+            .unwrap();
+        assert_eq!(rings[widest], belly);
     }
 
     #[test]
