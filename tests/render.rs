@@ -67,7 +67,13 @@ fn the_same_scene_renders_byte_identically() {
     let dir = Scratch::new("render-determinism");
     let a = render(&dir, "a", &scene(""));
     let b = render(&dir, "b", &scene(""));
-    for (x, y) in a.iter().zip(&b) {
+    assert_same_bytes(&a, &b);
+}
+
+/// Each frame of `a` has exactly the bytes of its counterpart in `b`.
+fn assert_same_bytes(a: &[std::path::PathBuf], b: &[std::path::PathBuf]) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
         assert_eq!(
             std::fs::read(x).unwrap(),
             std::fs::read(y).unwrap(),
@@ -224,14 +230,7 @@ fn the_studio_look_is_deterministic_and_puts_the_shadow_in_the_alpha() {
     let dir = Scratch::new("render-studio");
     let a = render(&dir, "a", &scene(STUDIO));
     let b = render(&dir, "b", &scene(STUDIO));
-    for (x, y) in a.iter().zip(&b) {
-        assert_eq!(
-            std::fs::read(x).unwrap(),
-            std::fs::read(y).unwrap(),
-            "{} differs",
-            x.display()
-        );
-    }
+    assert_same_bytes(&a, &b);
     let img = open(&a[0]);
     let without_floor = open(&render(&dir, "c", &scene(&STUDIO.replace("floor: shadow\n", "")))[0]);
     let (with, without) = (shadow_pixels(&img), shadow_pixels(&without_floor));
