@@ -4,6 +4,7 @@
 
 use anyhow::{Result, anyhow};
 use hand_render_gpu::colormap::{diverging, sequential};
+use hand_render_gpu::settings::linear_to_srgb;
 use plotters::prelude::*;
 
 use crate::font::FAMILY;
@@ -28,15 +29,7 @@ pub struct Legend {
 
 /// Linear to sRGB, as the renderer's sRGB target encodes its colours.
 fn to_srgb(c: [f32; 3]) -> [u8; 3] {
-    c.map(|v| {
-        let v = v.clamp(0.0, 1.0);
-        let s = if v <= 0.003_130_8 {
-            12.92 * v
-        } else {
-            1.055 * v.powf(1.0 / 2.4) - 0.055
-        };
-        (s * 255.0).round() as u8
-    })
+    c.map(|v| (linear_to_srgb(v.clamp(0.0, 1.0)) * 255.0).round() as u8)
 }
 
 impl Legend {

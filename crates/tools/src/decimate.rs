@@ -65,7 +65,7 @@ fn drop_fins(indices: &[u32]) -> Vec<u32> {
 
 /// The mesh of `indices` over `positions`, keeping only the vertices they use, in first-use
 /// order.
-fn compact(positions: &[Vec3], indices: &[u32]) -> Mesh {
+pub fn compact(positions: &[Vec3], indices: &[u32]) -> Mesh {
     let mut remap = vec![u32::MAX; positions.len()];
     let mut kept = Vec::new();
     let indices = indices

@@ -201,14 +201,13 @@ pub fn parallel_map<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync) -> Vec<T> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    #[test]
-    fn a_holed_box_comes_back_closed_with_its_volume() {
-        // A 10 mm cube as 12 outward triangles, then one removed.
+    /// A cube of side `side` mm from the origin, as 12 outward triangles.
+    pub(crate) fn cube(side: f32) -> Mesh {
         let positions: Vec<Vec3> = (0..8)
-            .map(|k| Vec3::new((k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32) * 10.0)
+            .map(|k| Vec3::new((k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32) * side)
             .collect();
         let quads = [
             [0, 2, 3, 1],
@@ -218,15 +217,18 @@ mod tests {
             [0, 4, 6, 2],
             [1, 3, 7, 5],
         ];
-        let mut indices: Vec<u32> = quads
+        let indices = quads
             .iter()
             .flat_map(|q| [q[0], q[1], q[2], q[0], q[2], q[3]])
             .collect();
-        let cube = Mesh {
-            positions,
-            normals: vec![Vec3::Z; 8],
-            indices: indices.clone(),
-        };
+        Mesh::from_triangles(positions, indices)
+    }
+
+    #[test]
+    fn a_holed_box_comes_back_closed_with_its_volume() {
+        // A 10 mm cube as 12 outward triangles, then one removed.
+        let cube = cube(10.0);
+        let mut indices = cube.indices.clone();
         assert!((cube.solid_properties().volume - 1000.0).abs() < 1e-2);
         indices.truncate(33);
         let holed = Mesh { indices, ..cube };

@@ -17,7 +17,7 @@ use hand_model::pose::RigidTransform;
 use hand_model::{Mesh, Model};
 use hand_render_gpu::HandGeometry;
 
-use crate::decimate::decimate;
+use crate::decimate::{compact, decimate};
 use crate::remesh::{fill_ambiguous_faces, polygonise};
 use crate::skeleton::{BoneRole, DIGITS, Segment, bone_targets};
 use crate::voxels::{Grid, Region};
@@ -158,13 +158,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
         };
         let band = tissue.palmar.max(tissue.dorsal).max(tissue.tip) + part.blend() + 2.0;
         let (region, field) = bone_field(&grid, mesh, band, thickness);
-        blend_into(
-            &grid,
-            &mut parts[part.slot()],
-            &region,
-            &field,
-            part.blend(),
-        );
+        blend_into(&grid, &mut parts, part, &region, &field);
     }
     for (muscle, (samples, radii)) in model.muscles.iter().zip(&tubes) {
         // Each segment belongs to the part of the body its nearest control point rides on.
@@ -196,13 +190,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
                 .map(|(k, _)| *k)
                 .collect();
             let (region, field) = tube_field(&grid, samples, radii, &mine, cover, part.blend());
-            blend_into(
-                &grid,
-                &mut parts[part.slot()],
-                &region,
-                &field,
-                part.blend(),
-            );
+            blend_into(&grid, &mut parts, part, &region, &field);
         }
     }
 
@@ -272,8 +260,10 @@ fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// Smooth-unions a source's `field` over `region` into a part's field.
-fn blend_into(grid: &Grid, part: &mut [f32], region: &Region, field: &[f32], k: f32) {
+/// Smooth-unions a source's `field` over `region` into its `part`'s field (one of `parts`,
+/// by [`Part::slot`]) with the part's blend radius.
+fn blend_into(grid: &Grid, parts: &mut [Vec<f32>], part: Part, region: &Region, field: &[f32]) {
+    let (part, k) = (&mut parts[part.slot()], part.blend());
     for (p, &f) in region.points().zip(field) {
         if f.is_finite() {
             let i = grid.index(p);
@@ -486,19 +476,7 @@ fn largest_component(mesh: &Mesh) -> Mesh {
         .flatten()
         .copied()
         .collect();
-    let mut remap = vec![u32::MAX; n];
-    let mut positions = Vec::new();
-    let indices = indices
-        .iter()
-        .map(|&i| {
-            if remap[i as usize] == u32::MAX {
-                remap[i as usize] = positions.len() as u32;
-                positions.push(mesh.positions[i as usize]);
-            }
-            remap[i as usize]
-        })
-        .collect();
-    Mesh::from_triangles(positions, indices)
+    compact(&mesh.positions, &indices)
 }
 
 /// Taubin's lambda-mu smoothing ("A signal processing approach to fair surface design",
@@ -544,22 +522,7 @@ mod tests {
 
     #[test]
     fn a_bone_field_offsets_a_cube_by_its_tissue() {
-        let cube: Vec<Vec3> = (0..8)
-            .map(|k| Vec3::new((k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32) * 10.0)
-            .collect();
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let indices = quads
-            .iter()
-            .flat_map(|q| [q[0], q[1], q[2], q[0], q[2], q[3]])
-            .collect();
-        let mesh = Mesh::from_triangles(cube, indices);
+        let mesh = crate::remesh::tests::cube(10.0);
         let grid = Grid::around(Vec3::ZERO, Vec3::splat(10.0), 8.0, 0.5);
         // 2 mm of tissue on +z, 4 mm elsewhere.
         let (region, field) = bone_field(&grid, &mesh, 6.0, |u| if u.z > 0.9 { 2.0 } else { 4.0 });

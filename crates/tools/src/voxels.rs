@@ -1,7 +1,7 @@
 //! A regular grid of sample points over a box, and boxes of it: where the skin's implicit
 //! field is sampled.
 
-use fast_surface_nets::ndshape::{RuntimeShape, Shape};
+use fast_surface_nets::ndshape::RuntimeShape;
 use glam::{UVec3, Vec3};
 
 /// Grid points `voxel` mm apart from `origin`, `dims` of them along each axis.
@@ -65,11 +65,6 @@ impl Grid {
         self.origin + p.as_vec3() * self.voxel
     }
 
-    /// The grid point of index `i`.
-    pub fn coords(&self, i: usize) -> UVec3 {
-        UVec3::from_array(self.shape().delinearize(i as u32))
-    }
-
     /// The grid points within the box `lo`..`hi` widened by `margin` mm, clipped to the grid.
     pub fn region(&self, lo: Vec3, hi: Vec3, margin: f32) -> Region {
         let to_grid = |p: Vec3| ((p - self.origin) / self.voxel).max(Vec3::ZERO);
@@ -127,6 +122,7 @@ impl Region {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fast_surface_nets::ndshape::Shape;
 
     #[test]
     fn regions_index_their_points_in_order() {
@@ -134,7 +130,11 @@ mod tests {
         let r = grid.region(Vec3::splat(3.0), Vec3::splat(5.0), 0.0);
         for (k, p) in r.points().enumerate() {
             assert_eq!(r.local(p), k);
-            assert_eq!(grid.coords(grid.index(p)), p);
+            let shape = grid.shape();
+            assert_eq!(
+                UVec3::from_array(shape.delinearize(grid.index(p) as u32)),
+                p
+            );
             let x = grid.point(p);
             assert!(x.cmpge(Vec3::splat(2.0)).all() && x.cmple(Vec3::splat(6.0)).all());
         }
