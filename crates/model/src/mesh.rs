@@ -118,6 +118,20 @@ impl Mesh {
         }
     }
 
+    /// Each vertex's neighbours along the triangles' edges, in first-met order.
+    pub fn vertex_neighbours(&self) -> Vec<Vec<u32>> {
+        let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); self.positions.len()];
+        for t in self.indices.chunks_exact(3) {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if !neighbours[a as usize].contains(&b) {
+                    neighbours[a as usize].push(b);
+                    neighbours[b as usize].push(a);
+                }
+            }
+        }
+        neighbours
+    }
+
     /// Area-weighted vertex normals from the triangles.
     pub fn smooth_normals(&self) -> Vec<Vec3> {
         let mut normals = vec![Vec3::ZERO; self.positions.len()];

@@ -32,7 +32,15 @@ pub const BLEND_FRACTION: f32 = 0.45;
 /// Where two bodies' bones lie within this much of equally near (mm), a vertex follows both,
 /// evenly where they are equally near: the webs and clefts between digits, which would fold
 /// over where two fingers of a fist bend by different angles if each vertex followed one.
-pub const CLEFT_BLEND_MM: f32 = 6.0;
+pub const CLEFT_BLEND_MM: f32 = 8.0;
+
+/// Passes of weight smoothing over the skin's edges after binding (each moves a vertex's
+/// weights half way to the mean of its neighbours'): they take the steps out of the weights
+/// where a vertex's nearest bone changes from one edge to the next (the webs, the palmar
+/// creases), which fold triangles when the two sides move apart. Without them a fist folded 1
+/// triangle and the pose library's count-and-point poses 1-2 each; with 4, none; each joint
+/// alone at either end of its range folded 262 in all, 118 with 4 passes.
+pub const WEIGHT_SMOOTHING_PASSES: usize = 4;
 
 /// The bodies a skin vertex follows and how much: weights sum to 1, unused slots weigh 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,7 +115,7 @@ impl Skin {
         let n_bodies = model.bodies.len();
         // Dense weights per vertex over the bodies: each of the two nearest bodies blended
         // across the joint nearest the vertex among its own and its children's, the two
-        // mixed by how much nearer the first is.
+        // mixed by how much nearer the first is, then smoothed over the surface.
         let mut weights: Vec<f32> = vec![0.0; mesh.positions.len() * n_bodies];
         for (v, &p) in mesh.positions.iter().enumerate() {
             let row = &mut weights[v * n_bodies..(v + 1) * n_bodies];
@@ -121,6 +129,25 @@ impl Skin {
                 .chain(second.map(|(_, b)| (b, 1.0 - share)))
             {
                 add_body_weights(&joints, body, p, amount, row);
+            }
+        }
+        let neighbours = mesh.vertex_neighbours();
+        for _ in 0..WEIGHT_SMOOTHING_PASSES {
+            let previous = weights.clone();
+            for (v, around) in neighbours.iter().enumerate() {
+                if around.is_empty() {
+                    continue;
+                }
+                let share = 0.5 / around.len() as f32;
+                let row = &mut weights[v * n_bodies..(v + 1) * n_bodies];
+                for (b, w) in row.iter_mut().enumerate() {
+                    *w = 0.5 * previous[v * n_bodies + b]
+                        + share
+                            * around
+                                .iter()
+                                .map(|&u| previous[u as usize * n_bodies + b])
+                                .sum::<f32>();
+                }
             }
         }
         let influences = weights

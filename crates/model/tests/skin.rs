@@ -1,6 +1,6 @@
 //! The shipped skin's geometry: closed and manifold at rest, and under dual-quaternion
-//! skinning in a fist and at both ends of the wrist's flexion range it still holds the bones,
-//! keeps its volume and folds no triangle over.
+//! skinning in every library pose (the fist among them) and at both ends of the wrist's
+//! flexion range it still holds the bones, keeps its volume and folds no triangle over.
 
 use std::collections::HashMap;
 
@@ -31,17 +31,22 @@ fn angles(model: &Model, set: &[(&str, f32)]) -> Vec<f32> {
         .collect()
 }
 
-/// The poses the skin is held to: rest, the pose library's fist, the wrist at the ends of its
-/// flexion range.
+/// The poses the skin is held to: every pose of the built-in library (rest and the fist among
+/// them) and the wrist at the ends of its flexion range.
 fn poses(model: &Model) -> Vec<(String, Vec<RigidTransform>)> {
     let library = PoseLibrary::built_in(model).unwrap();
-    let fist = library.get("fist").unwrap().unwrap();
-    let fist: Vec<f32> = fist.angles_deg.iter().map(|d| d.to_radians()).collect();
     let (_, wrist) = model.joint("wrist.flexion").unwrap();
     let [extended, flexed] = wrist.range_deg;
-    vec![
-        ("rest".into(), body_transforms(model, &angles(model, &[]))),
-        ("fist".into(), body_transforms(model, &fist)),
+    let mut poses = Vec::new();
+    for name in library.names() {
+        let pose = library.get(name).unwrap().unwrap();
+        let radians: Vec<f32> = pose.angles_deg.iter().map(|d| d.to_radians()).collect();
+        poses.push((name.to_string(), body_transforms(model, &radians)));
+    }
+    for needed in ["rest", "fist"] {
+        assert!(poses.iter().any(|(name, _)| name == needed), "{needed}");
+    }
+    poses.extend([
         (
             format!("wrist flexed {flexed} deg"),
             body_transforms(model, &angles(model, &[("wrist.flexion", flexed)])),
@@ -50,7 +55,8 @@ fn poses(model: &Model) -> Vec<(String, Vec<RigidTransform>)> {
             format!("wrist extended {extended} deg"),
             body_transforms(model, &angles(model, &[("wrist.flexion", extended)])),
         ),
-    ]
+    ]);
+    poses
 }
 
 /// Inside-outside by the winding number of a ray along +x, with the triangles binned by their extent in y and
@@ -228,7 +234,6 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
             100.0 * share,
             100.0 * change
         );
-        let share = inverted as f64 / (skin.mesh.indices.len() / 3) as f64;
-        assert!(share < 0.001, "{name}: {inverted} triangles inverted");
+        assert_eq!(inverted, 0, "{name}: {inverted} triangles inverted");
     }
 }

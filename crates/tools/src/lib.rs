@@ -11,6 +11,7 @@ pub mod make_meshes;
 pub mod meshgen;
 pub mod myohand;
 pub mod pcsa;
+pub mod quality;
 pub mod register;
 pub mod remesh;
 pub mod skeleton;

@@ -18,6 +18,7 @@ use hand_model::{Mesh, Model};
 use hand_render_gpu::HandGeometry;
 
 use crate::decimate::{compact, decimate};
+use crate::quality::improve;
 use crate::remesh::{fill_ambiguous_faces, polygonise};
 use crate::skeleton::{BoneRole, DIGITS, Segment, bone_targets};
 use crate::voxels::{Grid, Region};
@@ -221,8 +222,9 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
     let surface = largest_component(&polygonise(&field, &shape, grid.origin, grid.voxel));
     let raw_triangles = surface.indices.len() / 3;
     let smoothed = taubin_smooth(&surface, SMOOTHING_PASSES);
-    let (mesh, _) = decimate(&smoothed, TRIANGLE_BUDGET)
+    let (decimated, _) = decimate(&smoothed, TRIANGLE_BUDGET)
         .ok_or(anyhow!("no triangle budget kept the skin closed"))?;
+    let mesh = improve(&decimated);
     if !mesh.is_watertight() {
         bail!("the skin is not closed");
     }
@@ -483,15 +485,7 @@ fn largest_component(mesh: &Mesh) -> Mesh {
 /// SIGGRAPH 1995) over the uniform umbrella operator: `passes` pairs of a shrinking and an
 /// inflating step, which smooth without the shrinkage of plain Laplacian smoothing.
 fn taubin_smooth(mesh: &Mesh, passes: usize) -> Mesh {
-    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
-    for t in mesh.indices.chunks_exact(3) {
-        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-            if !neighbours[a as usize].contains(&b) {
-                neighbours[a as usize].push(b);
-                neighbours[b as usize].push(a);
-            }
-        }
-    }
+    let neighbours = mesh.vertex_neighbours();
     let mut positions = mesh.positions.clone();
     for _ in 0..passes {
         for factor in [0.5f32, -0.53] {
