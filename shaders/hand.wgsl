@@ -2,7 +2,7 @@
 // here by dual-quaternion skinning), and the floor that catches their shadow. Lit in linear
 // space by a key and a fill light (Blinn-Phong) with per-vertex ambient occlusion; the key
 // light casts shadows (a shadow map read with four bilinear comparison taps: a 3x3-texel
-// percentage-closer filter). Colours are tone mapped with Khronos PBR Neutral and written
+// percentage-closer filter; the floor reads a coverage mask of it). Colours are tone mapped with Khronos PBR Neutral and written
 // premultiplied by alpha; the render target encodes sRGB.
 
 struct Frame {
@@ -16,9 +16,8 @@ struct Frame {
     skin: vec4<f32>,
     // xyz: the floor's normal (towards the camera); w: how dark a full shadow is on it.
     floor_normal: vec4<f32>,
-    // The floor's four corners (world, mm).
-    floor_corners: array<vec4<f32>, 4>,
-    // x: 1 when the skin casts its own shadow map (a translucent skin).
+    // x: 1 when the skin casts its own shadow map (a translucent skin); y: the floor mask's
+    // texels along a side.
     flags: vec4<f32>,
 };
 
@@ -32,6 +31,8 @@ struct Bodies {
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
 @group(0) @binding(3) var<uniform> bodies: Bodies;
 @group(0) @binding(4) var skin_shadow_map: texture_depth_2d;
+@group(0) @binding(5) var floor_mask: texture_2d<f32>;
+@group(0) @binding(6) var mask_sampler: sampler;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -119,11 +120,9 @@ fn vs_skin(v: SkinIn) -> VertexOut {
     return out;
 }
 
-// The floor: a quad over its four corners, two triangles from six vertex indices.
+// The floor: the tiles of it that can be in shadow (world, mm).
 @vertex
-fn vs_floor(@builtin(vertex_index) i: u32) -> VertexOut {
-    var corner = array<u32, 6>(0u, 1u, 2u, 0u, 2u, 3u);
-    let world = frame.floor_corners[corner[i]].xyz;
+fn vs_floor(@location(0) world: vec3<f32>) -> VertexOut {
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
@@ -145,6 +144,12 @@ fn vs_skin_shadow(v: SkinIn) -> @builtin(position) vec4<f32> {
 }
 
 // ---- Lighting -------------------------------------------------------------------------
+
+// Where `world` falls in the key light's view (texture coordinates).
+fn light_uv(world: vec3<f32>) -> vec2<f32> {
+    let p = frame.light_view_proj * vec4<f32>(world, 1.0);
+    return vec2<f32>(p.x / p.w * 0.5 + 0.5, 0.5 - p.y / p.w * 0.5);
+}
 
 // How much of the key light reaches `world` (normal `n`) past what `map` holds: 0 in full
 // shadow, 1 in full light. Points beyond the light's far plane (the floor) compare as the
@@ -199,10 +204,24 @@ fn full_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
     return v;
 }
 
-fn light(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, strength: f32, shininess: f32) -> vec2<f32> {
-    let diffuse = max(dot(n, l), 0.0) * strength;
+// x^(2^doublings) by repeated squaring: a Blinn-Phong lobe without pow's exp2(log2) (the
+// costliest call in these shaders on a software rasteriser).
+fn lobe(x: f32, doublings: u32) -> f32 {
+    var y = x;
+    for (var i = 0u; i < doublings; i = i + 1u) {
+        y = y * y;
+    }
+    return y;
+}
+
+// Diffuse and specular strength of a light from unit direction `l` (normalised on the CPU)
+// on a surface of unit normal `n` seen from unit direction `v`; the specular exponent is
+// 2^doublings.
+fn light(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, strength: f32, doublings: u32) -> vec2<f32> {
+    let n_l = dot(n, l);
+    let diffuse = max(n_l, 0.0) * strength;
     let h = normalize(l + v);
-    let specular = pow(max(dot(n, h), 0.0), shininess) * strength * step(0.0, dot(n, l));
+    let specular = lobe(max(dot(n, h), 0.0), doublings) * strength * step(0.0, n_l);
     return vec2<f32>(diffuse, specular);
 }
 
@@ -225,17 +244,15 @@ fn pbr_neutral(color: vec3<f32>) -> vec3<f32> {
     return mix(c, vec3<f32>(new_peak), g);
 }
 
-// The lit, tone-mapped colour of a surface of `albedo` at `world` with normal `normal`,
-// ambient occlusion `ao` and key-light visibility `visibility`.
-fn shade(albedo: vec3<f32>, world: vec3<f32>, normal: vec3<f32>, ao: f32, visibility: f32, shininess: f32) -> vec3<f32> {
-    var n = normalize(normal);
+// The lit, tone-mapped colour of a surface of `albedo` at `world` with unit normal `n`,
+// ambient occlusion `ao`, key-light visibility `visibility` and a key highlight of exponent
+// 2^doublings.
+fn shade(albedo: vec3<f32>, world: vec3<f32>, n_in: vec3<f32>, ao: f32, visibility: f32, doublings: u32) -> vec3<f32> {
     let v = normalize(frame.eye.xyz - world);
     // Light both faces the same way, seen from the camera.
-    if (dot(n, v) < 0.0) {
-        n = -n;
-    }
-    let key = light(n, v, normalize(frame.key_dir.xyz), 0.85, shininess) * visibility;
-    let fill = light(n, v, normalize(frame.fill_dir.xyz), 0.35, 8.0);
+    let n = select(n_in, -n_in, dot(n_in, v) < 0.0);
+    let key = light(n, v, frame.key_dir.xyz, 0.85, doublings) * visibility;
+    let fill = light(n, v, frame.fill_dir.xyz, 0.35, 3u);
     let ambient = 0.16;
     // Occlusion darkens the light that arrives from all around (ambient and fill) fully and
     // the key light by half: a crevice is dim even where the key light reaches into it.
@@ -248,46 +265,89 @@ fn shade(albedo: vec3<f32>, world: vec3<f32>, normal: vec3<f32>, ao: f32, visibi
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let visibility = anatomy_visibility(in.world, normalize(in.normal));
-    return vec4<f32>(shade(in.color, in.world, in.normal, in.ao, visibility, 32.0), 1.0);
+    let n = normalize(in.normal);
+    let visibility = anatomy_visibility(in.world, n);
+    return vec4<f32>(shade(in.color, in.world, n, in.ao, visibility, 5u), 1.0);
 }
 
 // The skin: opaque, or translucent with a rim (Schlick-like: grazing views see more skin),
 // so the shell's outline reads while the anatomy shows through its faces.
 @fragment
 fn fs_skin(in: VertexOut) -> @location(0) vec4<f32> {
-    return skin_color(in, full_visibility(in.world, normalize(in.normal)));
+    let n = normalize(in.normal);
+    return skin_color(in, n, full_visibility(in.world, n));
 }
 
 // A translucent skin's far side, seen through its near side and the anatomy: lit without
 // the shadow lookups, which would cost as much as the near side's and change little.
 @fragment
 fn fs_skin_far(in: VertexOut) -> @location(0) vec4<f32> {
-    return skin_color(in, 1.0);
+    return skin_color(in, normalize(in.normal), 1.0);
 }
 
-fn skin_color(in: VertexOut, visibility: f32) -> vec4<f32> {
-    let rgb = shade(in.color, in.world, in.normal, in.ao, visibility, 12.0);
+fn skin_color(in: VertexOut, n: vec3<f32>, visibility: f32) -> vec4<f32> {
+    let rgb = shade(in.color, in.world, n, in.ao, visibility, 4u);
     let v = normalize(frame.eye.xyz - in.world);
-    let facing = abs(dot(normalize(in.normal), v));
+    let facing = abs(dot(n, v));
     let rim = pow(1.0 - facing, 3.0);
     let alpha = select(mix(frame.skin.w, 0.85, rim), 1.0, frame.skin.w >= 1.0);
     return vec4<f32>(rgb * alpha, alpha);
 }
 
-// The shadow catcher: black, as opaque as the shadow is dark, nothing where lit.
+// The shadow catcher: black, as opaque as the floor mask says the light's view is covered
+// there (one bilinear tap), nothing where lit.
 @fragment
 fn fs_floor(in: VertexOut) -> @location(0) vec4<f32> {
-    // The floor's shadow is the one seen whole, so it gets the four-tap filter: of the
-    // translucent skin's map where there is one (the skin holds everything else), else of the
-    // anatomy's (with an opaque skin in it).
-    let n = frame.floor_normal.xyz;
-    var visibility = 1.0;
-    if (frame.flags.x > 0.5) {
-        visibility = visibility_in(skin_shadow_map, in.world, n);
-    } else {
-        visibility = visibility_in(shadow_map, in.world, n);
+    let uv = light_uv(in.world);
+    let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+    let covered = select(0.0, textureSampleLevel(floor_mask, mask_sampler, uv, 0.0).r, inside);
+    if (covered <= 0.0) {
+        discard;
     }
-    let shadow = 1.0 - visibility;
-    return vec4<f32>(0.0, 0.0, 0.0, shadow * frame.floor_normal.w);
+    return vec4<f32>(0.0, 0.0, 0.0, covered * frame.floor_normal.w);
+}
+
+// ---- The floor mask -------------------------------------------------------------------
+
+// One triangle over the whole target.
+@vertex
+fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {
+    let corner = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    return vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// The share of the shadow map's texels around one mask texel that hold a caster: a tent
+// two mask texels wide (4x4 evenly spaced reads), so that neighbouring texels overlap and
+// the floor's bilinear reading of the mask has no stair steps at the shadow's edge. Of the
+// translucent skin's map where there is one (the skin holds everything else), else of the
+// anatomy's (with an opaque skin in it).
+@fragment
+fn fs_floor_mask(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+    var covered = 0.0;
+    if (frame.flags.x > 0.5) {
+        covered = coverage(skin_shadow_map, pixel.xy);
+    } else {
+        covered = coverage(shadow_map, pixel.xy);
+    }
+    return vec4<f32>(covered, 0.0, 0.0, 1.0);
+}
+
+fn coverage(map: texture_depth_2d, pixel: vec2<f32>) -> f32 {
+    let size = vec2<f32>(textureDimensions(map));
+    let block = size.x / frame.flags.y;
+    let centre = pixel * block;
+    var covered = 0.0;
+    var total = 0.0;
+    for (var j = 0; j < 4; j = j + 1) {
+        for (var i = 0; i < 4; i = i + 1) {
+            // Offsets -0.75..0.75 of the window (two mask texels), tent-weighted.
+            let t = (vec2<f32>(f32(i), f32(j)) - 1.5) / 2.0;
+            let w = (1.0 - abs(t.x)) * (1.0 - abs(t.y));
+            let at = clamp(centre + t * 2.0 * block, vec2<f32>(0.0), size - 1.0);
+            let depth = textureLoad(map, vec2<u32>(at), 0);
+            covered = covered + w * select(0.0, 1.0, depth < 1.0);
+            total = total + w;
+        }
+    }
+    return covered / total;
 }

@@ -2,37 +2,43 @@
 //! camera sees it, parallel to the hand's long axis, like a table under a hand photographed
 //! from above, tilted to face the camera as far as a plane along the arm can.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::camera::Camera;
 
 /// Space between the floor and the farthest point of the model at rest (mm).
 pub const FLOOR_GAP_MM: f32 = 20.0;
-/// How far the floor quad reaches past the shadow of the model's rest box (mm): room for
-/// moving fingers and the shadow's soft edge. Only that part of the floor can be in shadow,
-/// so the floor's fragments (each reads the shadow maps) stay few.
-const FLOOR_MARGIN_MM: f32 = 40.0;
+/// How far a caster's shadow may reach past the shadow of the anatomy's own points (mm):
+/// the thickest soft tissue a skin lays over them (13 mm at the thenar eminence, plus up to
+/// 3.5 mm where smooth unions bulge) and the floor mask's soft edge (about 6 mm).
+pub const FLOOR_REACH_MM: f32 = 24.0;
 /// How dark a full shadow is on the floor (its alpha).
 pub const FLOOR_SHADOW_DENSITY: f32 = 0.6;
+/// Side of a floor tile (mm); the grid of tiles grows coarser past [`MAX_TILES_ALONG`].
+const TILE_MM: f32 = 12.0;
+/// Tiles along each side of the floor's grid at most.
+pub const MAX_TILES_ALONG: usize = 96;
 
-/// A plane: its unit normal (towards the camera) and its four corners.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A plane: its unit normal (towards the camera) and the tiles of it that can be in shadow.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Floor {
     /// Unit normal, facing the camera.
     pub normal: Vec3,
-    /// Corners, counter-clockwise seen from the camera.
-    pub corners: [Vec3; 4],
+    /// Two triangles per tile (six corners each), counter-clockwise seen from the camera.
+    pub triangles: Vec<Vec3>,
 }
 
 /// The floor for `camera` behind `points` (the model at rest), parallel to `long` (the hand's
-/// long axis), facing the camera head-on where it looks along the arm; as large as the shadow
-/// that the box `casters` throws on it from a light shining along `-key_dir`.
+/// long axis), facing the camera head-on where it looks along the arm; tiled where the
+/// shadow of `casters` (this frame's points) from a light shining along `-key_dir` falls,
+/// within [`FLOOR_REACH_MM`]. Only the tiles are drawn: each of the floor's fragments costs
+/// as much as a bone's, and the shadow covers a fraction of the frame.
 pub fn floor_behind(
     camera: &Camera,
     points: impl IntoIterator<Item = Vec3>,
     long: Vec3,
     key_dir: Vec3,
-    (lo, hi): (Vec3, Vec3),
+    casters: impl IntoIterator<Item = Vec3>,
 ) -> Floor {
     let towards_camera = (camera.eye - camera.target).normalize();
     let normal = (towards_camera - long * towards_camera.dot(long))
@@ -52,33 +58,62 @@ pub fn floor_behind(
     let centre = camera.target - normal * (camera.target.dot(normal) - farthest + FLOOR_GAP_MM);
     let u = normal.any_orthonormal_vector();
     let v = normal.cross(u);
-    // Each corner of the casters' box, moved along the light onto the plane, in (u, v).
+    // Each caster moved along the light onto the plane, in (u, v).
     let plane = centre.dot(normal);
     let towards_light = key_dir.normalize();
     let along = towards_light.dot(normal).max(0.05);
-    let (mut min, mut max) = (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN));
-    for k in 0..8 {
-        let corner = Vec3::new(
-            if k & 1 == 0 { lo.x } else { hi.x },
-            if k & 2 == 0 { lo.y } else { hi.y },
-            if k & 4 == 0 { lo.z } else { hi.z },
-        );
-        let on_plane = corner - towards_light * ((corner.dot(normal) - plane) / along);
-        let q = glam::Vec2::new((on_plane - centre).dot(u), (on_plane - centre).dot(v));
-        min = min.min(q);
-        max = max.max(q);
-    }
-    let (min, max) = (min - FLOOR_MARGIN_MM, max + FLOOR_MARGIN_MM);
-    let at = |a: f32, b: f32| centre + u * a + v * b;
+    let shadows: Vec<Vec2> = casters
+        .into_iter()
+        .map(|p| {
+            let on_plane = p - towards_light * ((p.dot(normal) - plane) / along);
+            Vec2::new((on_plane - centre).dot(u), (on_plane - centre).dot(v))
+        })
+        .collect();
+    let at = |q: Vec2| centre + u * q.x + v * q.y;
     Floor {
         normal,
-        corners: [
-            at(min.x, min.y),
-            at(max.x, min.y),
-            at(max.x, max.y),
-            at(min.x, max.y),
-        ],
+        triangles: shadow_tiles(&shadows)
+            .into_iter()
+            .flat_map(|(lo, hi)| {
+                let [a, b, c, d] = [lo, Vec2::new(hi.x, lo.y), hi, Vec2::new(lo.x, hi.y)].map(at);
+                [a, b, c, a, c, d]
+            })
+            .collect(),
     }
+}
+
+/// The tiles (corners in the plane's coordinates) of a grid over `shadows` that lie within
+/// [`FLOOR_REACH_MM`] of one of them, each once.
+fn shadow_tiles(shadows: &[Vec2]) -> Vec<(Vec2, Vec2)> {
+    let Some((lo, hi)) = shadows.iter().fold(None, |b: Option<(Vec2, Vec2)>, &p| {
+        Some(b.map_or((p, p), |(lo, hi)| (lo.min(p), hi.max(p))))
+    }) else {
+        return Vec::new();
+    };
+    let (lo, hi) = (lo - FLOOR_REACH_MM, hi + FLOOR_REACH_MM);
+    let tile = TILE_MM.max((hi - lo).max_element() / MAX_TILES_ALONG as f32);
+    let [nx, ny] = ((hi - lo) / tile)
+        .ceil()
+        .as_uvec2()
+        .to_array()
+        .map(|n| n.max(1) as usize);
+    let mut lit = vec![false; nx * ny];
+    let cell = |x: f32, n: usize| ((x / tile).floor().max(0.0) as usize).min(n - 1);
+    for &p in shadows {
+        let (a, b) = (p - lo - FLOOR_REACH_MM, p - lo + FLOOR_REACH_MM);
+        for y in cell(a.y, ny)..=cell(b.y, ny) {
+            for x in cell(a.x, nx)..=cell(b.x, nx) {
+                lit[y * nx + x] = true;
+            }
+        }
+    }
+    (0..nx * ny)
+        .filter(|&i| lit[i])
+        .map(|i| {
+            let corner = lo + Vec2::new((i % nx) as f32, (i / nx) as f32) * tile;
+            (corner, corner + tile)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -86,7 +121,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_floor_lies_behind_every_point_and_along_the_arm() {
+    fn the_floor_lies_behind_every_point_along_the_arm_and_under_every_shadow() {
         let camera = Camera {
             eye: Vec3::new(0.0, -300.0, 400.0),
             target: Vec3::ZERO,
@@ -94,27 +129,58 @@ mod tests {
             fov_deg: 30.0,
         };
         let points = [Vec3::new(-200.0, 0.0, -30.0), Vec3::new(100.0, 20.0, 25.0)];
+        let casters = [Vec3::new(-150.0, 5.0, 0.0), Vec3::new(90.0, 15.0, 20.0)];
         let key = Vec3::new(0.3, -0.8, 1.0);
-        let floor = floor_behind(&camera, points, Vec3::X, key, (points[0], points[1]));
+        let floor = floor_behind(&camera, points, Vec3::X, key, casters);
         assert!(floor.normal.dot(Vec3::X).abs() < 1e-5);
         assert!(floor.normal.dot(camera.eye - camera.target) > 0.0);
-        let plane = floor.corners[0].dot(floor.normal);
-        for c in floor.corners {
+        let plane = floor.triangles[0].dot(floor.normal);
+        for c in &floor.triangles {
             assert!((c.dot(floor.normal) - plane).abs() < 1e-2);
         }
         for p in points {
             assert!(p.dot(floor.normal) - plane >= FLOOR_GAP_MM - 1e-3);
         }
-        // Counter-clockwise seen from the camera: the winding's normal faces it.
-        let [a, b, c, _] = floor.corners;
-        assert!((b - a).cross(c - a).dot(floor.normal) > 0.0);
-        // It holds the shadow of every point: each moved along the light onto the plane.
-        let (u, v) = ((b - a).normalize(), (c - b).normalize());
-        for p in points {
-            let along = key.normalize().dot(floor.normal);
-            let shadow = p - key.normalize() * ((p.dot(floor.normal) - plane) / along);
-            let (x, y) = ((shadow - a).dot(u), (shadow - a).dot(v));
-            assert!(x > 0.0 && x < (b - a).length() && y > 0.0 && y < (c - b).length());
+        // Counter-clockwise seen from the camera: each triangle's winding faces it.
+        for t in floor.triangles.chunks_exact(3) {
+            assert!((t[1] - t[0]).cross(t[2] - t[0]).dot(floor.normal) > 0.0);
         }
+        // Every point within the reach of a caster's shadow lies on a tile; the floor is
+        // two small patches, not the box around both.
+        let inside = |q: Vec3| {
+            floor.triangles.chunks_exact(3).any(|t| {
+                let n = floor.normal;
+                (0..3).all(|k| (t[(k + 1) % 3] - t[k]).cross(q - t[k]).dot(n) >= -1e-3)
+            })
+        };
+        let along = key.normalize().dot(floor.normal);
+        let u = floor.normal.any_orthonormal_vector();
+        for p in casters {
+            let shadow = p - key.normalize() * ((p.dot(floor.normal) - plane) / along);
+            for k in 0..8 {
+                let angle = k as f32 * std::f32::consts::FRAC_PI_4;
+                let offset = (u * angle.cos() + floor.normal.cross(u) * angle.sin()) * 0.99;
+                assert!(inside(shadow + offset * FLOOR_REACH_MM));
+            }
+        }
+        let area: f32 = floor
+            .triangles
+            .chunks_exact(3)
+            .map(|t| (t[1] - t[0]).cross(t[2] - t[0]).length() / 2.0)
+            .sum();
+        let patch = (2.0 * FLOOR_REACH_MM + 2.0 * TILE_MM).powi(2);
+        assert!(
+            area <= 2.0 * patch,
+            "{area} mm^2 for two patches of {patch}"
+        );
+    }
+
+    #[test]
+    fn no_casters_no_floor_and_many_keep_the_grid_bounded() {
+        assert!(shadow_tiles(&[]).is_empty());
+        let spread: Vec<Vec2> = (0..2000)
+            .map(|i| Vec2::new((i % 50) as f32 * 80.0, (i / 50) as f32 * 80.0))
+            .collect();
+        assert!(shadow_tiles(&spread).len() <= MAX_TILES_ALONG * MAX_TILES_ALONG);
     }
 }

@@ -11,6 +11,7 @@ pub mod belly;
 pub mod camera;
 pub mod colormap;
 pub mod floor;
+mod floor_mask;
 pub mod geometry;
 pub mod gpu;
 mod pipelines;
@@ -18,6 +19,7 @@ mod renderer;
 pub mod settings;
 mod shadow;
 mod skin_buffers;
+pub mod tube_occlusion;
 
 pub use camera::{Camera, CameraTrack, Framing, Preset};
 pub use geometry::HandGeometry;

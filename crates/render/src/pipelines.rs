@@ -18,7 +18,8 @@ pub struct PipelineSpec<'a> {
     pub depth_write: bool,
     /// Whether it tests depth.
     pub depth_test: bool,
-    /// How its colour lands on the target (premultiplied alpha throughout).
+    /// How its colour lands on the target (premultiplied alpha throughout; `REPLACE` turns
+    /// blending off).
     pub blend: wgpu::BlendState,
     /// Samples per pixel.
     pub samples: u32,
@@ -30,18 +31,18 @@ pub struct PipelineSpec<'a> {
 pub const OVER: wgpu::BlendState = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
 
 /// Builds the pipeline `spec` describes, drawing into `color` (if it has a fragment stage)
-/// and `depth`.
+/// and `depth` (if the pass has a depth target).
 pub fn build(
     device: &wgpu::Device,
     shader: &wgpu::ShaderModule,
     layout: &wgpu::PipelineLayout,
     color: wgpu::TextureFormat,
-    depth: wgpu::TextureFormat,
+    depth: Option<wgpu::TextureFormat>,
     spec: PipelineSpec<'_>,
 ) -> wgpu::RenderPipeline {
     let targets = [Some(wgpu::ColorTargetState {
         format: color,
-        blend: Some(spec.blend),
+        blend: (spec.blend != wgpu::BlendState::REPLACE).then_some(spec.blend),
         write_mask: wgpu::ColorWrites::ALL,
     })];
     let buffers = [spec.buffer];
@@ -59,8 +60,8 @@ pub fn build(
             cull_mode: spec.cull,
             ..Default::default()
         },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: depth,
+        depth_stencil: depth.map(|format| wgpu::DepthStencilState {
+            format,
             depth_write_enabled: Some(spec.depth_write),
             depth_compare: Some(if spec.depth_test {
                 wgpu::CompareFunction::Less

@@ -1,6 +1,7 @@
 //! The off-screen frame, top to bottom: geometry upload, the key light's shadow passes, one
-//! render pass into a multisampled target resolved to an sRGB texture (the floor, the
-//! anatomy, then the skin), a copy into a readback buffer, and the pixels mapped out.
+//! floor's shadow mask, one render pass into a multisampled target resolved to an sRGB
+//! texture (the anatomy, the floor, then the skin), a copy into a readback buffer, and the
+//! pixels mapped out.
 
 use std::borrow::Cow;
 
@@ -10,7 +11,8 @@ use hand_model::pose::RigidTransform;
 use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
-use crate::floor::{FLOOR_SHADOW_DENSITY, Floor, floor_behind};
+use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
+use crate::floor_mask::{FLOOR_MASK_SIZE, FloorMask};
 use crate::geometry::{HandGeometry, Vertex};
 use crate::gpu::{Gpu, RenderError, padded_row_bytes, readback_bytes};
 use crate::pipelines::{OVER, PipelineSpec, build};
@@ -35,7 +37,6 @@ struct FrameUniform {
     fill_dir: [f32; 4],
     skin: [f32; 4],
     floor_normal: [f32; 4],
-    floor_corners: [[f32; 4]; 4],
     flags: [f32; 4],
 }
 
@@ -57,6 +58,7 @@ pub struct Renderer {
     geometry: HandGeometry,
     pipelines: Pipelines,
     shadow: ShadowMaps,
+    floor_mask: FloorMask,
     uniform: wgpu::Buffer,
     bodies_uniform: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -70,6 +72,8 @@ pub struct Renderer {
     vertex_buffer: wgpu::Buffer,
     index_buffer: wgpu::Buffer,
     index_count: u32,
+    /// The floor's tiles this frame (world positions), when there is a floor.
+    floor_buffer: Option<wgpu::Buffer>,
     skin: Option<SkinBuffers>,
     multisampled: Option<wgpu::TextureView>,
     resolved: wgpu::Texture,
@@ -154,6 +158,13 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin == SkinMode::Translucent);
+        let floor_mask = FloorMask::new(
+            device,
+            &shader,
+            &uniform,
+            [&shadow.anatomy, &shadow.skin],
+            settings.floor && settings.shadows,
+        );
         // The shadow passes read the uniforms; the main pass also the shadow maps.
         let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow"),
@@ -172,6 +183,22 @@ impl Renderer {
                 },
                 uniform_entry(3),
                 depth_texture_entry(4),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 6,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
         let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -211,6 +238,14 @@ impl Renderer {
                 wgpu::BindGroupEntry {
                     binding: 4,
                     resource: wgpu::BindingResource::TextureView(&shadow.skin),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(&floor_mask.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::Sampler(&floor_mask.sampler),
                 },
             ],
         });
@@ -273,6 +308,14 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
+        let floor_buffer = (settings.floor && settings.shadows).then(|| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("floor tiles"),
+                size: (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
         // Out of memory or invalid: wgpu reports it to the error handler, not here.
         gpu.check()?;
         let rest_points = match skin {
@@ -289,12 +332,14 @@ impl Renderer {
             geometry,
             pipelines,
             shadow,
+            floor_mask,
             shadow_bind_group,
             uniform,
             bodies_uniform,
             bind_group,
             vertex_buffer,
             index_buffer,
+            floor_buffer,
             skin: skin_buffers,
             multisampled,
             resolved_view: resolved.create_view(&Default::default()),
@@ -363,7 +408,14 @@ impl Renderer {
             ..base.clone()
         };
         let make = |layout: &wgpu::PipelineLayout, spec| {
-            build(device, shader, layout, COLOR_FORMAT, DEPTH_FORMAT, spec)
+            build(
+                device,
+                shader,
+                layout,
+                COLOR_FORMAT,
+                Some(DEPTH_FORMAT),
+                spec,
+            )
         };
         Pipelines {
             anatomy_shadow: make(
@@ -404,10 +456,13 @@ impl Renderer {
                     label: "floor",
                     vertex: "vs_floor",
                     fragment: Some("fs_floor"),
-                    buffer: None,
+                    buffer: Some(wgpu::VertexBufferLayout {
+                        array_stride: 12,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                    }),
                     cull: None,
                     depth_write: false,
-                    depth_test: false,
                     blend: OVER,
                     ..base.clone()
                 },
@@ -436,14 +491,19 @@ impl Renderer {
                 bytemuck::cast_slice(&body_motions(bodies)),
             );
         }
-        let floor = (s.floor && s.shadows).then(|| {
-            floor_behind(
+        let floor = self.floor_buffer.as_ref().map(|buffer| {
+            let floor = floor_behind(
                 camera,
                 self.rest_points.iter().copied(),
                 self.long_axis,
                 lights(camera).0,
-                self.light_bounds,
-            )
+                self.vertices.iter().map(|v| Vec3::from(v.position)),
+            );
+            let corners: Vec<[f32; 3]> = floor.triangles.iter().map(|p| p.to_array()).collect();
+            if !corners.is_empty() {
+                queue.write_buffer(buffer, 0, bytemuck::cast_slice(&corners));
+            }
+            (floor.normal, floor.triangles.len() as u32)
         });
         queue.write_buffer(
             &self.uniform,
@@ -452,7 +512,7 @@ impl Renderer {
                 camera,
                 &s,
                 s.shadows.then_some(self.light_bounds),
-                floor,
+                floor.map(|(normal, _)| normal),
             )),
         );
 
@@ -465,7 +525,11 @@ impl Renderer {
         if s.shadows {
             self.shadow_passes(&mut encoder);
         }
-        self.main_pass(&mut encoder, floor.is_some());
+        let floor_vertices = floor.map_or(0, |(_, n)| n);
+        if floor_vertices > 0 {
+            self.floor_mask.draw(&mut encoder);
+        }
+        self.main_pass(&mut encoder, floor_vertices);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &self.resolved,
@@ -516,9 +580,9 @@ impl Renderer {
         }
     }
 
-    /// The floor's shadow first (under everything), the anatomy, then the skin: opaque, or
-    /// translucent as its far side and then its near side blended over the anatomy.
-    fn main_pass(&self, encoder: &mut wgpu::CommandEncoder, floor: bool) {
+    /// The anatomy, an opaque skin, the floor's shadow (behind them), then a translucent skin
+    /// as its far side and then its near side blended over them.
+    fn main_pass(&self, encoder: &mut wgpu::CommandEncoder, floor_vertices: u32) {
         let (view, resolve_target) = match &self.multisampled {
             Some(ms) => (ms, Some(&self.resolved_view)),
             None => (&self.resolved_view, None),
@@ -556,22 +620,24 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.bind_group, &[]);
-        if floor {
-            pass.set_pipeline(&self.pipelines.floor);
-            pass.draw(0..6, 0..1);
-        }
         pass.set_pipeline(&self.pipelines.anatomy);
         pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
         pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
         pass.draw_indexed(0..self.index_count, 0, 0..1);
-        if let Some(skin) = &self.skin {
-            match self.settings.skin {
-                SkinMode::Opaque => self.draw_skin(&mut pass, skin, &self.pipelines.skin_opaque),
-                _ => {
-                    self.draw_skin(&mut pass, skin, &self.pipelines.skin_back);
-                    self.draw_skin(&mut pass, skin, &self.pipelines.skin_front);
-                }
-            }
+        let skin = self.skin.as_ref();
+        if let (Some(skin), SkinMode::Opaque) = (skin, self.settings.skin) {
+            self.draw_skin(&mut pass, skin, &self.pipelines.skin_opaque);
+        }
+        // Behind everything opaque, so the depth test drops its hidden fragments; under a
+        // translucent skin.
+        if let (Some(tiles), true) = (&self.floor_buffer, floor_vertices > 0) {
+            pass.set_pipeline(&self.pipelines.floor);
+            pass.set_vertex_buffer(0, tiles.slice(..));
+            pass.draw(0..floor_vertices, 0..1);
+        }
+        if let (Some(skin), SkinMode::Translucent) = (skin, self.settings.skin) {
+            self.draw_skin(&mut pass, skin, &self.pipelines.skin_back);
+            self.draw_skin(&mut pass, skin, &self.pipelines.skin_front);
         }
     }
 
@@ -659,7 +725,7 @@ fn frame_uniform(
     camera: &Camera,
     settings: &RenderSettings,
     light_bounds: Option<(Vec3, Vec3)>,
-    floor: Option<Floor>,
+    floor_normal: Option<Vec3>,
 ) -> FrameUniform {
     let aspect = settings.width as f32 / settings.height as f32;
     let (key, fill) = lights(camera);
@@ -669,10 +735,6 @@ fn frame_uniform(
         _ => 1.0,
     };
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
-    let floor = floor.unwrap_or(Floor {
-        normal: Vec3::Z,
-        corners: [Vec3::ZERO; 4],
-    });
     FrameUniform {
         view_proj: camera.view_projection(aspect).to_cols_array_2d(),
         light_view_proj: light_bounds
@@ -682,8 +744,15 @@ fn frame_uniform(
         key_dir: key.extend(flag(light_bounds.is_some())).to_array(),
         fill_dir: fill.extend(0.0).to_array(),
         skin: [r, g, b, opacity],
-        floor_normal: floor.normal.extend(FLOOR_SHADOW_DENSITY).to_array(),
-        floor_corners: floor.corners.map(|c| c.extend(1.0).to_array()),
-        flags: [flag(settings.skin == SkinMode::Translucent), 0.0, 0.0, 0.0],
+        floor_normal: floor_normal
+            .unwrap_or(Vec3::Z)
+            .extend(FLOOR_SHADOW_DENSITY)
+            .to_array(),
+        flags: [
+            flag(settings.skin == SkinMode::Translucent),
+            FLOOR_MASK_SIZE as f32,
+            0.0,
+            0.0,
+        ],
     }
 }

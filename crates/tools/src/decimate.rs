@@ -63,6 +63,15 @@ fn drop_fins(indices: &[u32]) -> Vec<u32> {
         .collect()
 }
 
+/// `mesh` with its triangles reordered for a GPU's post-transform vertex cache (meshoptimizer's
+/// Tom Forsyth-style optimiser) and its vertices in first-use order: each vertex is shaded
+/// about once per draw instead of up to six times, which on a software rasteriser (lavapipe
+/// shades vertices on one thread) is most of a draw's vertex cost.
+pub fn order_for_drawing(mesh: &Mesh) -> Mesh {
+    let indices = meshopt::optimize_vertex_cache(&mesh.indices, mesh.positions.len());
+    compact(&mesh.positions, &indices)
+}
+
 /// The mesh of `indices` over `positions`, keeping only the vertices they use, in first-use
 /// order.
 pub fn compact(positions: &[Vec3], indices: &[u32]) -> Mesh {

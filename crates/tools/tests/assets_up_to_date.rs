@@ -1,5 +1,5 @@
-//! The shipped model file is exactly what the tools generate, so every repair and derivation
-//! in it is written down in code (the bone meshes: `bone_assets.rs`).
+//! The shipped model file and skin are exactly what the tools generate, so every repair and
+//! derivation in them is written down in code (the bone meshes: `bone_assets.rs`).
 
 use std::path::Path;
 
@@ -24,4 +24,16 @@ fn model_file_is_regenerated_identically() {
     );
     // The wrist fit reproduces Table 5.6's flexed and extended lengths closely.
     assert!(anatomy.wrist.rms < 1.5, "{}", anatomy.wrist.rms);
+}
+
+#[test]
+fn skin_is_regenerated_identically() {
+    let model = hand_model::Model::load(&root().join("assets/hand/model.yaml")).unwrap();
+    let meshes = hand_model::load_meshes(&model).unwrap();
+    let generated = hand_tools::skin::generate(&model, &meshes).unwrap().obj(&model);
+    let shipped = std::fs::read_to_string(root().join("assets/skin/skin.obj")).unwrap();
+    assert!(
+        generated == shipped,
+        "assets/skin/skin.obj is stale: run `cargo run --release -p hand-tools --bin make-skin`"
+    );
 }
