@@ -163,15 +163,17 @@ fn the_rest_skin_is_closed_and_manifold() {
             fan.len() - steps + 1
         );
     }
-    // A closed orientable surface: V - E + F = 2 - 2 genus. The shipped skin has one handle
-    // (a tunnel where two parts of the rest pose touch; not yet located).
+    // A closed orientable surface: V - E + F = 2 - 2 genus, and a hand's skin is a sphere
+    // (no tunnel through it).
     let (v, f) = (mesh.positions.len() as i64, (mesh.indices.len() / 3) as i64);
     let euler = v - f * 3 / 2 + f;
-    assert!(euler <= 2 && euler % 2 == 0, "Euler characteristic {euler}");
-    eprintln!(
-        "skin: {v} vertices, {f} triangles, genus {}",
+    assert_eq!(
+        euler,
+        2,
+        "Euler characteristic {euler}: genus {}",
         (2 - euler) / 2
     );
+    eprintln!("skin: {v} vertices, {f} triangles, genus 0");
     let volume = mesh.solid_properties().volume;
     assert!(
         (1.0e6..3.0e6).contains(&volume),

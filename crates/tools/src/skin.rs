@@ -33,8 +33,11 @@ pub const TRIANGLE_BUDGET: usize = 20_000;
 const SMOOTHING_PASSES: usize = 12;
 /// Blend radii of the smooth unions (mm): within the forearm (bellies and both bones into one
 /// limb), within the palm (across the metacarpals), within a digit, a digit into the palm, and
-/// the hand into the forearm at the wrist.
-const BLEND_FOREARM: f32 = 12.0;
+/// the hand into the forearm at the wrist. A smooth union of radius k fills gaps up to about
+/// k/2 wide: at 12 mm in the forearm, the tube of `mla008_wrist` arched over a gap beside the
+/// ulna near the elbow and left a tunnel through the skin (genus 1); at 16 mm the limb is
+/// solid (genus 0), as a forearm is, whose muscles fill the space between its bones.
+const BLEND_FOREARM: f32 = 16.0;
 const BLEND_PALM: f32 = 9.0;
 const BLEND_DIGIT: f32 = 3.0;
 const BLEND_DIGIT_INTO_PALM: f32 = 5.0;

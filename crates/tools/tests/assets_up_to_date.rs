@@ -30,7 +30,9 @@ fn model_file_is_regenerated_identically() {
 fn skin_is_regenerated_identically() {
     let model = hand_model::Model::load(&root().join("assets/hand/model.yaml")).unwrap();
     let meshes = hand_model::load_meshes(&model).unwrap();
-    let generated = hand_tools::skin::generate(&model, &meshes).unwrap().obj(&model);
+    let generated = hand_tools::skin::generate(&model, &meshes)
+        .unwrap()
+        .obj(&model);
     let shipped = std::fs::read_to_string(root().join("assets/skin/skin.obj")).unwrap();
     assert!(
         generated == shipped,

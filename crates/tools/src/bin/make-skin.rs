@@ -25,8 +25,7 @@ fn main() -> Result<()> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    std::fs::write(&out, skin.obj(&model))
-        .with_context(|| format!("writing {}", out.display()))?;
+    std::fs::write(&out, skin.obj(&model)).with_context(|| format!("writing {}", out.display()))?;
     eprintln!(
         "wrote {} ({} triangles from {} out of surface nets; {:.0} cm^3 enclosed) in {:.1} s",
         out.display(),
