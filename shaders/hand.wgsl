@@ -317,7 +317,7 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 }
 
 // The share of the shadow map's texels around one mask texel that hold a caster: a tent
-// two mask texels wide (4x4 evenly spaced reads), so that neighbouring texels overlap and
+// two mask texels wide (4x4 evenly spaced reads of 2x2 texels each), so that neighbouring texels overlap and
 // the floor's bilinear reading of the mask has no stair steps at the shadow's edge. Of the
 // translucent skin's map where there is one (the skin holds everything else), else of the
 // anatomy's (with an opaque skin in it).
@@ -340,12 +340,16 @@ fn coverage(map: texture_depth_2d, pixel: vec2<f32>) -> f32 {
     var total = 0.0;
     for (var j = 0; j < 4; j = j + 1) {
         for (var i = 0; i < 4; i = i + 1) {
-            // Offsets -0.75..0.75 of the window (two mask texels), tent-weighted.
+            // Offsets -0.75..0.75 of the window (two mask texels), tent-weighted; each read
+            // lands on a texel corner, so the comparison sampler's bilinear filter averages
+            // the 2x2 texels around it (a depth compared with the far plane passes only where
+            // nothing was drawn). Comparison reads rather than loads: GLSL has no texel
+            // fetch from depth textures.
             let t = (vec2<f32>(f32(i), f32(j)) - 1.5) / 2.0;
             let w = (1.0 - abs(t.x)) * (1.0 - abs(t.y));
-            let at = clamp(centre + t * 2.0 * block, vec2<f32>(0.0), size - 1.0);
-            let depth = textureLoad(map, vec2<u32>(at), 0);
-            covered = covered + w * select(0.0, 1.0, depth < 1.0);
+            let at = round(centre + t * 2.0 * block);
+            let empty = textureSampleCompareLevel(map, shadow_sampler, at / size, 1.0);
+            covered = covered + w * (1.0 - empty);
             total = total + w;
         }
     }

@@ -254,6 +254,37 @@ fn the_studio_look_is_deterministic_and_puts_the_shadow_in_the_alpha() {
 }
 
 #[test]
+fn the_studio_look_draws_alike_through_opengl() {
+    // Every pass (the shadow maps, the floor's mask, the skin's skinning) has to compile
+    // to GLSL as well as to SPIR-V: the EGL adapter draws what lavapipe draws.
+    let dir = Scratch::new("render-studio-gl");
+    let vulkan = render(&dir, "vulkan", &scene(STUDIO));
+    let scene_path = dir.file("gl.yaml", &scene(STUDIO));
+    let gl = dir.path("gl");
+    let args = [scene_path.as_path(), Path::new("-o"), &gl, Path::new("-q")];
+    util::hand_render_ok(&[&args[..], &[Path::new("--backend"), Path::new("gl")]].concat());
+    for (k, a) in vulkan.iter().enumerate().filter(|(k, _)| k % 3 == 0) {
+        let (a, b) = (open(a), open(&gl.join(a.file_name().unwrap())));
+        let difference: u64 = a
+            .as_raw()
+            .iter()
+            .zip(b.as_raw())
+            .map(|(x, y)| u64::from(x.abs_diff(*y)))
+            .sum();
+        let mean = difference as f64 / a.as_raw().len() as f64;
+        assert!(
+            mean < 1.0,
+            "frame {k}: mean channel difference {mean:.2} of 255"
+        );
+        let (sa, sb) = (shadow_pixels(&a), shadow_pixels(&b));
+        assert!(
+            sa.abs_diff(sb) * 20 <= sa,
+            "frame {k}: {sa} vs {sb} shadow pixels"
+        );
+    }
+}
+
+#[test]
 fn an_opaque_skin_hides_the_muscles() {
     let dir = Scratch::new("render-opaque-skin");
     let bare = open(&render(&dir, "a", &scene("muscle_color: activation\n"))[0]);

@@ -10,6 +10,7 @@
 //! cheapest).
 
 use crate::pipelines::{PipelineSpec, build};
+use crate::shadow::ShadowMaps;
 
 /// Texels along each side of the mask: over the light's view of the whole arm (about 800 mm
 /// across) a texel is about 3 mm, so with bilinear reading the floor's shadow softens over
@@ -30,13 +31,12 @@ pub struct FloorMask {
 
 impl FloorMask {
     /// The mask (one texel when there is no floor to draw), drawn by `shader`'s
-    /// `fs_floor_mask` from the shadow maps `anatomy` and `skin` with the frame uniforms in
-    /// `uniform`.
+    /// `fs_floor_mask` from the `shadow` maps with the frame uniforms in `uniform`.
     pub fn new(
         device: &wgpu::Device,
         shader: &wgpu::ShaderModule,
         uniform: &wgpu::Buffer,
-        [anatomy, skin]: [&wgpu::TextureView; 2],
+        shadow: &ShadowMaps,
         floor: bool,
     ) -> Self {
         let size = if floor { FLOOR_MASK_SIZE } else { 1 };
@@ -87,6 +87,12 @@ impl FloorMask {
                     count: None,
                 },
                 depth_map(1),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
                 depth_map(4),
             ],
         });
@@ -100,11 +106,15 @@ impl FloorMask {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: wgpu::BindingResource::TextureView(anatomy),
+                    resource: wgpu::BindingResource::TextureView(&shadow.anatomy),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow.sampler),
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: wgpu::BindingResource::TextureView(skin),
+                    resource: wgpu::BindingResource::TextureView(&shadow.skin),
                 },
             ],
         });

@@ -162,7 +162,7 @@ impl Renderer {
             device,
             &shader,
             &uniform,
-            [&shadow.anatomy, &shadow.skin],
+            &shadow,
             settings.floor && settings.shadows,
         );
         // The shadow passes read the uniforms; the main pass also the shadow maps.
