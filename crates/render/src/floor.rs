@@ -96,7 +96,7 @@ fn shadow_tiles(shadows: &[Vec2]) -> Vec<(Vec2, Vec2)> {
         .ceil()
         .as_uvec2()
         .to_array()
-        .map(|n| n.max(1) as usize);
+        .map(|n| (n as usize).clamp(1, MAX_TILES_ALONG));
     let mut lit = vec![false; nx * ny];
     let cell = |x: f32, n: usize| ((x / tile).floor().max(0.0) as usize).min(n - 1);
     for &p in shadows {
