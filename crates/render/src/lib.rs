@@ -8,6 +8,7 @@
 
 pub mod ao;
 pub mod belly;
+mod bindings;
 pub mod camera;
 pub mod colormap;
 pub mod floor;

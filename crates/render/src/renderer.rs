@@ -10,6 +10,9 @@ use hand_model::Skin;
 use hand_model::pose::RigidTransform;
 use wgpu::util::DeviceExt;
 
+use crate::bindings::{
+    sampler_entry, shadow_entries, shadow_layout_entries, texture_entry, uniform_entry,
+};
 use crate::camera::Camera;
 use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
 use crate::floor_mask::{FLOOR_MASK_SIZE, FloorMask};
@@ -85,34 +88,6 @@ pub struct Renderer {
     vertices: Vec<Vertex>,
 }
 
-/// A uniform buffer binding visible to both stages.
-fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-/// A depth texture binding for the fragment stage.
-fn depth_texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Depth,
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    }
-}
-
 impl Renderer {
     /// Sets up pipelines, targets and buffers for `geometry` (and `skin`, which
     /// `settings.skin` other than off needs) at `settings`.
@@ -173,33 +148,14 @@ impl Renderer {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &[
-                uniform_entry(0),
-                depth_texture_entry(1),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-                uniform_entry(3),
-                depth_texture_entry(4),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 5,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 6,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+                &shadow_layout_entries()[..],
+                &[
+                    uniform_entry(3),
+                    texture_entry(5, wgpu::TextureSampleType::Float { filterable: true }),
+                    sampler_entry(6, wgpu::SamplerBindingType::Filtering),
+                ],
+            ]
+            .concat(),
         });
         let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("shadow"),
@@ -219,35 +175,23 @@ impl Renderer {
             label: Some("frame"),
             layout: &layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&shadow.anatomy),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&shadow.sampler),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: bodies_uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 4,
-                    resource: wgpu::BindingResource::TextureView(&shadow.skin),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 5,
-                    resource: wgpu::BindingResource::TextureView(&floor_mask.view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 6,
-                    resource: wgpu::BindingResource::Sampler(&floor_mask.sampler),
-                },
-            ],
+                &shadow_entries(&uniform, &shadow)[..],
+                &[
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: bodies_uniform.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: wgpu::BindingResource::TextureView(&floor_mask.view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 6,
+                        resource: wgpu::BindingResource::Sampler(&floor_mask.sampler),
+                    },
+                ],
+            ]
+            .concat(),
         });
         let pipelines = Self::pipelines(device, &shader, &layout, &shadow_layout, settings.msaa);
         let vertex_buffer = device.create_buffer(&wgpu::BufferDescriptor {

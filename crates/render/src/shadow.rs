@@ -6,6 +6,8 @@
 
 use glam::{Mat4, Vec3};
 
+use crate::bindings::square_target;
+
 /// Texels along each side of the shadow map: over the whole arm (about 700 mm across) a
 /// texel is about 0.35 mm, a tenth of a tendon's width.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
@@ -57,25 +59,7 @@ pub struct ShadowMaps {
 impl ShadowMaps {
     /// Both maps in depth `format`; the skin's is one texel when no translucent skin needs it.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, skin_map: bool) -> Self {
-        let map = |label: &str, size: u32| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d {
-                        width: size,
-                        height: size,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        };
+        let map = |label: &str, size: u32| square_target(device, label, size, format);
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("shadow compare"),
             mag_filter: wgpu::FilterMode::Linear,
