@@ -9,17 +9,25 @@ struct Frame {
     view_proj: mat4x4<f32>,
     light_view_proj: mat4x4<f32>,
     eye: vec4<f32>,
-    // w: 1 when the key light casts shadows.
     key_dir: vec4<f32>,
     fill_dir: vec4<f32>,
     // rgb: the skin's linear colour; w: its opacity (1 for an opaque skin).
     skin: vec4<f32>,
     // xyz: the floor's normal (towards the camera); w: how dark a full shadow is on it.
     floor_normal: vec4<f32>,
-    // x: 1 when the skin casts its own shadow map (a translucent skin); y: the floor mask's
-    // texels along a side.
-    flags: vec4<f32>,
 };
+
+// What a renderer draws, fixed when its pipelines are built. Pipeline constants rather than
+// uniforms: a software rasteriser runs both sides of a branch on a uniform under a mask, so
+// a switch in the uniforms would cost every fragment the shadow lookups with shadows off
+// (about 70 ms of a 1280x720 MSAA 4 frame on lavapipe); a constant's dead side is compiled
+// out.
+// Whether the key light casts shadows.
+override SHADOWS: bool = false;
+// Whether a translucent skin casts into its own shadow map.
+override SKIN_SHADOW_MAP: bool = false;
+// The floor mask's texels along a side.
+override FLOOR_MASK_TEXELS: f32 = 1.0;
 
 // Each body's motion as a unit dual quaternion: real part at 2i, dual part at 2i + 1.
 struct Bodies {
@@ -185,7 +193,7 @@ fn visibility_tap(map: texture_depth_2d, world: vec3<f32>, n: vec3<f32>) -> f32 
 // The key light's visibility for bones and muscles: the skin's own map does not shadow
 // what lies under a translucent skin.
 fn anatomy_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
-    if (frame.key_dir.w < 0.5) {
+    if (!SHADOWS) {
         return 1.0;
     }
     return visibility_in(shadow_map, world, n);
@@ -194,11 +202,11 @@ fn anatomy_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
 // The key light's visibility for the skin: everything casts, a translucent skin as fully as
 // an opaque one; one tap per map.
 fn full_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
-    if (frame.key_dir.w < 0.5) {
+    if (!SHADOWS) {
         return 1.0;
     }
     var v = visibility_tap(shadow_map, world, n);
-    if (frame.flags.x > 0.5) {
+    if (SKIN_SHADOW_MAP) {
         v = min(v, visibility_tap(skin_shadow_map, world, n));
     }
     return v;
@@ -324,7 +332,7 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 @fragment
 fn fs_floor_mask(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     var covered = 0.0;
-    if (frame.flags.x > 0.5) {
+    if (SKIN_SHADOW_MAP) {
         covered = coverage(skin_shadow_map, pixel.xy);
     } else {
         covered = coverage(shadow_map, pixel.xy);
@@ -334,7 +342,7 @@ fn fs_floor_mask(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> 
 
 fn coverage(map: texture_depth_2d, pixel: vec2<f32>) -> f32 {
     let size = vec2<f32>(textureDimensions(map));
-    let block = size.x / frame.flags.y;
+    let block = size.x / FLOOR_MASK_TEXELS;
     let centre = pixel * block;
     var covered = 0.0;
     var total = 0.0;

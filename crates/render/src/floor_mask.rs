@@ -32,13 +32,15 @@ pub struct FloorMask {
 
 impl FloorMask {
     /// The mask (one texel when there is no floor to draw), drawn by `shader`'s
-    /// `fs_floor_mask` from the `shadow` maps with the frame uniforms in `uniform`.
+    /// `fs_floor_mask` from the `shadow` maps with the frame uniforms in `uniform` and the
+    /// shader's pipeline `constants`.
     pub fn new(
         device: &wgpu::Device,
         shader: &wgpu::ShaderModule,
         uniform: &wgpu::Buffer,
         shadow: &ShadowMaps,
         floor: bool,
+        constants: &[(&str, f64)],
     ) -> Self {
         let size = if floor { FLOOR_MASK_SIZE } else { 1 };
         let view = square_target(device, "floor mask", size, MASK_FORMAT);
@@ -79,6 +81,7 @@ impl FloorMask {
                 blend: wgpu::BlendState::REPLACE,
                 samples: 1,
                 bias: Default::default(),
+                constants,
             },
         );
         Self {

@@ -25,6 +25,8 @@ pub struct PipelineSpec<'a> {
     pub samples: u32,
     /// Depth bias (the shadow passes').
     pub bias: wgpu::DepthBiasState,
+    /// Values of the shader's pipeline constants (`override`s).
+    pub constants: &'a [(&'a str, f64)],
 }
 
 /// Premultiplied-alpha "over": what the skin and the floor blend with.
@@ -52,7 +54,10 @@ pub fn build(
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some(spec.vertex),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.constants,
+                ..Default::default()
+            },
             buffers: if buffers[0].is_some() { &buffers } else { &[] },
         },
         primitive: wgpu::PrimitiveState {
@@ -79,7 +84,10 @@ pub fn build(
         fragment: spec.fragment.map(|entry| wgpu::FragmentState {
             module: shader,
             entry_point: Some(entry),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.constants,
+                ..Default::default()
+            },
             targets: &targets,
         }),
         multiview_mask: None,

@@ -40,7 +40,6 @@ struct FrameUniform {
     fill_dir: [f32; 4],
     skin: [f32; 4],
     floor_normal: [f32; 4],
-    flags: [f32; 4],
 }
 
 /// Every pipeline a frame may use.
@@ -133,12 +132,14 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin == SkinMode::Translucent);
+        let constants = shader_constants(&settings);
         let floor_mask = FloorMask::new(
             device,
             &shader,
             &uniform,
             &shadow,
             settings.floor && settings.shadows,
+            &constants,
         );
         // The shadow passes read the uniforms; the main pass also the shadow maps.
         let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -193,7 +194,14 @@ impl Renderer {
             ]
             .concat(),
         });
-        let pipelines = Self::pipelines(device, &shader, &layout, &shadow_layout, settings.msaa);
+        let pipelines = Self::pipelines(
+            device,
+            &shader,
+            &layout,
+            &shadow_layout,
+            settings.msaa,
+            &constants,
+        );
         let vertex_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("vertices"),
             size: (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
@@ -301,6 +309,7 @@ impl Renderer {
         layout: &wgpu::BindGroupLayout,
         shadow_layout: &wgpu::BindGroupLayout,
         samples: u32,
+        constants: &[(&str, f64)],
     ) -> Pipelines {
         let pipeline_layout = |label: &str, group: &wgpu::BindGroupLayout| {
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -331,6 +340,7 @@ impl Renderer {
             blend: wgpu::BlendState::REPLACE,
             samples,
             bias: Default::default(),
+            constants,
         };
         let shadow = |label, vertex, buffer| PipelineSpec {
             label,
@@ -628,6 +638,19 @@ impl Renderer {
     }
 }
 
+/// The values of the shader's pipeline constants for `settings`: what a frame draws.
+fn shader_constants(settings: &RenderSettings) -> [(&'static str, f64); 3] {
+    let flag = |on: bool| if on { 1.0 } else { 0.0 };
+    [
+        ("SHADOWS", flag(settings.shadows)),
+        (
+            "SKIN_SHADOW_MAP",
+            flag(settings.shadows && settings.skin == SkinMode::Translucent),
+        ),
+        ("FLOOR_MASK_TEXELS", f64::from(FLOOR_MASK_SIZE)),
+    ]
+}
+
 /// The directions towards the key light (above and behind the camera's right shoulder) and
 /// the fill light (lower left), which move with the camera.
 fn lights(camera: &Camera) -> (Vec3, Vec3) {
@@ -662,9 +685,8 @@ fn depth_pass<'e>(
     })
 }
 
-/// The camera, the [`lights`], the skin's colour and the floor: the key light casts shadows
-/// over the model's rest bounds `light_bounds` when given (the key direction's `w` says so to
-/// the shader).
+/// The camera, the [`lights`], the skin's colour and the floor: the key light's view covers
+/// the model's rest bounds `light_bounds` when given.
 fn frame_uniform(
     camera: &Camera,
     settings: &RenderSettings,
@@ -678,25 +700,18 @@ fn frame_uniform(
         SkinMode::Translucent => SKIN_OPACITY,
         _ => 1.0,
     };
-    let flag = |on: bool| if on { 1.0 } else { 0.0 };
     FrameUniform {
         view_proj: camera.view_projection(aspect).to_cols_array_2d(),
         light_view_proj: light_bounds
             .map_or(glam::Mat4::IDENTITY, |b| light_view_projection(key, b))
             .to_cols_array_2d(),
         eye: camera.eye.extend(1.0).to_array(),
-        key_dir: key.extend(flag(light_bounds.is_some())).to_array(),
+        key_dir: key.extend(0.0).to_array(),
         fill_dir: fill.extend(0.0).to_array(),
         skin: [r, g, b, opacity],
         floor_normal: floor_normal
             .unwrap_or(Vec3::Z)
             .extend(FLOOR_SHADOW_DENSITY)
             .to_array(),
-        flags: [
-            flag(settings.skin == SkinMode::Translucent),
-            FLOOR_MASK_SIZE as f32,
-            0.0,
-            0.0,
-        ],
     }
 }
