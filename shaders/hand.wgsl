@@ -2,8 +2,9 @@
 // here by dual-quaternion skinning), and the floor that catches their shadow. Lit in linear
 // space by a key and a fill light (Blinn-Phong) with per-vertex ambient occlusion; the key
 // light casts shadows (a shadow map read with four bilinear comparison taps: a 3x3-texel
-// percentage-closer filter; the floor reads a coverage mask of it). Colours are tone mapped with Khronos PBR Neutral and written
-// premultiplied by alpha; the render target encodes sRGB.
+// percentage-closer filter; the floor reads a coverage mask of it). Colours are tone mapped
+// with Khronos PBR Neutral and written premultiplied by alpha; the render target encodes
+// sRGB.
 
 struct Frame {
     view_proj: mat4x4<f32>,

@@ -1,6 +1,6 @@
-//! The pieces the render passes' bind groups and targets share: layout entries by kind, the
-//! entries that bind the frame uniforms and the key light's shadow maps, and a square texture
-//! that one pass draws into and a later one samples.
+//! The pieces the render passes' bind groups and targets share: layout entries by kind, bind
+//! group entries, those that bind the frame uniforms and the key light's shadow maps, and a
+//! square texture that one pass draws into and a later one samples.
 
 use crate::shadow::ShadowMaps;
 
@@ -62,23 +62,16 @@ pub fn shadow_entries<'a>(
     shadow: &'a ShadowMaps,
 ) -> [wgpu::BindGroupEntry<'a>; 4] {
     [
-        wgpu::BindGroupEntry {
-            binding: 0,
-            resource: uniform.as_entire_binding(),
-        },
-        wgpu::BindGroupEntry {
-            binding: 1,
-            resource: wgpu::BindingResource::TextureView(&shadow.anatomy),
-        },
-        wgpu::BindGroupEntry {
-            binding: 2,
-            resource: wgpu::BindingResource::Sampler(&shadow.sampler),
-        },
-        wgpu::BindGroupEntry {
-            binding: 4,
-            resource: wgpu::BindingResource::TextureView(&shadow.skin),
-        },
+        entry(0, uniform.as_entire_binding()),
+        entry(1, wgpu::BindingResource::TextureView(&shadow.anatomy)),
+        entry(2, wgpu::BindingResource::Sampler(&shadow.sampler)),
+        entry(4, wgpu::BindingResource::TextureView(&shadow.skin)),
     ]
+}
+
+/// A bind group entry: `resource` at `binding`.
+pub fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry { binding, resource }
 }
 
 /// A `size` x `size` texture of `format` that a pass draws into and later passes sample.

@@ -11,7 +11,7 @@ use hand_model::pose::RigidTransform;
 use wgpu::util::DeviceExt;
 
 use crate::bindings::{
-    sampler_entry, shadow_entries, shadow_layout_entries, texture_entry, uniform_entry,
+    entry, sampler_entry, shadow_entries, shadow_layout_entries, texture_entry, uniform_entry,
 };
 use crate::camera::Camera;
 use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
@@ -131,14 +131,14 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin == SkinMode::Translucent);
+        let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin_shadow_map());
         let constants = shader_constants(&settings);
         let floor_mask = FloorMask::new(
             device,
             &shader,
             &uniform,
             &shadow,
-            settings.floor && settings.shadows,
+            settings.floor_shadow(),
             &constants,
         );
         // The shadow passes read the uniforms; the main pass also the shadow maps.
@@ -162,14 +162,8 @@ impl Renderer {
             label: Some("shadow"),
             layout: &shadow_layout,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: uniform.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: bodies_uniform.as_entire_binding(),
-                },
+                entry(0, uniform.as_entire_binding()),
+                entry(3, bodies_uniform.as_entire_binding()),
             ],
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -178,18 +172,9 @@ impl Renderer {
             entries: &[
                 &shadow_entries(&uniform, &shadow)[..],
                 &[
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: bodies_uniform.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 5,
-                        resource: wgpu::BindingResource::TextureView(&floor_mask.view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 6,
-                        resource: wgpu::BindingResource::Sampler(&floor_mask.sampler),
-                    },
+                    entry(3, bodies_uniform.as_entire_binding()),
+                    entry(5, wgpu::BindingResource::TextureView(&floor_mask.view)),
+                    entry(6, wgpu::BindingResource::Sampler(&floor_mask.sampler)),
                 ],
             ]
             .concat(),
@@ -260,7 +245,7 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
-        let floor_buffer = (settings.floor && settings.shadows).then(|| {
+        let floor_buffer = settings.floor_shadow().then(|| {
             device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("floor tiles"),
                 size: (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
@@ -527,7 +512,7 @@ impl Renderer {
                 self.draw_skin(&mut pass, skin, &self.pipelines.skin_shadow);
             }
         }
-        if let (Some(skin), SkinMode::Translucent) = (&self.skin, self.settings.skin) {
+        if let (Some(skin), true) = (&self.skin, self.settings.skin_shadow_map()) {
             let mut pass = depth_pass(encoder, &self.shadow.skin);
             pass.set_bind_group(0, &self.shadow_bind_group, &[]);
             self.draw_skin(&mut pass, skin, &self.pipelines.skin_shadow);
@@ -643,10 +628,7 @@ fn shader_constants(settings: &RenderSettings) -> [(&'static str, f64); 3] {
     let flag = |on: bool| if on { 1.0 } else { 0.0 };
     [
         ("SHADOWS", flag(settings.shadows)),
-        (
-            "SKIN_SHADOW_MAP",
-            flag(settings.shadows && settings.skin == SkinMode::Translucent),
-        ),
+        ("SKIN_SHADOW_MAP", flag(settings.skin_shadow_map())),
         ("FLOOR_MASK_TEXELS", f64::from(FLOOR_MASK_SIZE)),
     ]
 }

@@ -63,6 +63,17 @@ impl RenderSettings {
             floor: false,
         }
     }
+
+    /// Whether a floor catches the key light's shadow.
+    pub fn floor_shadow(&self) -> bool {
+        self.floor && self.shadows
+    }
+
+    /// Whether a translucent skin casts into a shadow map of its own (so that it does not
+    /// darken the bones it shows).
+    pub fn skin_shadow_map(&self) -> bool {
+        self.shadows && self.skin == SkinMode::Translucent
+    }
 }
 
 /// An sRGB byte as a linear value.
