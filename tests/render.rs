@@ -100,6 +100,39 @@ fn a_transparent_background_has_zero_alpha_outside_the_hand() {
     assert!(solid > 1000, "the hand is opaque: {solid}");
 }
 
+/// The renderer draws only a rectangle around the hand and fills the rest of the frame with
+/// the background itself: the two must meet without a seam, so every pixel is either exactly
+/// the background or clearly not it (an edge pixel a quarter covered by the hand differs by
+/// far more than a few levels from this green).
+#[test]
+fn the_background_is_one_colour_inside_and_outside_the_drawn_rectangle() {
+    let dir = Scratch::new("render-crop");
+    let frames = render(&dir, "c", &scene("background: \"#17e05b\"\n"));
+    for frame in [&frames[0], &frames[6]] {
+        let img = open(frame);
+        let background = image::Rgba([0x17, 0xe0, 0x5b, 255]);
+        let near: Vec<_> = img
+            .enumerate_pixels()
+            .filter(|(_, _, p)| {
+                **p != background
+                    && p.0
+                        .iter()
+                        .zip(background.0)
+                        .all(|(a, b)| a.abs_diff(b) <= 3)
+            })
+            .map(|(x, y, p)| (x, y, p.0))
+            .collect();
+        assert!(
+            near.is_empty(),
+            "{}: {:?}",
+            frame.display(),
+            &near[..near.len().min(5)]
+        );
+        let exact = img.pixels().filter(|p| **p == background).count();
+        assert!(exact > (img.width() * img.height() / 2) as usize, "{exact}");
+    }
+}
+
 #[test]
 fn older_frames_past_the_clip_are_kept_and_reported() {
     let dir = Scratch::new("render-stale");

@@ -1,21 +1,24 @@
 //! The off-screen frame, top to bottom: geometry upload, the key light's shadow passes, one
-//! floor's shadow mask, one render pass into a multisampled target resolved to an sRGB
-//! texture (the anatomy, the floor, then the skin), a copy into a readback buffer, and the
-//! pixels mapped out.
+//! floor's shadow mask, one render pass over the frame's [`Crop`] into a multisampled target
+//! resolved to an sRGB texture (the anatomy, the floor, then the skin), a copy into a readback
+//! buffer, and the pixels mapped out and placed on the background.
 
 use std::borrow::Cow;
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 use hand_model::Skin;
 use hand_model::pose::RigidTransform;
+use hand_model::skin::DualQuat;
 use wgpu::util::DeviceExt;
 
 use crate::bindings::{
     entry, sampler_entry, shadow_entries, shadow_layout_entries, texture_entry, uniform_entry,
 };
 use crate::camera::Camera;
+use crate::crop::Crop;
 use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
 use crate::floor_mask::{FLOOR_MASK_SIZE, FloorMask};
+use crate::frame_targets::{COLOR_FORMAT, DEPTH_FORMAT, FrameTargets};
 use crate::geometry::{HandGeometry, Vertex};
 use crate::gpu::{Gpu, RenderError, padded_row_bytes, readback_bytes};
 use crate::pipelines::{OVER, PipelineSpec, build};
@@ -24,10 +27,6 @@ use crate::settings::{
 };
 use crate::shadow::{SHADOW_BIAS, ShadowMaps, light_view_projection};
 use crate::skin_buffers::{MAX_SKIN_BODIES, SkinBuffers, body_motions};
-
-/// The colour target format: 8-bit RGBA, sRGB-encoded, premultiplied by alpha.
-const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The uniform block `Frame` of `shaders/hand.wgsl`.
 #[repr(C)]
@@ -77,12 +76,12 @@ pub struct Renderer {
     /// The floor's tiles this frame (world positions), when there is a floor.
     floor_buffer: Option<wgpu::Buffer>,
     skin: Option<SkinBuffers>,
-    multisampled: Option<wgpu::TextureView>,
-    resolved: wgpu::Texture,
-    resolved_view: wgpu::TextureView,
-    depth: wgpu::TextureView,
+    /// The skin at rest with its influences, deformed on the CPU too for the frame's crop.
+    skin_shape: Option<Skin>,
+    /// The main pass's targets, sized to the last frame's crop.
+    targets: FrameTargets,
+    /// Room for a whole frame's rows.
     readback: wgpu::Buffer,
-    padded_row: u32,
     /// Scratch: this frame's vertices.
     vertices: Vec<Vertex>,
 }
@@ -198,46 +197,7 @@ impl Renderer {
             contents: bytemuck::cast_slice(geometry.indices()),
             usage: wgpu::BufferUsages::INDEX,
         });
-        let size = wgpu::Extent3d {
-            width: settings.width,
-            height: settings.height,
-            depth_or_array_layers: 1,
-        };
-        let target = |label: &str, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let resolved = target(
-            "resolved",
-            COLOR_FORMAT,
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let multisampled = (settings.msaa > 1).then(|| {
-            target(
-                "multisampled",
-                COLOR_FORMAT,
-                settings.msaa,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-            .create_view(&Default::default())
-        });
-        let depth = target(
-            "depth",
-            DEPTH_FORMAT,
-            settings.msaa,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        )
-        .create_view(&Default::default());
-        let padded_row = padded_row_bytes(settings.width) as u32;
+        let targets = FrameTargets::new(device, settings.width, settings.height, settings.msaa);
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: readback_bytes(settings.width, settings.height),
@@ -278,12 +238,9 @@ impl Renderer {
             index_buffer,
             floor_buffer,
             skin: skin_buffers,
-            multisampled,
-            resolved_view: resolved.create_view(&Default::default()),
-            resolved,
-            depth,
+            skin_shape: skin.cloned(),
+            targets,
             readback,
-            padded_row,
             vertices: Vec::new(),
         })
     }
@@ -430,28 +387,48 @@ impl Renderer {
                 bytemuck::cast_slice(&body_motions(bodies)),
             );
         }
-        let floor = self.floor_buffer.as_ref().map(|buffer| {
-            let floor = floor_behind(
+        let floor = self.floor_buffer.as_ref().map(|_| {
+            floor_behind(
                 camera,
                 self.rest_points.iter().copied(),
                 self.long_axis,
                 lights(camera).0,
                 self.vertices.iter().map(|v| Vec3::from(v.position)),
-            );
+            )
+        });
+        if let (Some(buffer), Some(floor)) = (&self.floor_buffer, &floor) {
             let corners: Vec<[f32; 3]> = floor.triangles.iter().map(|p| p.to_array()).collect();
             if !corners.is_empty() {
                 queue.write_buffer(buffer, 0, bytemuck::cast_slice(&corners));
             }
-            (floor.normal, floor.triangles.len() as u32)
-        });
+        }
+        let view_proj = camera.view_projection(s.width as f32 / s.height as f32);
+        let crop = Crop::around(
+            self.vertices
+                .iter()
+                .map(|v| Vec3::from(v.position))
+                .chain(
+                    self.skin_shape
+                        .iter()
+                        .flat_map(|skin| skin_positions(skin, bodies)),
+                )
+                .chain(floor.iter().flat_map(|f| f.triangles.iter().copied())),
+            view_proj,
+            s.width,
+            s.height,
+        );
+        if (crop.width, crop.height) != (self.targets.width, self.targets.height) {
+            self.targets = FrameTargets::new(&self.gpu.device, crop.width, crop.height, s.msaa);
+        }
         queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&frame_uniform(
                 camera,
+                crop.clip_from_frame(s.width, s.height) * view_proj,
                 &s,
                 s.shadows.then_some(self.light_bounds),
-                floor.map(|(normal, _)| normal),
+                floor.as_ref().map(|f| f.normal),
             )),
         );
 
@@ -464,14 +441,15 @@ impl Renderer {
         if s.shadows {
             self.shadow_passes(&mut encoder);
         }
-        let floor_vertices = floor.map_or(0, |(_, n)| n);
+        let floor_vertices = floor.map_or(0, |f| f.triangles.len() as u32);
         if floor_vertices > 0 {
             self.floor_mask.draw(&mut encoder);
         }
         self.main_pass(&mut encoder, floor_vertices);
+        let padded_row = padded_row_bytes(crop.width) as u32;
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &self.resolved,
+                texture: &self.targets.resolved,
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -480,18 +458,27 @@ impl Renderer {
                 buffer: &self.readback,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(self.padded_row),
-                    rows_per_image: Some(s.height),
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(crop.height),
                 },
             },
             wgpu::Extent3d {
-                width: s.width,
-                height: s.height,
+                width: crop.width,
+                height: crop.height,
                 depth_or_array_layers: 1,
             },
         );
         self.gpu.queue.submit([encoder.finish()]);
-        let mut pixels = self.read_back()?;
+        let pixels = self.read_back(crop.width, crop.height, padded_row)?;
+        let mut pixels = if crop.is_full(s.width, s.height) {
+            pixels
+        } else {
+            let background = match s.background {
+                Background::Color([r, g, b]) => [r, g, b, 255],
+                Background::Transparent => [0; 4],
+            };
+            crop.place(&pixels, background, s.width, s.height)
+        };
         if s.background == Background::Transparent {
             unpremultiply(&mut pixels);
         }
@@ -522,9 +509,10 @@ impl Renderer {
     /// The anatomy, an opaque skin, the floor's shadow (behind them), then a translucent skin
     /// as its far side and then its near side blended over them.
     fn main_pass(&self, encoder: &mut wgpu::CommandEncoder, floor_vertices: u32) {
-        let (view, resolve_target) = match &self.multisampled {
-            Some(ms) => (ms, Some(&self.resolved_view)),
-            None => (&self.resolved_view, None),
+        let targets = &self.targets;
+        let (view, resolve_target) = match &targets.multisampled {
+            Some(ms) => (ms, Some(&targets.resolved_view)),
+            None => (&targets.resolved_view, None),
         };
         let clear = match self.settings.background {
             Background::Color([r, g, b]) => wgpu::Color {
@@ -547,7 +535,7 @@ impl Renderer {
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &self.depth,
+                view: &targets.depth,
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(1.0),
                     store: wgpu::StoreOp::Discard,
@@ -592,10 +580,12 @@ impl Renderer {
         pass.draw_indexed(0..skin.index_count, 0, 0..1);
     }
 
-    /// Waits for the frame and copies its rows out of the readback buffer.
-    fn read_back(&self) -> Result<Vec<u8>, RenderError> {
-        let s = self.settings;
-        let slice = self.readback.slice(..);
+    /// Waits for the frame and copies its `height` rows of `width` pixels (`padded_row`
+    /// bytes apart) out of the readback buffer.
+    fn read_back(&self, width: u32, height: u32, padded_row: u32) -> Result<Vec<u8>, RenderError> {
+        let slice = self
+            .readback
+            .slice(..u64::from(padded_row) * u64::from(height));
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = sender.send(r);
@@ -609,18 +599,32 @@ impl Renderer {
             .recv()
             .map_err(|_| RenderError::Gpu("the readback was never answered".into()))?
             .map_err(RenderError::Map)?;
-        let row = (s.width * 4) as usize;
-        let mut pixels = Vec::with_capacity(row * s.height as usize);
+        let row = (width * 4) as usize;
+        let mut pixels = Vec::with_capacity(row * height as usize);
         {
             let mapped = slice.get_mapped_range().map_err(RenderError::View)?;
-            for y in 0..s.height as usize {
-                let start = y * self.padded_row as usize;
+            for y in 0..height as usize {
+                let start = y * padded_row as usize;
                 pixels.extend_from_slice(&mapped[start..start + row]);
             }
         }
         self.readback.unmap();
         Ok(pixels)
     }
+}
+
+/// Where the skin's vertices lie with the bodies at `bodies` (motion from rest): the vertex
+/// shader's dual-quaternion skinning, on the CPU.
+fn skin_positions<'a>(
+    skin: &'a Skin,
+    bodies: &[RigidTransform],
+) -> impl Iterator<Item = Vec3> + 'a {
+    let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+    skin.mesh
+        .positions
+        .iter()
+        .zip(&skin.influences)
+        .map(move |(&p, influence)| skin.blended(&motions, influence).apply(p))
 }
 
 /// The values of the shader's pipeline constants for `settings`: what a frame draws.
@@ -667,15 +671,15 @@ fn depth_pass<'e>(
     })
 }
 
-/// The camera, the [`lights`], the skin's colour and the floor: the key light's view covers
-/// the model's rest bounds `light_bounds` when given.
+/// The camera (projecting by `view_proj`), the [`lights`], the skin's colour and the floor:
+/// the key light's view covers the model's rest bounds `light_bounds` when given.
 fn frame_uniform(
     camera: &Camera,
+    view_proj: Mat4,
     settings: &RenderSettings,
     light_bounds: Option<(Vec3, Vec3)>,
     floor_normal: Option<Vec3>,
 ) -> FrameUniform {
-    let aspect = settings.width as f32 / settings.height as f32;
     let (key, fill) = lights(camera);
     let [r, g, b] = settings.skin_color.map(srgb_to_linear);
     let opacity = match settings.skin {
@@ -683,7 +687,7 @@ fn frame_uniform(
         _ => 1.0,
     };
     FrameUniform {
-        view_proj: camera.view_projection(aspect).to_cols_array_2d(),
+        view_proj: view_proj.to_cols_array_2d(),
         light_view_proj: light_bounds
             .map_or(glam::Mat4::IDENTITY, |b| light_view_projection(key, b))
             .to_cols_array_2d(),
