@@ -418,6 +418,8 @@ struct FrameSink {
     size: (u32, u32),
     cameras: CameraTrack,
     writer: FrameWriter,
+    /// The frame the renderer is drawing: its index and file.
+    drawing: Option<(usize, PathBuf)>,
     dir: PathBuf,
     pattern: FramePattern,
     /// What draws this clip.
@@ -536,6 +538,7 @@ impl FrameSink {
             size: (s.width, s.height),
             cameras: scene.render.camera_track(&framing),
             writer: FrameWriter::new(s.width, s.height),
+            drawing: None,
             dir: dir.to_path_buf(),
             pattern,
             identity,
@@ -572,20 +575,38 @@ impl FrameSink {
         }
         let camera = self.cameras.at(snapshot.time);
         let colors = self.painter.colors(snapshot);
-        let mut pixels = self
+        let drawn = self
             .renderer
-            .render(&snapshot.bodies, &colors, &camera)
+            .submit(&snapshot.bodies, &colors, &camera)
             .with_context(|| format!("drawing frame {frame}"))?;
+        let earlier = self.drawing.replace((frame, self.dir.join(name)));
+        self.write(earlier, drawn)
+    }
+
+    /// Queues the frame `drawn` of `drawing` (index and file) for writing, with the legend.
+    fn write(&mut self, drawing: Option<(usize, PathBuf)>, drawn: Option<Vec<u8>>) -> Result<()> {
+        let (Some((frame, path)), Some(mut pixels)) = (drawing, drawn) else {
+            return Ok(());
+        };
         if let Some(legend) = &self.legend {
             legend.overlay(&mut pixels, self.size.0, self.size.1);
         }
-        self.writer.write(frame, self.dir.join(name), pixels)
+        self.writer.write(frame, path, pixels)
     }
 
     /// Waits for the frames in flight, then writes the manifest of every frame on disk;
     /// returns the seconds spent encoding.
     fn close(&mut self) -> Result<f64> {
+        let drawing = self.drawing.take();
+        let last = drawing.as_ref().map_or(0, |d| d.0);
+        // The frames already queued are written even when the last one failed.
+        let queued = self
+            .renderer
+            .finish()
+            .with_context(|| format!("drawing frame {last}"))
+            .and_then(|drawn| self.write(drawing, drawn));
         let written = self.writer.finish()?;
+        queued?;
         for (frame, sha256) in written.hashes {
             let file = self.pattern.name(frame);
             self.entries.insert(frame, FrameEntry { file, sha256 });

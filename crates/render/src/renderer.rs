@@ -2,6 +2,10 @@
 //! floor's shadow mask, one render pass over the frame's [`Crop`] into a multisampled target
 //! resolved to an sRGB texture (the anatomy, the floor, then the skin), a copy into a readback
 //! buffer, and the pixels mapped out and placed on the background.
+//!
+//! One frame is in flight at a time: [`Renderer::submit`] queues a frame and hands back the
+//! one before it, so the CPU's work on a frame (the simulation, the geometry) overlaps the
+//! adapter's drawing of the last; two readback buffers take turns.
 
 use std::borrow::Cow;
 
@@ -52,6 +56,17 @@ struct Pipelines {
     floor: wgpu::RenderPipeline,
 }
 
+/// A frame submitted to the queue: what reading it back needs.
+struct InFlight {
+    submission: wgpu::SubmissionIndex,
+    /// Which of the readback buffers it is copied into.
+    readback: usize,
+    crop: Crop,
+    padded_row: u32,
+    /// Answers when the readback buffer is mapped.
+    mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
 /// A renderer for one model at one image size.
 pub struct Renderer {
     gpu: Gpu,
@@ -80,8 +95,10 @@ pub struct Renderer {
     skin_shape: Option<Skin>,
     /// The main pass's targets, sized to the last frame's crop.
     targets: FrameTargets,
-    /// Room for a whole frame's rows.
-    readback: wgpu::Buffer,
+    /// Two buffers, each with room for a whole frame's rows, used in turn.
+    readbacks: [wgpu::Buffer; 2],
+    /// The frame submitted and not yet read back.
+    in_flight: Option<InFlight>,
     /// Scratch: this frame's vertices.
     vertices: Vec<Vertex>,
 }
@@ -198,11 +215,13 @@ impl Renderer {
             usage: wgpu::BufferUsages::INDEX,
         });
         let targets = FrameTargets::new(device, settings.width, settings.height, settings.msaa);
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: readback_bytes(settings.width, settings.height),
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
+        let readbacks = ["readback 0", "readback 1"].map(|label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: readback_bytes(settings.width, settings.height),
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
         });
         let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
         let floor_buffer = settings.floor_shadow().then(|| {
@@ -240,7 +259,8 @@ impl Renderer {
             skin: skin_buffers,
             skin_shape: skin.cloned(),
             targets,
-            readback,
+            readbacks,
+            in_flight: None,
             vertices: Vec::new(),
         })
     }
@@ -367,15 +387,15 @@ impl Renderer {
         }
     }
 
-    /// Draws the hand with bodies at `bodies` (motion from rest), muscles in `colors` (linear RGB),
-    /// seen by `camera`, and returns the image as tightly packed RGBA8 rows, top row first
-    /// (straight alpha).
-    pub fn render(
+    /// Queues a frame of the hand with bodies at `bodies` (motion from rest), muscles in
+    /// `colors` (linear RGB), seen by `camera`; returns the frame queued before it, once drawn
+    /// (see [`Renderer::finish`]).
+    pub fn submit(
         &mut self,
         bodies: &[RigidTransform],
         colors: &[[f32; 3]],
         camera: &Camera,
-    ) -> Result<Vec<u8>, RenderError> {
+    ) -> Result<Option<Vec<u8>>, RenderError> {
         let s = self.settings;
         self.geometry.fill(bodies, colors, &mut self.vertices);
         let queue = &self.gpu.queue;
@@ -446,6 +466,7 @@ impl Renderer {
             self.floor_mask.draw(&mut encoder);
         }
         self.main_pass(&mut encoder, floor_vertices);
+        let readback = self.in_flight.as_ref().map_or(0, |f| 1 - f.readback);
         let padded_row = padded_row_bytes(crop.width) as u32;
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -455,7 +476,7 @@ impl Renderer {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
+                buffer: &self.readbacks[readback],
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded_row),
@@ -468,8 +489,32 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-        self.gpu.queue.submit([encoder.finish()]);
-        let pixels = self.read_back(crop.width, crop.height, padded_row)?;
+        let submission = self.gpu.queue.submit([encoder.finish()]);
+        let (sender, mapped) = std::sync::mpsc::channel();
+        self.readbacks[readback]
+            .slice(..u64::from(padded_row) * u64::from(crop.height))
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = sender.send(r);
+            });
+        let earlier = self.finish();
+        self.in_flight = Some(InFlight {
+            submission,
+            readback,
+            crop,
+            padded_row,
+            mapped,
+        });
+        earlier
+    }
+
+    /// Waits for the frame in flight, if any, and returns it as tightly packed RGBA8 rows, top
+    /// row first (straight alpha).
+    pub fn finish(&mut self) -> Result<Option<Vec<u8>>, RenderError> {
+        let Some(frame) = self.in_flight.take() else {
+            return Ok(None);
+        };
+        let s = self.settings;
+        let (crop, pixels) = self.read_back(frame)?;
         let mut pixels = if crop.is_full(s.width, s.height) {
             pixels
         } else {
@@ -482,7 +527,7 @@ impl Renderer {
         if s.background == Background::Transparent {
             unpremultiply(&mut pixels);
         }
-        Ok(pixels)
+        Ok(Some(pixels))
     }
 
     /// The key light's depth: the anatomy (with an opaque skin) into one map, a translucent
@@ -580,22 +625,27 @@ impl Renderer {
         pass.draw_indexed(0..skin.index_count, 0, 0..1);
     }
 
-    /// Waits for the frame and copies its `height` rows of `width` pixels (`padded_row`
-    /// bytes apart) out of the readback buffer.
-    fn read_back(&self, width: u32, height: u32, padded_row: u32) -> Result<Vec<u8>, RenderError> {
-        let slice = self
-            .readback
-            .slice(..u64::from(padded_row) * u64::from(height));
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = sender.send(r);
-        });
+    /// Waits for `frame` and copies its crop's rows out of its readback buffer.
+    fn read_back(&self, frame: InFlight) -> Result<(Crop, Vec<u8>), RenderError> {
+        let InFlight {
+            submission,
+            readback,
+            crop,
+            padded_row,
+            mapped,
+        } = frame;
+        let (width, height) = (crop.width, crop.height);
+        let buffer = &self.readbacks[readback];
+        let slice = buffer.slice(..u64::from(padded_row) * u64::from(height));
         self.gpu
             .device
-            .poll(wgpu::PollType::wait_indefinitely())
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(submission),
+                timeout: None,
+            })
             .map_err(RenderError::Poll)?;
         self.gpu.check()?;
-        receiver
+        mapped
             .recv()
             .map_err(|_| RenderError::Gpu("the readback was never answered".into()))?
             .map_err(RenderError::Map)?;
@@ -608,8 +658,8 @@ impl Renderer {
                 pixels.extend_from_slice(&mapped[start..start + row]);
             }
         }
-        self.readback.unmap();
-        Ok(pixels)
+        buffer.unmap();
+        Ok((crop, pixels))
     }
 }
 
