@@ -227,8 +227,8 @@ impl HandGeometry {
 }
 
 /// Multiplies each of `bones`' ambient factors by what `tubes` leave it, the vertices split
-/// between the cores: the renderer's own threads wait for this frame's vertices, so the cores
-/// are free (2 ms on two cores for the shipped hand, 4 ms on one).
+/// between the cores (2 ms on two cores for the shipped hand, 4 ms on one; the renderer's own
+/// threads may be drawing the frame before meanwhile, which this shares the cores with).
 fn shade_in_parallel(tubes: &TubeOcclusion, bones: &mut [Vertex]) {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
     // Small chunks dealt out in turn: the tubes crowd round some bones (the forearm's).
