@@ -407,7 +407,7 @@ impl Renderer {
                 bytemuck::cast_slice(&body_motions(bodies)),
             );
         }
-        let floor = self.floor_buffer.as_ref().map(|_| {
+        let floor = self.floor_buffer.is_some().then(|| {
             floor_behind(
                 camera,
                 self.rest_points.iter().copied(),
@@ -514,15 +514,12 @@ impl Renderer {
             return Ok(None);
         };
         let s = self.settings;
-        let (crop, pixels) = self.read_back(frame)?;
+        let pixels = self.read_back(&frame)?;
+        let crop = frame.crop;
         let mut pixels = if crop.is_full(s.width, s.height) {
             pixels
         } else {
-            let background = match s.background {
-                Background::Color([r, g, b]) => [r, g, b, 255],
-                Background::Transparent => [0; 4],
-            };
-            crop.place(&pixels, background, s.width, s.height)
+            crop.place(&pixels, s.background.pixel(), s.width, s.height)
         };
         if s.background == Background::Transparent {
             unpremultiply(&mut pixels);
@@ -626,26 +623,20 @@ impl Renderer {
     }
 
     /// Waits for `frame` and copies its crop's rows out of its readback buffer.
-    fn read_back(&self, frame: InFlight) -> Result<(Crop, Vec<u8>), RenderError> {
-        let InFlight {
-            submission,
-            readback,
-            crop,
-            padded_row,
-            mapped,
-        } = frame;
-        let (width, height) = (crop.width, crop.height);
-        let buffer = &self.readbacks[readback];
+    fn read_back(&self, frame: &InFlight) -> Result<Vec<u8>, RenderError> {
+        let (width, height, padded_row) = (frame.crop.width, frame.crop.height, frame.padded_row);
+        let buffer = &self.readbacks[frame.readback];
         let slice = buffer.slice(..u64::from(padded_row) * u64::from(height));
         self.gpu
             .device
             .poll(wgpu::PollType::Wait {
-                submission_index: Some(submission),
+                submission_index: Some(frame.submission.clone()),
                 timeout: None,
             })
             .map_err(RenderError::Poll)?;
         self.gpu.check()?;
-        mapped
+        frame
+            .mapped
             .recv()
             .map_err(|_| RenderError::Gpu("the readback was never answered".into()))?
             .map_err(RenderError::Map)?;
@@ -659,7 +650,7 @@ impl Renderer {
             }
         }
         buffer.unmap();
-        Ok((crop, pixels))
+        Ok(pixels)
     }
 }
 

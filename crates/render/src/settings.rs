@@ -9,6 +9,17 @@ pub enum Background {
     Transparent,
 }
 
+impl Background {
+    /// The background as one pixel of the frame: RGBA8, sRGB colour, premultiplied by alpha
+    /// (what the main pass's clear leaves in the colour target).
+    pub fn pixel(self) -> [u8; 4] {
+        match self {
+            Self::Color([r, g, b]) => [r, g, b, 255],
+            Self::Transparent => [0; 4],
+        }
+    }
+}
+
 /// How the skin is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SkinMode {
