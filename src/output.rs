@@ -59,6 +59,42 @@ fn resolve_symlinks(path: &Path) -> Result<PathBuf> {
     )
 }
 
+/// Fails, naming `flag`, unless `path` can be written as a file: it is not a directory and
+/// the directory it goes into exists. Checked before any work, so a long render does not end
+/// in a file it cannot write.
+pub fn check_destination(flag: &str, path: &Path) -> Result<()> {
+    let resolved = resolve_symlinks(path)?;
+    if resolved.is_dir() {
+        bail!(
+            "{flag} {}: that is a directory; give a file name",
+            path.display()
+        );
+    }
+    let parent = resolved
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        bail!(
+            "{flag} {}: {} is not a directory; create it first or give another path",
+            path.display(),
+            parent.display()
+        );
+    }
+    Ok(())
+}
+
+/// Fails unless `dir`, where frames go (`-o`), is a directory or does not exist yet.
+pub fn check_frames_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!(
+            "-o {}: that is a file; frames go into a directory",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 impl OutputFile {
     /// Starts writing `target`: through `target.partial` for a regular or new file,
     /// directly into anything else.

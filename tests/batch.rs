@@ -108,6 +108,27 @@ fn two_scenes_with_one_name_are_an_error_before_any_work() {
     );
 }
 
+#[test]
+fn a_batch_refuses_options_that_name_one_file() {
+    let dir = Scratch::new("batch-one-file");
+    let a = dir.file("a.yaml", SCENE);
+    let b = dir.file("b.yaml", SCENE);
+    let out = dir.path("out");
+    for flag in ["--gltf", "--bvh", "--telemetry"] {
+        let file = dir.path("clip.out");
+        let run = hand_render(&[&a, &b, Path::new("-o"), &out, Path::new(flag), &file]);
+        let err = stderr(&run);
+        assert_eq!(run.status.code(), Some(2), "{flag}: {err}");
+        assert!(
+            err.contains(&format!(
+                "{flag} names one file, and a batch has several scenes"
+            )),
+            "{flag}: {err}"
+        );
+        assert!(!out.exists() && !file.exists(), "{flag}: {err}");
+    }
+}
+
 /// Every scene in `scenes/` says what it shows and renders (here at 64x36, as one batch), so
 /// none can rot; the library covers the thesis's figures and the gestures people ask for.
 #[test]

@@ -174,6 +174,47 @@ fn a_frame_too_large_for_the_adapter_names_the_largest_that_fits() {
     assert!(!frames.exists());
 }
 
+#[test]
+fn output_paths_that_cannot_be_written_are_rejected_before_any_work() {
+    let dir = Scratch::new("destinations");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 0.25\nfps: 8\nresolution: [64, 36]\n",
+    );
+    let a_file = dir.file("a_file", "kept");
+    let frames = dir.path("frames");
+    let missing = dir.path("missing/clip.glb");
+    let under_a_file = a_file.join("clip.bvh");
+    let cases: [(&[&Path], &str); 4] = [
+        (
+            &[Path::new("--gltf"), &missing],
+            "missing is not a directory; create it first",
+        ),
+        (
+            &[Path::new("--bvh"), &under_a_file],
+            "a_file is not a directory",
+        ),
+        (
+            &[Path::new("--telemetry"), &dir.0],
+            "that is a directory; give a file name",
+        ),
+        (&[], "that is a file; frames go into a directory"),
+    ];
+    for (flags, expected) in cases {
+        let out_dir = if flags.is_empty() { &a_file } else { &frames };
+        let mut args = vec![scene.as_path(), Path::new("-o"), out_dir];
+        args.extend_from_slice(flags);
+        let out = hand_render(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}: {err}");
+        assert!(err.contains(expected), "{flags:?}: {err}");
+        // Refused up front: no frame drawn, no adapter even opened.
+        assert!(!frames.exists(), "{flags:?}: {err}");
+        assert!(!err.contains("adapter:"), "{flags:?}: {err}");
+    }
+    assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "kept");
+}
+
 /// Simulates `scene` with its telemetry written to `target`.
 fn telemetry_to(scene: &Path, target: &Path) -> std::process::Output {
     hand_render(&[

@@ -105,9 +105,14 @@ pub fn run(
     stop: &StopRequest,
 ) -> Result<std::process::ExitCode> {
     let scenes = collect(&args.scenes)?;
-    if args.telemetry.is_some() {
+    let one_file = [
+        ("--telemetry", args.telemetry.is_some()),
+        ("--gltf", args.gltf.is_some()),
+        ("--bvh", args.bvh.is_some()),
+    ];
+    if let Some((flag, _)) = one_file.iter().find(|(_, given)| *given) {
         bail!(
-            "--telemetry names one file, and a batch has several scenes: each writes its own with --no-render or one scene at a time"
+            "{flag} names one file, and a batch has several scenes: run the scenes one at a time for it"
         );
     }
     let out = match (&args.output, args.no_render) {
@@ -117,6 +122,9 @@ pub fn run(
             "say where the batch's frames go with -o DIR (one directory per scene inside it), or pass --no-render"
         ),
     };
+    if let Some(dir) = out {
+        crate::output::check_frames_dir(dir)?;
+    }
     let jobs = args
         .jobs
         .map_or_else(default_jobs, usize::from)

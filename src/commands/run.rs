@@ -111,12 +111,25 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
     if args.scenes.len() > 1 || args.scenes[0].is_dir() {
         return crate::commands::batch::run(args, &model, &model_sha256, &stop);
     }
+    let files = [
+        ("--telemetry", &args.telemetry),
+        ("--gltf", &args.gltf),
+        ("--bvh", &args.bvh),
+    ];
+    for (flag, path) in files {
+        if let Some(path) = path {
+            crate::output::check_destination(flag, path)?;
+        }
+    }
     let scene_path = &args.scenes[0];
     let frames_dir = match (&args.output, args.no_render) {
         (_, true) => None,
         (Some(dir), false) => Some(dir.as_path()),
         (None, false) => bail!("say where the frames go with -o DIR, or pass --no-render"),
     };
+    if let Some(dir) = frames_dir {
+        crate::output::check_frames_dir(dir)?;
+    }
     let job = SceneJob {
         scene: scene_path,
         frames_dir,
