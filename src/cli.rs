@@ -51,8 +51,8 @@ pub struct RunArgs {
     /// Render at this size instead of the scene's `resolution` (previews, tests): `WxH`.
     #[arg(long, value_name = "WxH", value_parser = resolution)]
     pub resolution: Option<[u32; 2]>,
-    /// Leave frames already on disk (from the same clip, as manifest.json says) and render
-    /// the rest: an interrupted render resumes.
+    /// Leave frames already on disk (from the same clip, as manifest.json says, and whole:
+    /// their SHA-256 as listed there) and render the rest: an interrupted render resumes.
     #[arg(long)]
     pub skip_existing: bool,
     /// Simulate only; write no frames.

@@ -182,16 +182,55 @@ fn skip_existing_resumes_a_killed_render_to_the_same_frames() {
         "{} frames",
         before.len()
     );
+    let log = resume(&scene, &resumed, &whole);
+    assert!(log.contains("already on disk were left"), "{log}");
+}
+
+/// Resumes the render of `scene` into `dir` with `--skip-existing`, checks that it ends as the
+/// uninterrupted render in `whole` (frames byte for byte, manifest), and returns its log.
+fn resume(scene: &Path, dir: &Path, whole: &Path) -> String {
     let out = hand_render_ok(&args(&[
         scene.to_str().unwrap(),
         "-o",
-        resumed.to_str().unwrap(),
+        dir.to_str().unwrap(),
         "--skip-existing",
     ]));
-    let log = stderr(&out);
-    assert!(log.contains("already on disk were left"), "{log}");
-    assert_eq!(pngs(&resumed), pngs(&whole), "byte for byte");
-    assert_eq!(manifest(&resumed)["frames"], manifest(&whole)["frames"]);
+    assert_eq!(pngs(dir), pngs(whole), "byte for byte");
+    assert_eq!(manifest(dir)["frames"], manifest(whole)["frames"]);
+    stderr(&out)
+}
+
+#[test]
+fn skip_existing_draws_damaged_frames_again() {
+    let dir = Scratch::new("farm-damaged");
+    let scene = dir.file("clip.yaml", SCENE);
+    let (whole, damaged) = (dir.path("whole"), dir.path("damaged"));
+    assert!(render(&scene, &whole, &[]).status.success());
+    assert!(render(&scene, &damaged, &[]).status.success());
+    // Cut short and overwritten frames the manifest lists; a cut frame it does not list (as
+    // a killed run leaves one written after the manifest's last update); a frame it does not
+    // list that is whole.
+    let frame = |k: usize| damaged.join(format!("frame_{k:04}.png"));
+    let bytes = std::fs::read(frame(3)).unwrap();
+    std::fs::write(frame(3), &bytes[..bytes.len() / 2]).unwrap();
+    std::fs::write(frame(5), b"not a png").unwrap();
+    let bytes = std::fs::read(frame(7)).unwrap();
+    std::fs::write(frame(7), &bytes[..bytes.len() - 12]).unwrap();
+    let mut m = manifest(&damaged);
+    let frames = m["frames"].as_object_mut().unwrap();
+    frames.remove("7");
+    frames.remove("9");
+    std::fs::write(
+        damaged.join("manifest.json"),
+        serde_json::to_string_pretty(&m).unwrap(),
+    )
+    .unwrap();
+    let log = resume(&scene, &damaged, &whole);
+    assert!(log.contains("10 frames already on disk were left"), "{log}");
+    assert!(
+        log.contains("3 frames on disk did not match manifest.json"),
+        "{log}"
+    );
 }
 
 #[test]

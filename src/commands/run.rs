@@ -351,6 +351,12 @@ pub fn execute(
                 sink.skipped
             ));
         }
+        if sink.damaged > 0 {
+            progress.note(&format!(
+                "{} frames on disk did not match manifest.json (damaged or changed since) and were drawn again",
+                sink.damaged
+            ));
+        }
     }
     if let Some(file) = telemetry {
         file.commit()?;
@@ -447,6 +453,8 @@ struct FrameSink {
     skip_existing: bool,
     /// How many were left.
     skipped: usize,
+    /// How many were on disk but damaged or changed, and so drawn again.
+    damaged: usize,
 }
 
 impl FrameSink {
@@ -561,6 +569,7 @@ impl FrameSink {
             entries,
             skip_existing: outputs.skip_existing,
             skipped: 0,
+            damaged: 0,
         };
         // Written before the first frame, so frames of a run killed outright can be resumed.
         sink.write_manifest()?;
@@ -569,22 +578,13 @@ impl FrameSink {
 
     fn draw(&mut self, frame: usize, snapshot: &PoseSnapshot) -> Result<()> {
         let name = self.pattern.name(frame);
-        if self.skip_existing && self.dir.join(&name).is_file() {
-            // Ours (the manifest matched) and complete (frames are renamed into place whole);
-            // a frame a killed run wrote after its last manifest update is hashed now.
-            if !self.entries.contains_key(&frame) {
-                let bytes = std::fs::read(self.dir.join(&name))
-                    .with_context(|| format!("cannot read {}", self.dir.join(&name).display()))?;
-                self.entries.insert(
-                    frame,
-                    FrameEntry {
-                        file: name,
-                        sha256: sha256_hex(&bytes),
-                    },
-                );
+        let path = self.dir.join(&name);
+        if self.skip_existing && path.is_file() {
+            if self.intact_on_disk(frame, &name, &path)? {
+                self.skipped += 1;
+                return Ok(());
             }
-            self.skipped += 1;
-            return Ok(());
+            self.damaged += 1;
         }
         let camera = self.cameras.at(snapshot.time);
         let colors = self.painter.colors(snapshot);
@@ -594,6 +594,26 @@ impl FrameSink {
             .with_context(|| format!("drawing frame {frame}"))?;
         let earlier = self.drawing.replace((frame, self.dir.join(name)));
         self.write(earlier, drawn)
+    }
+
+    /// Whether the file of `frame` at `path` (named `name`) is that frame whole: the bytes the
+    /// manifest lists (by SHA-256), or, for a frame a killed run wrote after the manifest's
+    /// last update, a PNG of the clip's size that decodes to the end (then listed now). A
+    /// file damaged or changed on disk since is drawn again.
+    fn intact_on_disk(&mut self, frame: usize, name: &str, path: &Path) -> Result<bool> {
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let sha256 = sha256_hex(&bytes);
+        if let Some(listed) = self.entries.get(&frame) {
+            return Ok(listed.sha256 == sha256);
+        }
+        let whole = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+            .is_ok_and(|png| (png.width(), png.height()) == self.size);
+        if whole {
+            let file = name.to_owned();
+            self.entries.insert(frame, FrameEntry { file, sha256 });
+        }
+        Ok(whole)
     }
 
     /// Queues the frame `drawn` of `drawing` (index and file) for writing, with the legend.
