@@ -201,16 +201,18 @@ fn anatomy_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
 }
 
 // The key light's visibility for the skin: everything casts, a translucent skin as fully as
-// an opaque one; one tap per map.
+// an opaque one. An opaque skin is the whole picture, so it reads the anatomy's map (which
+// holds the skin too) with the four-tap filter: with one tap, a finger's shadow on the palm
+// showed stair steps at 960x540 (four cost 4 % of a 1280x720 frame). Through a translucent
+// skin the anatomy shows, so one tap per map suffices there.
 fn full_visibility(world: vec3<f32>, n: vec3<f32>) -> f32 {
     if (!SHADOWS) {
         return 1.0;
     }
-    var v = visibility_tap(shadow_map, world, n);
-    if (SKIN_SHADOW_MAP) {
-        v = min(v, visibility_tap(skin_shadow_map, world, n));
+    if (!SKIN_SHADOW_MAP) {
+        return visibility_in(shadow_map, world, n);
     }
-    return v;
+    return min(visibility_tap(shadow_map, world, n), visibility_tap(skin_shadow_map, world, n));
 }
 
 // x^(2^doublings) by repeated squaring: a Blinn-Phong lobe without pow's exp2(log2) (the
