@@ -22,9 +22,44 @@ pub const CAPTURE_RANGE_TOLERANCE_DEG: f32 = 2.0;
 pub struct PoseKey {
     t: Spanned<f64>,
     #[serde(default)]
-    pose: Option<Spanned<String>>,
+    pose: Option<Spanned<PoseName>>,
     #[serde(default)]
     joints: Option<JointAngles>,
+}
+
+/// A keyframe's `pose`: the name of a pose. Joint angles written there instead are refused
+/// with a pointer to `joints`, where they go.
+#[derive(Debug)]
+struct PoseName(String);
+
+impl<'de> Deserialize<'de> for PoseName {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Name;
+        impl<'de> serde::de::Visitor<'de> for Name {
+            type Value = PoseName;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("the name of a pose (joint angles go under `joints:`)")
+            }
+            fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<PoseName, E> {
+                Ok(PoseName(name.to_owned()))
+            }
+            // A plain scalar is a name whatever YAML reads it as (the lookup says if it is
+            // unknown).
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<PoseName, E> {
+                Ok(PoseName(v.to_string()))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<PoseName, E> {
+                Ok(PoseName(v.to_string()))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<PoseName, E> {
+                Ok(PoseName(v.to_string()))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<PoseName, E> {
+                Ok(PoseName(v.to_string()))
+            }
+        }
+        deserializer.deserialize_any(Name)
+    }
 }
 
 /// The pose keys of a scene file, as written.
@@ -119,15 +154,15 @@ fn keyframed(
         }
         previous = Some(t);
         if let Some(name) = &key.pose {
-            let pose = library.get(&name.value).ok_or_else(|| {
+            let pose = library.get(&name.value.0).ok_or_else(|| {
                 InputError::new(
                     file,
                     SourcePos::of(name),
                     format!("{field}.pose"),
                     format!(
                         "unknown pose `{}`{}; `hand-render poses` lists them",
-                        quote(&name.value),
-                        suggestion(&name.value, library.names())
+                        quote(&name.value.0),
+                        suggestion(&name.value.0, library.names())
                     ),
                 )
                 .kind(InputErrorKind::UnknownName)
@@ -137,7 +172,7 @@ fn keyframed(
                     file,
                     SourcePos::of(name),
                     format!("{field}.pose"),
-                    format!("pose `{}` does not fit this model: {why}", name.value),
+                    format!("pose `{}` does not fit this model: {why}", name.value.0),
                 )
                 .kind(InputErrorKind::Invalid)
             })?;

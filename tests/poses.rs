@@ -186,6 +186,18 @@ fn bad_pose_keys_are_named() {
         "duration: 1\nposes: [{t: 0, pose: fist}]\nposes_from: x.csv\n",
     );
     assert!(err.contains("not both"), "{err}");
+    // Joint angles written under `pose` point to `joints`.
+    let err = rejected(
+        &dir,
+        "duration: 1\nposes:\n  - { t: 0, pose: { index.mcp: 40 } }\n",
+    );
+    assert!(
+        err.contains("scene.yaml:3:")
+            && err.contains(
+                "found a mapping, expected the name of a pose (joint angles go under `joints:`)"
+            ),
+        "{err}"
+    );
 }
 
 #[test]

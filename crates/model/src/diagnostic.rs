@@ -295,7 +295,7 @@ fn explain(
             none(),
             format!(
                 "found {}, expected {}",
-                quote(unexpected),
+                plain_found(unexpected),
                 plain_expected(expected)
             ),
         ),
@@ -371,6 +371,15 @@ fn describe_type(ty: &str) -> &'static str {
         "bool" => "true or false",
         "char" => "a single character",
         _ => "a valid value here",
+    }
+}
+
+/// serde's description of what it found, in plain words.
+fn plain_found(unexpected: &str) -> String {
+    match unexpected {
+        "map" => "a mapping".into(),
+        "sequence" => "a list".into(),
+        u => quote(u),
     }
 }
 
