@@ -90,6 +90,41 @@ fn a_bad_model_file_names_file_line_and_field() {
 }
 
 #[test]
+fn mesh_files_that_are_not_meshes_are_rejected_at_once() {
+    let dir = std::env::temp_dir().join(format!("hand-render-bad-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("folder")).unwrap();
+    std::fs::write(dir.join("binary.obj"), [0xff, 0xfe, 0x00, 0x9c]).unwrap();
+    std::fs::write(dir.join("empty.obj"), "# no faces\nv 0 0 0\n").unwrap();
+    let cases = [
+        // A device would never end: refused before reading.
+        (
+            "/dev/zero",
+            "cannot read mesh /dev/zero of bone `lsul018`: it is not a regular file",
+        ),
+        ("folder", "it is not a regular file"),
+        ("binary.obj", "it is not OBJ text"),
+        // The reason once, not twice.
+        ("empty.obj", "(empty.obj): the OBJ file has no triangles\n"),
+    ];
+    for (mesh, expected) in cases {
+        let text = hand_model::default_model_yaml().replacen(
+            "mesh: ../bones/lsul018.obj",
+            &format!("mesh: {mesh}"),
+            1,
+        );
+        std::fs::write(dir.join("model.yaml"), text).unwrap();
+        let out = hand_render(&["model", "--model", dir.join("model.yaml").to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{mesh}: {err}");
+        assert!(
+            err.contains("bones[15].mesh") && err.contains(expected),
+            "{mesh}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
 fn a_mesh_that_encloses_no_volume_is_rejected() {
     let dir = std::env::temp_dir().join(format!("hand-render-flat-mesh-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

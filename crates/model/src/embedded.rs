@@ -60,19 +60,18 @@ fn read_mesh(
 ) -> Result<Mesh, InputError> {
     let base = model.source.parent().unwrap_or(Path::new("."));
     let on_disk = base.join(path);
-    let text = match std::fs::read_to_string(&on_disk) {
-        Ok(text) => text,
-        Err(e) => match embedded {
-            Some(text) => text.to_string(),
-            None => {
-                return Err(InputError::new(
-                    &model.source,
-                    SourcePos::default(),
-                    field,
-                    format!("cannot read mesh {} of {what}: {e}", on_disk.display()),
-                ));
-            }
-        },
+    let text = match (read_mesh_file(&on_disk), embedded) {
+        (Ok(text), _) => text,
+        (Err(e), Some(text)) if e.kind() == std::io::ErrorKind::NotFound => text.to_string(),
+        (Err(e), _) => {
+            return Err(InputError::new(
+                &model.source,
+                SourcePos::default(),
+                field,
+                format!("cannot read mesh {} of {what}: {e}", on_disk.display()),
+            )
+            .kind(InputErrorKind::Io));
+        }
     };
     let invalid = |message: String| {
         InputError::new(
@@ -82,8 +81,16 @@ fn read_mesh(
             format!("mesh of {what} ({path}): {message}"),
         )
     };
-    let mesh =
-        Mesh::from_obj(&mut text.as_bytes()).map_err(|e| invalid(e.to_string()).caused_by(e))?;
+    // The reason is the cause, which error chains print after the message.
+    let mesh = Mesh::from_obj(&mut text.as_bytes()).map_err(|e| {
+        InputError::new(
+            &model.source,
+            SourcePos::default(),
+            field,
+            format!("mesh of {what} ({path})"),
+        )
+        .caused_by(e)
+    })?;
     // Masses come from the enclosed volume, so the mesh must enclose one.
     let volume = mesh.solid_properties().volume;
     if !mesh.positions.iter().all(|p| within_bounds(*p)) {
@@ -98,6 +105,29 @@ fn read_mesh(
         ));
     }
     Ok(mesh)
+}
+
+/// The largest mesh file read (bytes): the shipped bones are 40-140 KB and the skin 1.2 MB, so
+/// a file this large is the wrong one, and reading stops here.
+pub const MAX_MESH_BYTES: u64 = 64 * 1024 * 1024;
+
+/// The text of the OBJ file at `path`: a regular file of at most [`MAX_MESH_BYTES`] (a device
+/// such as `/dev/zero` would never end), in UTF-8.
+fn read_mesh_file(path: &Path) -> std::io::Result<String> {
+    use std::io::{Error, ErrorKind, Read};
+    let file = std::fs::File::open(path)?;
+    if !file.metadata()?.is_file() {
+        return Err(Error::other("it is not a regular file"));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_MESH_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_MESH_BYTES {
+        return Err(Error::other(format!(
+            "it is larger than {} MB: is this the right file?",
+            MAX_MESH_BYTES / (1024 * 1024)
+        )));
+    }
+    String::from_utf8(bytes).map_err(|_| Error::new(ErrorKind::InvalidData, "it is not OBJ text"))
 }
 
 /// Loads every bone's mesh, in bone order.
