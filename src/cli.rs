@@ -1,6 +1,6 @@
 //! Command-line arguments.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 use clap::{Args, Parser, Subcommand};
@@ -97,6 +97,17 @@ pub struct RunArgs {
     pub adapter: Option<String>,
     #[command(flatten)]
     pub model: ModelArgs,
+}
+
+impl RunArgs {
+    /// The outputs that each name one file, with their flags: `--telemetry`, `--gltf`, `--bvh`.
+    pub fn file_outputs(&self) -> [(&'static str, Option<&Path>); 3] {
+        [
+            ("--telemetry", self.telemetry.as_deref()),
+            ("--gltf", self.gltf.as_deref()),
+            ("--bvh", self.bvh.as_deref()),
+        ]
+    }
 }
 
 /// `--preview`.

@@ -105,12 +105,7 @@ pub fn run(
     stop: &StopRequest,
 ) -> Result<std::process::ExitCode> {
     let scenes = collect(&args.scenes)?;
-    let one_file = [
-        ("--telemetry", args.telemetry.is_some()),
-        ("--gltf", args.gltf.is_some()),
-        ("--bvh", args.bvh.is_some()),
-    ];
-    if let Some((flag, _)) = one_file.iter().find(|(_, given)| *given) {
+    if let Some((flag, _)) = args.file_outputs().iter().find(|(_, path)| path.is_some()) {
         bail!(
             "{flag} names one file, and a batch has several scenes: run the scenes one at a time for it"
         );

@@ -111,12 +111,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
     if args.scenes.len() > 1 || args.scenes[0].is_dir() {
         return crate::commands::batch::run(args, &model, &model_sha256, &stop);
     }
-    let files = [
-        ("--telemetry", &args.telemetry),
-        ("--gltf", &args.gltf),
-        ("--bvh", &args.bvh),
-    ];
-    for (flag, path) in files {
+    for (flag, path) in args.file_outputs() {
         if let Some(path) = path {
             crate::output::check_destination(flag, path)?;
         }
@@ -592,7 +587,7 @@ impl FrameSink {
             .renderer
             .submit(&snapshot.bodies, &colors, &camera)
             .with_context(|| format!("drawing frame {frame}"))?;
-        let earlier = self.drawing.replace((frame, self.dir.join(name)));
+        let earlier = self.drawing.replace((frame, path));
         self.write(earlier, drawn)
     }
 

@@ -161,13 +161,10 @@ pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
 /// Reads a UTF-8 text file of at most [`MAX_INPUT_BYTES`]; `what` names it in errors
 /// ("scene file", "model file").
 pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
-    use std::io::Read;
     let file = std::fs::File::open(path).map_err(|e| InputError::unreadable(path, what, e))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| InputError::unreadable(path, what, e))?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    let Some(bytes) =
+        read_capped(file, MAX_INPUT_BYTES).map_err(|e| InputError::unreadable(path, what, e))?
+    else {
         return Err(InputError::new(
             path,
             SourcePos::default(),
@@ -178,7 +175,7 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
             ),
         )
         .kind(InputErrorKind::Limit));
-    }
+    };
     String::from_utf8(bytes).map_err(|e| {
         InputError::new(
             path,
@@ -191,6 +188,15 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
         )
         .kind(InputErrorKind::Syntax)
     })
+}
+
+/// Everything `reader` holds, if that is at most `limit` bytes (`None` if more: reading stops
+/// one byte past the limit, so a device that never ends is no trouble).
+pub fn read_capped(reader: impl std::io::Read, limit: u64) -> std::io::Result<Option<Vec<u8>>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    reader.take(limit + 1).read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= limit).then_some(bytes))
 }
 
 /// Deserializes YAML `text` read from `file`, turning syntax and type errors into an
@@ -556,6 +562,17 @@ fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_capped_read_stops_one_byte_past_the_limit() {
+        assert_eq!(
+            read_capped(&b"abcd"[..], 4).unwrap(),
+            Some(b"abcd".to_vec())
+        );
+        assert_eq!(read_capped(&b"abcde"[..], 4).unwrap(), None);
+        // An endless source is read only to the limit.
+        assert_eq!(read_capped(std::io::repeat(0), 1 << 20).unwrap(), None);
+    }
 
     #[test]
     fn suggests_near_names() {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::diagnostic::{InputError, InputErrorKind, SourcePos};
+use crate::diagnostic::{InputError, InputErrorKind, SourcePos, read_capped};
 use crate::mesh::Mesh;
 use crate::model::{MAX_COORDINATE_MM, Model, within_bounds};
 use crate::skin::Skin;
@@ -60,48 +60,32 @@ fn read_mesh(
 ) -> Result<Mesh, InputError> {
     let base = model.source.parent().unwrap_or(Path::new("."));
     let on_disk = base.join(path);
+    let error =
+        |message: String| InputError::new(&model.source, SourcePos::default(), field, message);
     let text = match (read_mesh_file(&on_disk), embedded) {
         (Ok(text), _) => text,
         (Err(e), Some(text)) if e.kind() == std::io::ErrorKind::NotFound => text.to_string(),
         (Err(e), _) => {
-            return Err(InputError::new(
-                &model.source,
-                SourcePos::default(),
-                field,
-                format!("cannot read mesh {} of {what}: {e}", on_disk.display()),
-            )
-            .kind(InputErrorKind::Io));
+            let message = format!("cannot read mesh {} of {what}: {e}", on_disk.display());
+            return Err(error(message).kind(InputErrorKind::Io));
         }
     };
-    let invalid = |message: String| {
-        InputError::new(
-            &model.source,
-            SourcePos::default(),
-            field,
-            format!("mesh of {what} ({path}): {message}"),
-        )
-    };
+    let mesh_of = format!("mesh of {what} ({path})");
+    let invalid = |message: &str| error(format!("{mesh_of}: {message}"));
     // The reason is the cause, which error chains print after the message.
-    let mesh = Mesh::from_obj(&mut text.as_bytes()).map_err(|e| {
-        InputError::new(
-            &model.source,
-            SourcePos::default(),
-            field,
-            format!("mesh of {what} ({path})"),
-        )
-        .caused_by(e)
-    })?;
+    let mesh =
+        Mesh::from_obj(&mut text.as_bytes()).map_err(|e| error(mesh_of.clone()).caused_by(e))?;
     // Masses come from the enclosed volume, so the mesh must enclose one.
     let volume = mesh.solid_properties().volume;
     if !mesh.positions.iter().all(|p| within_bounds(*p)) {
-        return Err(invalid(format!(
+        return Err(invalid(&format!(
             "every vertex must be finite and within ±{MAX_COORDINATE_MM} mm"
         ))
         .kind(InputErrorKind::OutOfRange));
     }
     if !(volume.is_finite() && volume > 0.0) {
         return Err(invalid(
-            "must be a closed, outward-facing surface (its volume gives the mass)".into(),
+            "must be a closed, outward-facing surface (its volume gives the mass)",
         ));
     }
     Ok(mesh)
@@ -109,24 +93,22 @@ fn read_mesh(
 
 /// The largest mesh file read (bytes): the shipped bones are 40-140 KB and the skin 1.2 MB, so
 /// a file this large is the wrong one, and reading stops here.
-pub const MAX_MESH_BYTES: u64 = 64 * 1024 * 1024;
+const MAX_MESH_BYTES: u64 = 64 * 1024 * 1024;
 
-/// The text of the OBJ file at `path`: a regular file of at most [`MAX_MESH_BYTES`] (a device
-/// such as `/dev/zero` would never end), in UTF-8.
+/// The text of the OBJ file at `path`: a regular file (a device such as `/dev/zero` would never
+/// end) of at most [`MAX_MESH_BYTES`], in UTF-8.
 fn read_mesh_file(path: &Path) -> std::io::Result<String> {
-    use std::io::{Error, ErrorKind, Read};
+    use std::io::{Error, ErrorKind};
     let file = std::fs::File::open(path)?;
     if !file.metadata()?.is_file() {
         return Err(Error::other("it is not a regular file"));
     }
-    let mut bytes = Vec::new();
-    file.take(MAX_MESH_BYTES + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_MESH_BYTES {
-        return Err(Error::other(format!(
+    let bytes = read_capped(file, MAX_MESH_BYTES)?.ok_or_else(|| {
+        Error::other(format!(
             "it is larger than {} MB: is this the right file?",
             MAX_MESH_BYTES / (1024 * 1024)
-        )));
-    }
+        ))
+    })?;
     String::from_utf8(bytes).map_err(|_| Error::new(ErrorKind::InvalidData, "it is not OBJ text"))
 }
 

@@ -62,7 +62,6 @@ struct InFlight {
     /// Which of the readback buffers it is copied into.
     readback: usize,
     crop: Crop,
-    padded_row: u32,
     /// Answers when the readback buffer is mapped.
     mapped: std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
 }
@@ -501,7 +500,6 @@ impl Renderer {
             submission,
             readback,
             crop,
-            padded_row,
             mapped,
         });
         earlier
@@ -624,9 +622,10 @@ impl Renderer {
 
     /// Waits for `frame` and copies its crop's rows out of its readback buffer.
     fn read_back(&self, frame: &InFlight) -> Result<Vec<u8>, RenderError> {
-        let (width, height, padded_row) = (frame.crop.width, frame.crop.height, frame.padded_row);
+        let (width, height) = (frame.crop.width, frame.crop.height);
+        let padded_row = padded_row_bytes(width);
         let buffer = &self.readbacks[frame.readback];
-        let slice = buffer.slice(..u64::from(padded_row) * u64::from(height));
+        let slice = buffer.slice(..padded_row * u64::from(height));
         self.gpu
             .device
             .poll(wgpu::PollType::Wait {
