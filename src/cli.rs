@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use crate::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 use clap::{Args, Parser, Subcommand};
+use hand_model::diagnostic::quote;
 
 /// Simulates a muscle-driven human hand and renders it, headless, to PNG frames.
 #[derive(Debug, Parser)]
@@ -38,7 +39,7 @@ pub struct RunArgs {
     pub output: Option<PathBuf>,
     /// How many scenes of a batch render at once (default: one per four cores, 2 to 8: the
     /// software rasteriser already spreads each frame over every core).
-    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=64))]
+    #[arg(short, long, value_name = "N", value_parser = jobs)]
     pub jobs: Option<u16>,
     /// Render only these frames (from 0): `24-47`, `3,5-10,47-96`, `1-100x5` (every fifth).
     /// The simulation still runs from t = 0, so they equal the same frames of a full render.
@@ -141,7 +142,12 @@ impl From<Backend> for hand_render_gpu::BackendChoice {
 
 /// `--resolution WxH`: two whole numbers of pixels, neither zero.
 fn resolution(text: &str) -> Result<[u32; 2], String> {
-    let bad = || format!("`{text}` is not a frame size: give WIDTHxHEIGHT in pixels, e.g. 640x360");
+    let bad = || {
+        format!(
+            "`{}` is not a frame size: give WIDTHxHEIGHT in pixels, e.g. 640x360",
+            quote(text)
+        )
+    };
     let (w, h) = text.split_once('x').ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
     if w == 0 || h == 0 {
@@ -150,11 +156,31 @@ fn resolution(text: &str) -> Result<[u32; 2], String> {
     Ok([w, h])
 }
 
+/// The most scenes a batch renders at once.
+const MAX_JOBS: u16 = 64;
+
+/// `--jobs N`: a whole number from 1 to [`MAX_JOBS`], however large the number written.
+fn jobs(text: &str) -> Result<u16, String> {
+    let bad = || {
+        format!(
+            "`{}` is not a number of jobs: give a whole number from 1 to {MAX_JOBS}",
+            quote(text)
+        )
+    };
+    if text.is_empty() || !text.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(bad());
+    }
+    match text.parse::<u16>() {
+        Ok(n) if (1..=MAX_JOBS).contains(&n) => Ok(n),
+        _ => Err(bad()),
+    }
+}
+
 /// A FLIP threshold: a number in [0, 1] (FLIP errors lie there), not NaN.
 fn flip_threshold(text: &str) -> Result<f32, String> {
     let value: f32 = text
         .parse()
-        .map_err(|_| format!("`{text}` is not a number"))?;
+        .map_err(|_| format!("`{}` is not a number", quote(text)))?;
     if (0.0..=1.0).contains(&value) {
         Ok(value)
     } else {

@@ -4,6 +4,8 @@
 
 use std::collections::BTreeSet;
 
+use hand_model::diagnostic::quote;
+
 /// The frames to render, in order, each once.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FrameList(Vec<usize>);
@@ -19,28 +21,36 @@ impl FrameList {
     pub fn parse(text: &str, count: usize) -> Result<Self, String> {
         let last = count.checked_sub(1).ok_or("the clip has no frames")?;
         let mut frames = BTreeSet::new();
+        // Messages quote at most a line's worth of the list.
+        let shown = quote(text);
         for part in text.split(',').map(str::trim) {
             let bad = |why: &str| {
                 format!(
-                    "`{part}` in --frames {text:?} {why}: give frames, ranges and steps such as \
-                     `0-23`, `3,5-10` or `0-96x4`, within 0-{last}"
+                    "`{}` in --frames {shown:?} {why}: give frames, ranges and steps such as \
+                     `0-23`, `3,5-10` or `0-96x4`, within 0-{last}",
+                    quote(part)
                 )
             };
             if part.is_empty() {
                 return Err(bad("is empty"));
             }
+            // A whole number, told apart from one too large to be any frame or step.
+            let whole = |s: &str, what: &str| {
+                s.trim().parse::<usize>().map_err(|e| match e.kind() {
+                    std::num::IntErrorKind::PosOverflow => {
+                        bad(&format!("has a {what} larger than any clip"))
+                    }
+                    _ => bad(&format!("has no whole {what}")),
+                })
+            };
             let (range, step) = match part.split_once('x') {
-                Some((r, s)) => (r, s.parse::<usize>().map_err(|_| bad("has no whole step"))?),
+                Some((r, s)) => (r, whole(s, "step")?),
                 None => (part, 1),
             };
             if step == 0 {
                 return Err(bad("steps by 0"));
             }
-            let number = |s: &str| {
-                s.trim()
-                    .parse::<usize>()
-                    .map_err(|_| bad("is not a frame number"))
-            };
+            let number = |s: &str| whole(s, "frame number");
             let (first, end) = match range.split_once('-') {
                 Some((a, b)) => (number(a)?, number(b)?),
                 None => {
@@ -53,7 +63,7 @@ impl FrameList {
             }
             if end > last {
                 return Err(format!(
-                    "--frames {text:?} asks for frame {end}, but the clip's frames are 0-{last}"
+                    "--frames {shown:?} asks for frame {end}, but the clip's frames are 0-{last}"
                 ));
             }
             frames.extend((first..=end).step_by(step));
@@ -108,11 +118,13 @@ mod tests {
         for (text, says) in [
             ("", "is empty"),
             ("1,,2", "is empty"),
-            ("a-3", "is not a frame number"),
+            ("a-3", "has no whole frame number"),
             ("5-2", "runs backwards"),
             ("0-9x0", "steps by 0"),
             ("0-9x-1", "has no whole step"),
-            ("-3", "is not a frame number"),
+            ("-3", "has no whole frame number"),
+            ("x99999999999999999999", "step larger than any clip"),
+            ("99999999999999999999", "frame number larger than any clip"),
             ("0-100", "the clip's frames are 0-49"),
         ] {
             let e = FrameList::parse(text, 50).unwrap_err();

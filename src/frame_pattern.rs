@@ -1,6 +1,10 @@
 //! `--pattern`: how frame files are named, with Blender's `#` padding (`shot_####.png`) or
 //! the printf form ffmpeg reads (`shot_%04d.png`).
 
+use hand_model::diagnostic::quote;
+
+use crate::output::PARTIAL_SUFFIX;
+
 /// A frame file name: a prefix, the frame number padded to a width, a suffix.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FramePattern {
@@ -8,6 +12,12 @@ pub struct FramePattern {
     width: usize,
     suffix: String,
 }
+
+/// The longest file name most file systems hold (bytes; Linux's `NAME_MAX`).
+const MAX_FILE_NAME_BYTES: usize = 255;
+
+/// Digits in the largest frame number a scene may have (`scene::MAX_FRAMES`, a million).
+const MAX_FRAME_DIGITS: usize = 7;
 
 /// The pattern frames get without `--pattern`.
 pub const DEFAULT_PATTERN: &str = "frame_####.png";
@@ -23,13 +33,20 @@ impl FramePattern {
     pub fn parse(text: &str) -> Result<Self, String> {
         let valid = "give one run of `#` or one `%0Nd`, and end in `.png`, as in \
                      `shot_####.png` or `shot_%04d.png`";
+        // Messages quote at most a line's worth of the pattern.
+        let shown = quote(text);
+        if text.chars().any(char::is_control) {
+            return Err(format!(
+                "--pattern {shown:?} holds a control character (a newline, a tab ...): {valid}"
+            ));
+        }
         if text.contains(['/', '\\']) || text.starts_with('.') {
             return Err(format!(
-                "--pattern {text:?} must be a file name (frames go into -o DIR): {valid}"
+                "--pattern {shown:?} must be a file name (frames go into -o DIR): {valid}"
             ));
         }
         if !text.ends_with(".png") {
-            return Err(format!("--pattern {text:?} does not end in .png: {valid}"));
+            return Err(format!("--pattern {shown:?} does not end in .png: {valid}"));
         }
         let (prefix, width, suffix) = if let Some(start) = text.find('#') {
             let run = text[start..].bytes().take_while(|&b| b == b'#').count();
@@ -38,27 +55,39 @@ impl FramePattern {
             let rest = &text[start + 1..];
             let end = rest
                 .find('d')
-                .ok_or(format!("--pattern {text:?}: {valid}"))?;
+                .ok_or(format!("--pattern {shown:?}: {valid}"))?;
             let spec = &rest[..end];
             let width = if spec.is_empty() {
                 1
             } else if spec.starts_with('0') && spec.len() > 1 {
                 spec[1..]
                     .parse::<usize>()
-                    .map_err(|_| format!("--pattern {text:?}: {valid}"))?
+                    .map_err(|_| format!("--pattern {shown:?}: {valid}"))?
             } else {
-                return Err(format!("--pattern {text:?}: {valid}"));
+                return Err(format!("--pattern {shown:?}: {valid}"));
             };
             (&text[..start], width, &rest[end + 1..])
         } else {
-            return Err(format!("--pattern {text:?} has no frame number: {valid}"));
+            return Err(format!("--pattern {shown:?} has no frame number: {valid}"));
         };
         if suffix.contains(['#', '%']) || prefix.contains('%') {
-            return Err(format!("--pattern {text:?} has two frame numbers: {valid}"));
+            return Err(format!(
+                "--pattern {shown:?} has two frame numbers: {valid}"
+            ));
         }
         if !(1..=9).contains(&width) {
             return Err(format!(
-                "--pattern {text:?} pads to {width} digits: use 1 to 9"
+                "--pattern {shown:?} pads to {width} digits: use 1 to 9"
+            ));
+        }
+        // The longest name this pattern gives (a million frames' numbers, while written with
+        // its `.partial` suffix) must fit a file name on common file systems.
+        let longest =
+            prefix.len() + width.max(MAX_FRAME_DIGITS) + suffix.len() + PARTIAL_SUFFIX.len();
+        if longest > MAX_FILE_NAME_BYTES {
+            return Err(format!(
+                "--pattern {shown:?} gives file names of up to {longest} bytes (with `.partial` \
+                 while written); file systems hold at most {MAX_FILE_NAME_BYTES}: shorten it"
             ));
         }
         Ok(Self {
@@ -123,5 +152,18 @@ mod tests {
             let e = FramePattern::parse(text).unwrap_err();
             assert!(e.contains(says), "{text:?}: {e}");
         }
+    }
+
+    #[test]
+    fn rejects_names_no_file_system_holds_and_quotes_them_short() {
+        let e = FramePattern::parse("shot\n_####.png").unwrap_err();
+        assert!(e.contains("control character"), "{e}");
+        // 240 + 7 digits + 4 + 8 (`.partial`) = 259 bytes > 255.
+        let long = format!("{}####.png", "x".repeat(240));
+        let e = FramePattern::parse(&long).unwrap_err();
+        assert!(e.contains("shorten it") && e.len() < 400, "{e}");
+        assert!(FramePattern::parse(&format!("{}####.png", "x".repeat(236))).is_ok());
+        let huge = format!("{}.jpg", "y".repeat(5000));
+        assert!(FramePattern::parse(&huge).unwrap_err().len() < 400);
     }
 }

@@ -34,14 +34,22 @@ pub struct FrameWriter {
     thread: Option<JoinHandle<Result<Written>>>,
 }
 
-/// Writes `pixels` (RGBA8, `width` x `height`) as a PNG at fast compression; returns the
-/// file's SHA-256.
-pub fn write_png(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<String> {
+/// `pixels` (RGBA8, `width` x `height`) encoded as a PNG at fast compression; `path` names
+/// the file in errors.
+pub fn encode_png(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub)
         .write_image(pixels, width, height, image::ExtendedColorType::Rgba8)
         .with_context(|| format!("cannot encode {}", path.display()))?;
-    let mut file = OutputFile::create(path)?;
+    Ok(bytes)
+}
+
+/// Writes `pixels` (RGBA8, `width` x `height`) as a PNG at fast compression into `path`, a
+/// file of the run's output directory (see [`OutputFile::create_in_output_dir`]); returns
+/// the file's SHA-256.
+pub fn write_png(path: &Path, pixels: &[u8], width: u32, height: u32) -> Result<String> {
+    let bytes = encode_png(path, pixels, width, height)?;
+    let mut file = OutputFile::create_in_output_dir(path)?;
     file.writer()
         .write_all(&bytes)
         .with_context(|| format!("cannot write {}", file.writing().display()))?;

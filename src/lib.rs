@@ -14,8 +14,10 @@ mod manifest;
 mod model_source;
 mod muscle_color;
 mod output;
+mod overwrite_guard;
 mod plan;
 mod plots;
+mod png_file;
 mod previews;
 mod progress;
 pub mod scene;
@@ -77,6 +79,18 @@ fn quiet_mesa_runtime_dir() {
 
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let stdout = &mut std::io::stdout().lock();
+    // `--model` is global, so clap takes it after any command; two use no model.
+    let modelless = match &cli.command {
+        Some(Command::Adapters) => Some("adapters"),
+        Some(Command::Compare { .. }) => Some("compare"),
+        _ => None,
+    };
+    if let (Some(command), Some(path)) = (modelless, &cli.run.model.model) {
+        anyhow::bail!(
+            "--model {}: `{command}` uses no model; leave the option out",
+            path.display()
+        );
+    }
     match cli.command {
         Some(Command::Muscles { json, model }) => {
             commands::muscles::run(&model_source::load(&model)?, json, stdout)?

@@ -5,7 +5,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -13,6 +13,9 @@ use crate::output::OutputFile;
 
 /// The manifest's file name.
 pub const MANIFEST_NAME: &str = "manifest.json";
+
+/// The largest manifest read (bytes): a million frames' entries take about 150 MB.
+pub const MAX_MANIFEST_BYTES: u64 = 512 << 20;
 
 /// What must agree for frames to belong to one clip.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,21 +75,44 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 impl Manifest {
     /// The manifest in `dir`, if there is one; an unreadable one is an error naming it.
+    /// It must be a regular file (a FIFO is refused before it is opened, which would wait for
+    /// a writer) of at most [`MAX_MANIFEST_BYTES`].
     pub fn read(dir: &Path) -> Result<Option<Self>> {
         let path = dir.join(MANIFEST_NAME);
-        let text = match std::fs::read_to_string(&path) {
-            Ok(text) => text,
+        let not_ours =
+            |why: String| anyhow!("{} is not a hand-render manifest: {why}", path.display());
+        match std::fs::metadata(&path) {
+            Ok(m) if m.is_file() => {}
+            Ok(_) => {
+                return Err(not_ours(
+                    "it is not a regular file (a FIFO or a device?); remove it".into(),
+                ));
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
-        };
-        serde_json::from_str(&text)
-            .map(Some)
-            .with_context(|| format!("{} is not a hand-render manifest", path.display()))
+            Err(e) => bail!("cannot read {}: {e}", path.display()),
+        }
+        let file = std::fs::File::open(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let bytes = hand_model::diagnostic::read_capped(file, MAX_MANIFEST_BYTES)
+            .with_context(|| format!("cannot read {}", path.display()))?
+            .ok_or_else(|| {
+                not_ours(format!("it is larger than {} MB", MAX_MANIFEST_BYTES >> 20))
+            })?;
+        serde_json::from_slice(&bytes).map(Some).map_err(|e| {
+            let at = format!("line {}, column {}", e.line(), e.column());
+            not_ours(match e.classify() {
+                serde_json::error::Category::Data => format!(
+                    "its JSON lacks a manifest's fields or has a value of the wrong kind (at {at}); \
+                     render without --skip-existing and --frames to replace it"
+                ),
+                _ => format!("it is not JSON, or it is cut short (at {at})"),
+            })
+        })
     }
 
     /// Writes the manifest into `dir` (through a `.partial` file, so a reader never sees half).
     pub fn write(&self, dir: &Path) -> Result<()> {
-        let mut file = OutputFile::create(&dir.join(MANIFEST_NAME))?;
+        let mut file = OutputFile::create_in_output_dir(&dir.join(MANIFEST_NAME))?;
         let text = serde_json::to_string_pretty(self)?;
         std::io::Write::write_all(file.writer(), text.as_bytes())
             .with_context(|| format!("cannot write {}", file.writing().display()))?;

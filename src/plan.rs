@@ -104,6 +104,7 @@ impl<'a> RunPlan<'a> {
             .collect();
         let mut sim = build_sim(self.scene, model, &self.meshes)?;
         let mut points = vec![self.hand.centre];
+        let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
                 break;

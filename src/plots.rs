@@ -22,10 +22,15 @@ struct Line {
     colour: usize,
 }
 
+/// The directory beside the frames that holds the plots.
+pub const PLOTS_DIR: &str = "plots";
+/// The plots' file names in [`PLOTS_DIR`]: joint angles, muscle lengths, activations.
+pub const PLOT_NAMES: [&str; 3] = ["joint_angles.png", "muscle_lengths.png", "activations.png"];
+
 /// Writes the three plots of `recording` into `dir/plots/`.
 pub fn write(dir: &Path, model: &Model, recording: &Recording) -> Result<()> {
     crate::font::register()?;
-    let out = dir.join("plots");
+    let out = dir.join(PLOTS_DIR);
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let frames = &recording.frames;
     let mut angles = Vec::new();
@@ -69,19 +74,19 @@ pub fn write(dir: &Path, model: &Model, recording: &Recording) -> Result<()> {
             .collect::<Vec<_>>()
     };
     plot(
-        &out.join("joint_angles.png"),
+        &out.join(PLOT_NAMES[0]),
         "Joint angles",
         "angle (degrees, + = flexion or radial deviation)",
         &angles,
     )?;
     plot(
-        &out.join("muscle_lengths.png"),
+        &out.join(PLOT_NAMES[1]),
         "Muscle lengths",
         "length (mm)",
         &muscles(&|r, i| r.lengths[i]),
     )?;
     plot(
-        &out.join("activations.png"),
+        &out.join(PLOT_NAMES[2]),
         "Activations",
         "activation (0-1)",
         &muscles(&|r, i| r.activations[i]),

@@ -6,11 +6,20 @@ use std::process::Command;
 
 use anyhow::{Context, Result, anyhow, bail};
 use image::imageops::FilterType;
-use image::{Delay, Frame, RgbaImage};
+use image::{Delay, Frame};
 use plotters::prelude::*;
 
 use crate::font::FAMILY;
 use crate::output::OutputFile;
+
+/// The contact sheet's file name beside the frames.
+pub const CONTACT_SHEET_NAME: &str = "contact_sheet.png";
+/// The animated preview's file name beside the frames.
+pub const GIF_NAME: &str = "preview.gif";
+/// The video's file name beside the frames.
+pub const MP4_NAME: &str = "clip.mp4";
+/// Every file name the previews write beside the frames.
+pub const PREVIEW_NAMES: [&str; 3] = [CONTACT_SHEET_NAME, GIF_NAME, MP4_NAME];
 
 /// At most this many frames on a contact sheet: every Nth frame is taken to stay within it.
 pub const SHEET_MAX_FRAMES: usize = 24;
@@ -26,12 +35,6 @@ const GIF_MAX_WIDTH: u32 = 480;
 /// The frames on disk to preview: `(frame number, path)`, ascending.
 pub type FrameFiles = Vec<(usize, PathBuf)>;
 
-fn open(path: &Path) -> Result<RgbaImage> {
-    Ok(image::open(path)
-        .with_context(|| format!("cannot read {}", path.display()))?
-        .to_rgba8())
-}
-
 /// Writes `dir/contact_sheet.png`: every Nth of `frames` (N chosen to keep at most
 /// [`SHEET_MAX_FRAMES`]), each labelled with its frame number and time at `fps`.
 pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
@@ -41,7 +44,7 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
     let Some((_, first)) = picked.first() else {
         bail!("no frames to put on a contact sheet");
     };
-    let probe = open(first)?;
+    let probe = crate::png_file::read(first)?;
     let thumb_h =
         (THUMB_WIDTH as f32 * probe.height() as f32 / probe.width() as f32).round() as u32;
     let columns = SHEET_COLUMNS.min(picked.len()) as u32;
@@ -49,8 +52,12 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
     let (w, h) = (columns * THUMB_WIDTH, rows * (thumb_h + LABEL_HEIGHT));
     let mut rgb = vec![0x1eu8; (w * h * 3) as usize];
     for (k, (index, path)) in picked.iter().enumerate() {
-        let thumb =
-            image::imageops::resize(&open(path)?, THUMB_WIDTH, thumb_h, FilterType::Triangle);
+        let thumb = image::imageops::resize(
+            &crate::png_file::read(path)?,
+            THUMB_WIDTH,
+            thumb_h,
+            FilterType::Triangle,
+        );
         let (x0, y0) = (
             (k as u32 % columns) * THUMB_WIDTH,
             (k as u32 / columns) * (thumb_h + LABEL_HEIGHT),
@@ -70,13 +77,13 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
         root.present()
             .map_err(|e| anyhow!("labelling the contact sheet: {e}"))?;
     }
-    crate::frame_writer::write_rgb_png(&dir.join("contact_sheet.png"), &rgb, w, h)
+    crate::frame_writer::write_rgb_png(&dir.join(CONTACT_SHEET_NAME), &rgb, w, h)
 }
 
 /// Writes `dir/preview.gif`: every one of `frames`, scaled to at most [`GIF_MAX_WIDTH`]
 /// wide, looping, each shown for 1/fps (GIF keeps hundredths of a second).
 pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
-    let mut file = OutputFile::create(&dir.join("preview.gif"))?;
+    let mut file = OutputFile::create_in_output_dir(&dir.join(GIF_NAME))?;
     let writing = file.writing().to_path_buf();
     {
         let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(file.writer(), 10);
@@ -85,7 +92,7 @@ pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
             .with_context(|| format!("cannot write {}", writing.display()))?;
         let delay = Delay::from_numer_denom_ms(1000, (fps.round() as u32).max(1));
         for (_, path) in frames {
-            let mut img = open(path)?;
+            let mut img = crate::png_file::read(path)?;
             if img.width() > GIF_MAX_WIDTH {
                 let h = (GIF_MAX_WIDTH as f32 * img.height() as f32 / img.width() as f32).round()
                     as u32;
@@ -113,8 +120,8 @@ pub fn check_ffmpeg() -> Result<()> {
 /// (what players expect; odd sizes are padded to even), at `fps`. Every frame of the clip must
 /// be there.
 pub fn mp4(dir: &Path, printf_pattern: &str, fps: f64) -> Result<()> {
-    let target = dir.join("clip.mp4");
-    let partial = dir.join("clip.mp4.partial");
+    let target = dir.join(MP4_NAME);
+    let partial = crate::output::partial_name(&target);
     let out = Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate"])
         .arg(format!("{fps}"))

@@ -2,7 +2,7 @@
 //! model before any work starts.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use hand_model::Model;
@@ -101,6 +101,8 @@ pub struct Scene {
     /// Target joint angles over time, when the scene keys poses: the controller then drives
     /// every muscle `activations` leaves alone.
     pub targets: Option<PoseTargets>,
+    /// The captured track `poses_from` names, when it names one (a run must not write it).
+    pub poses_from: Option<PathBuf>,
 }
 
 impl Scene {
@@ -252,6 +254,10 @@ impl Scene {
                 ),
             ));
         }
+        let poses_from = raw
+            .poses_from
+            .as_ref()
+            .map(|csv| crate::scene_poses::captured_path(path, &csv.value));
         let targets = PoseEntries {
             poses: raw.poses,
             poses_from: raw.poses_from,
@@ -261,6 +267,7 @@ impl Scene {
         Ok(Scene {
             render,
             targets,
+            poses_from,
             duration,
             timeline,
             options: SimOptions {

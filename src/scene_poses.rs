@@ -2,7 +2,7 @@
 //! track (`poses_from`), and the scene's own named poses (`named_poses`).
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use hand_model::Model;
 use hand_model::diagnostic::{InputError, InputErrorKind, SourcePos, quote, read_text, suggestion};
@@ -92,6 +92,18 @@ impl PoseEntries {
         named.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
         for (name, joints) in named {
             let field = format!("named_poses.{}", quote(&name.value));
+            if library.get(&name.value).is_some() {
+                return Err(err(
+                    SourcePos::of(name),
+                    &field,
+                    format!(
+                        "`{}` is a built-in pose (`hand-render poses` lists them), and a scene \
+                         does not replace those: give yours another name",
+                        quote(&name.value)
+                    ),
+                )
+                .kind(InputErrorKind::DuplicateName));
+            }
             library.insert(pose_from_map(file, &field, &name.value, joints, model)?);
         }
         match (self.poses, self.poses_from) {
@@ -101,13 +113,15 @@ impl PoseEntries {
                 "give either `poses` keyframes or a `poses_from` track, not both".into(),
             )),
             (Some(keys), None) => keyframed(file, &keys, duration, &library, model).map(Some),
-            (None, Some(csv)) => {
-                let base = file.parent().unwrap_or(Path::new("."));
-                captured(&base.join(&csv.value), model).map(Some)
-            }
+            (None, Some(csv)) => captured(&captured_path(file, &csv.value), model).map(Some),
             (None, None) => Ok(None),
         }
     }
+}
+
+/// The file `poses_from: name` in the scene file `file` names: relative to the scene file.
+pub fn captured_path(file: &Path, name: &str) -> PathBuf {
+    file.parent().unwrap_or(Path::new(".")).join(name)
 }
 
 /// Minimum-jerk tracks through the keyframes: each key's targets are its `pose` (else the
@@ -245,8 +259,24 @@ impl Header {
             time: usize::MAX,
         };
         let mut column = 1;
+        let mut seen: HashMap<&str, usize> = HashMap::new();
         for (c, raw) in line.split(',').enumerate() {
             let name = unquote(raw);
+            if let Some(first) = seen.insert(name, c) {
+                return Err(cell_error(
+                    path,
+                    1,
+                    column,
+                    &quote(name),
+                    format!(
+                        "column `{}` is given twice (columns {} and {}): keep one",
+                        quote(name),
+                        first + 1,
+                        c + 1
+                    ),
+                )
+                .kind(InputErrorKind::DuplicateField));
+            }
             let joint = if name == "t" {
                 header.time = c;
                 None
@@ -260,7 +290,7 @@ impl Header {
                             path,
                             1,
                             column,
-                            name,
+                            &quote(name),
                             format!(
                                 "unknown joint `{}`{}",
                                 quote(joint),

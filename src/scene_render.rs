@@ -2,6 +2,7 @@
 
 use crate::muscle_color::MuscleColor;
 use glam::Vec3;
+use hand_model::MAX_COORDINATE_MM;
 use hand_model::diagnostic::{InputError, SourcePos, quote, quoted_list};
 use hand_render_gpu::{
     Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, Preset, RenderSettings, SkinMode,
@@ -388,7 +389,18 @@ fn explicit(
     let (eye, target) = (Vec3::from(eye), Vec3::from(target));
     let up = up.map_or(Vec3::Z, Vec3::from);
     let fov_deg = fov.unwrap_or(hand_render_gpu::camera::PRESET_FOV_DEG);
-    if !(eye.is_finite() && target.is_finite() && eye.distance(target) > 1e-3) {
+    for (name, point) in [("eye", eye), ("target", target)] {
+        if !hand_model::within_bounds(point) {
+            return Err((
+                format!("{field}.{name}"),
+                format!(
+                    "must be a point [x, y, z] of finite numbers within ±{MAX_COORDINATE_MM} mm, \
+                     as the model's are"
+                ),
+            ));
+        }
+    }
+    if eye.distance(target) <= 1e-3 {
         return Err((
             field.into(),
             "eye and target must be two different points".into(),
@@ -440,10 +452,14 @@ fn cameras(
                         ),
                     ));
                 }
-                if out.last().is_some_and(|(t, _)| k.t < *t) {
+                if let Some((previous, _)) = out.last().filter(|(t, _)| k.t <= *t) {
                     return Err((
                         format!("{field}.t"),
-                        "keyframes must be in time order".into(),
+                        format!(
+                            "time {} is not after the previous keyframe's {previous}: keyframes \
+                             must be in time order, one per time",
+                            k.t
+                        ),
                     ));
                 }
                 let choice = match (k.preset, k.eye, k.target) {

@@ -48,7 +48,14 @@ pub fn collect(args: &[PathBuf]) -> Result<Vec<(String, PathBuf)>> {
                     anyhow::anyhow!("cannot list the scene directory {}: {e}", arg.display())
                 })?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "yaml") && p.is_file())
+                .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+                .filter(|p| match not_a_scene_file(p) {
+                    None => true,
+                    Some(why) => {
+                        eprintln!("hand-render: warning: skipping {}: {why}", p.display());
+                        false
+                    }
+                })
                 .collect();
             if found.is_empty() {
                 bail!(
@@ -72,10 +79,12 @@ pub fn collect(args: &[PathBuf]) -> Result<Vec<(String, PathBuf)>> {
         })
         .collect();
     for (i, (name, path)) in named.iter().enumerate() {
-        if name.is_empty() {
+        if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
             bail!(
-                "{} has no file name to name its output directory",
-                path.display()
+                "{}: a batch renders each scene into DIR/<scene name>/, and `{}` is not a plain \
+                 directory name: rename the file (e.g. to scene.yaml)",
+                path.display(),
+                hand_model::diagnostic::quote(name)
             );
         }
         if let Some((_, other)) = named[..i].iter().find(|(n, _)| n == name) {
@@ -88,6 +97,22 @@ pub fn collect(args: &[PathBuf]) -> Result<Vec<(String, PathBuf)>> {
         }
     }
     Ok(named)
+}
+
+/// Linux's error number for too many levels of symlinks.
+const ELOOP: i32 = 40;
+
+/// Why the `*.yaml` entry `path` of a scene directory is no scene file to render, if it is not:
+/// a dangling symlink, a loop of them, or something other than a regular file.
+fn not_a_scene_file(path: &Path) -> Option<&'static str> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => None,
+        Ok(m) if m.is_dir() => Some("it is a directory"),
+        Ok(_) => Some("it is not a regular file (a FIFO, socket or device?)"),
+        Err(e) if e.raw_os_error() == Some(ELOOP) => Some("it is a loop of symlinks"),
+        Err(_) if path.is_symlink() => Some("it is a symlink to nothing"),
+        Err(_) => Some("it cannot be read"),
+    }
 }
 
 /// The default number of scenes rendered at once on this machine.

@@ -68,6 +68,7 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
             plots: None,
             legend: false,
             bars: None,
+            resolution_flag: false,
         };
         let Outcome::Complete(t) =
             execute(&scene, model, &outputs, None).context("running the benchmark scene")?

@@ -7,7 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use crate::frame_writer::write_png;
+use crate::frame_writer::encode_png;
+use crate::output::OutputFile;
 
 /// FLIP's viewing condition: a 0.7 m distance from a 0.7 m wide 3840-pixel monitor, the
 /// metric's default (about 67 pixels per degree).
@@ -55,12 +56,6 @@ pub fn flip(reference: &image::RgbaImage, test: &image::RgbaImage) -> Result<Fli
         p99: pool.get_percentile(0.99, true),
         heat_map: image::RgbImage::from_raw(w, h, heat.to_vec()).context("heat map size")?,
     })
-}
-
-fn load(path: &Path) -> Result<image::RgbaImage> {
-    Ok(image::open(path)
-        .with_context(|| format!("cannot read {}", path.display()))?
-        .to_rgba8())
 }
 
 /// The PNG names in a directory, sorted.
@@ -113,6 +108,28 @@ fn pairs(reference: &Path, test: &Path) -> Result<Plan> {
     Ok(Plan { pairs: out, extra })
 }
 
+/// Fails before any comparison when `--diff` names an image being compared (the heat map
+/// would replace it) or standard output (where the report goes), or cannot be written.
+fn check_diff_path(path: &Path, pairs: &[(PathBuf, PathBuf)]) -> Result<()> {
+    if crate::output::destination(path)? == crate::output::Destination::Descriptor(1) {
+        bail!(
+            "--diff {}: the report goes to standard output; give the heat map a file name",
+            path.display()
+        );
+    }
+    crate::output::check_destination("--diff", path)?;
+    let inputs: Vec<(String, PathBuf)> = pairs
+        .iter()
+        .flat_map(|(r, t)| {
+            [
+                ("a reference image".to_string(), r.clone()),
+                ("a test image".to_string(), t.clone()),
+            ]
+        })
+        .collect();
+    crate::overwrite_guard::check(&[("--diff", path)], &inputs, None)
+}
+
 /// The thresholds a comparison passes within.
 #[derive(Clone, Copy, Debug)]
 pub struct Limits {
@@ -140,8 +157,11 @@ pub fn run(
     let mut worst: Option<(f32, image::RgbImage)> = None;
     let mut failed = 0;
     let Plan { pairs, extra } = pairs(reference, test)?;
+    if let Some(path) = diff {
+        check_diff_path(path, &pairs)?;
+    }
     for (r, t) in &pairs {
-        let result = flip(&load(r)?, &load(t)?)
+        let result = flip(&crate::png_file::read(r)?, &crate::png_file::read(t)?)
             .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
         let pass = limits.pass(&result);
         failed += usize::from(!pass);
@@ -165,7 +185,10 @@ pub fn run(
     }
     if let (Some(path), Some((_, heat))) = (diff, worst) {
         let rgba = image::DynamicImage::ImageRgb8(heat).to_rgba8();
-        write_png(path, rgba.as_raw(), rgba.width(), rgba.height())?;
+        let bytes = encode_png(path, rgba.as_raw(), rgba.width(), rgba.height())?;
+        let mut file = OutputFile::create(path)?;
+        file.write_all(&bytes)?;
+        file.commit()?;
     }
     let p99 = limits
         .max_p99

@@ -20,6 +20,7 @@ use crate::manifest::{ClipIdentity, FrameEntry, Manifest, sha256_hex};
 use crate::model_source;
 use crate::muscle_color::{MuscleColor, MusclePainter};
 use crate::output::remove_stale_partials;
+use crate::overwrite_guard::FramesDir;
 use crate::plan::RunPlan;
 use crate::progress::Progress;
 use crate::scene::Scene;
@@ -60,6 +61,9 @@ pub struct Outputs<'a> {
     pub legend: bool,
     /// The batch's progress bars, when it draws them on a terminal.
     pub bars: Option<&'a indicatif::MultiProgress>,
+    /// Whether `--resolution` set the frame size (errors about it then name the flag, not the
+    /// scene's `resolution`).
+    pub resolution_flag: bool,
 }
 
 /// Wall time spent in each stage of a run (s).
@@ -190,6 +194,7 @@ pub fn run_scene(
     // Read once: parsed, and hashed for the manifest.
     let scene_text = read_text(job.scene, "scene file")?;
     let mut scene = Scene::parse(job.scene, &scene_text, model)?;
+    check_outputs_spare_inputs(args, model, job, &scene)?;
     if let Some([width, height]) = args.resolution {
         scene.render.settings.width = width;
         scene.render.settings.height = height;
@@ -210,12 +215,45 @@ pub fn run_scene(
         plots: job.plots,
         legend: args.legend,
         bars: job.bars,
+        resolution_flag: args.resolution.is_some(),
     };
     let outcome = execute(&scene, model, &outputs, Some(stop))?;
     if let (Outcome::Complete(_), Some(dir)) = (&outcome, job.frames_dir) {
         previews(args, dir, scene.options.fps, scene.frame_count())?;
     }
     Ok((outcome, scene.frame_count()))
+}
+
+/// Fails before any work when one of `job`'s outputs would write over a file the run reads
+/// (the scene, the model, a mesh, the captured track), over another output, or over a file
+/// the render writes into its frames directory.
+fn check_outputs_spare_inputs(
+    args: &RunArgs,
+    model: &hand_model::Model,
+    job: &SceneJob,
+    scene: &Scene,
+) -> Result<()> {
+    let mut inputs = vec![("the scene file".to_string(), job.scene.to_path_buf())];
+    if let Some(path) = &args.model.model {
+        inputs.push(("the model file".to_string(), path.clone()));
+    }
+    inputs.extend(hand_model::mesh_files(model));
+    if let Some(path) = &scene.poses_from {
+        inputs.push(("the scene's `poses_from` track".to_string(), path.clone()));
+    }
+    let outputs: Vec<(&str, &Path)> = [
+        ("--telemetry", job.telemetry),
+        ("--gltf", job.exports[0]),
+        ("--bvh", job.exports[1]),
+    ]
+    .into_iter()
+    .filter_map(|(flag, path)| path.map(|p| (flag, p)))
+    .collect();
+    let frames = job.frames_dir.map(|dir| FramesDir {
+        dir,
+        pattern: &args.pattern,
+    });
+    crate::overwrite_guard::check(&outputs, &inputs, frames.as_ref())
 }
 
 /// The previews `args` ask for, from the frames the manifest in `dir` lists.
@@ -290,6 +328,7 @@ pub fn execute(
     let mut recording = (outputs.exports.iter().any(Option::is_some) || outputs.plots.is_some())
         .then(|| Recording::new(scene.options.fps));
     let started = Instant::now();
+    let _watching = stop.map(StopRequest::watching);
     for frame in 0..frames {
         if let Some(signal) = stop.and_then(StopRequest::received) {
             if let Some(sink) = &mut sink {
@@ -530,6 +569,9 @@ impl FrameSink {
         // `resolution` error.
         let renderer =
             Renderer::new(gpu, geometry, plan.skin.as_ref(), s).map_err(|e| match e {
+                too_large @ RenderError::FrameTooLarge { .. } if outputs.resolution_flag => {
+                    anyhow::anyhow!("--resolution {}x{}: {too_large}", s.width, s.height)
+                }
                 too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
                     outputs.scene_path,
                     scene.render.resolution_at,

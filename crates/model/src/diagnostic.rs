@@ -160,7 +160,24 @@ pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
 
 /// Reads a UTF-8 text file of at most [`MAX_INPUT_BYTES`]; `what` names it in errors
 /// ("scene file", "model file").
+/// Anything but a regular file is refused before it is opened: opening a FIFO waits for a
+/// writer, and a device may never end.
 pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
+    let kind = std::fs::metadata(path).map_err(|e| InputError::unreadable(path, what, e))?;
+    if !kind.is_file() {
+        let it = if kind.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a FIFO, socket or device?)"
+        };
+        return Err(InputError::new(
+            path,
+            SourcePos::default(),
+            "",
+            format!("the {what} is {it}: give the path of a file"),
+        )
+        .kind(InputErrorKind::Io));
+    }
     let file = std::fs::File::open(path).map_err(|e| InputError::unreadable(path, what, e))?;
     let Some(bytes) =
         read_capped(file, MAX_INPUT_BYTES).map_err(|e| InputError::unreadable(path, what, e))?
@@ -277,11 +294,18 @@ fn explain(
                 None => "a key is given twice: each key may appear once".into(),
             },
         ),
-        E::InvalidScalar { ty, .. } => (
-            K::Type,
-            none(),
-            format!("`{}` is not {}", found(), describe_type(ty)),
-        ),
+        E::InvalidScalar { ty, .. } => match too_large(&token_at(text, pos), ty) {
+            Some(limit) => (
+                K::OutOfRange,
+                none(),
+                format!("`{}` is too large: {limit}", found()),
+            ),
+            None => (
+                K::Type,
+                none(),
+                format!("`{}` is not {}", found(), describe_type(ty)),
+            ),
+        },
         E::NonFiniteFloat { value, .. } => (
             K::OutOfRange,
             none(),
@@ -309,6 +333,15 @@ fn explain(
             K::Type,
             none(),
             format!("has {len} items, expected {}", plain_expected(expected)),
+        ),
+        E::Unexpected { .. } if long_key_at(text, pos).is_some() => (
+            K::Limit,
+            none(),
+            format!(
+                "a key of {} characters: YAML keys (names of poses, muscles ...) may be at most \
+                 {MAX_KEY_CHARS} characters long",
+                long_key_at(text, pos).unwrap_or_default()
+            ),
         ),
         E::Unexpected { expected, .. } => (
             K::Type,
@@ -364,6 +397,50 @@ fn explain(
             (K::Syntax, none(), message)
         }
     }
+}
+
+/// The longest key YAML reads as a plain `key: value` (characters).
+const MAX_KEY_CHARS: usize = 1024;
+
+/// The length of the key that starts at `pos`, when it is longer than YAML allows.
+fn long_key_at(text: &str, pos: SourcePos) -> Option<usize> {
+    let line = text.lines().nth((pos.line as usize).checked_sub(1)?)?;
+    let rest: String = line
+        .chars()
+        .skip(pos.column.saturating_sub(1) as usize)
+        .collect();
+    let key = rest.split_once(':')?.0.trim();
+    let count = key.chars().count();
+    (count > MAX_KEY_CHARS).then_some(count)
+}
+
+/// What a number written as `token` exceeds, when it is a number too large for `ty` (a
+/// 20-digit integer, `1e308` where single precision is read) rather than no number at all.
+fn too_large(token: &str, ty: &str) -> Option<String> {
+    let digits = token.strip_prefix('+').unwrap_or(token);
+    let integer = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+    let max = match ty {
+        "u8" => Some(u64::from(u8::MAX)),
+        "u16" => Some(u64::from(u16::MAX)),
+        "u32" => Some(u64::from(u32::MAX)),
+        "u64" | "usize" => Some(u64::MAX),
+        _ => None,
+    };
+    if let (true, Some(max)) = (integer, max) {
+        return Some(format!("give a whole number of at most {max}"));
+    }
+    // The parser names no precision ("floating point"): a number that f64 holds but that was
+    // refused is one too large for f32.
+    let value: f64 = token.parse().ok()?;
+    let limit = if value.is_infinite() {
+        "1.8e308"
+    } else if value.abs() > f64::from(f32::MAX) {
+        "3.4e38"
+    } else {
+        return None;
+    };
+    (ty.contains("float") || ty.starts_with('f'))
+        .then(|| format!("numbers here are at most about {limit} in magnitude"))
 }
 
 /// A Rust type name as the user knows it.
@@ -462,7 +539,8 @@ fn field_at(text: &str, pos: SourcePos) -> String {
         if let Some((key, _)) = trimmed.split_once(':') {
             let key = key.trim().trim_matches(['"', '\'']);
             // On the error line itself, only a key before the error's column counts.
-            let before = !is_error_line || depth + key.len() < pos.column as usize;
+            // (one starting at the error's column is the key whose value is wrong).
+            let before = !is_error_line || depth < pos.column as usize;
             if !key.is_empty() && !key.starts_with(['[', '{']) && before {
                 keys.push(quote(key));
             }

@@ -1,6 +1,6 @@
 //! The default model, bone meshes and skin compiled into the library, and mesh loading.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::diagnostic::{InputError, InputErrorKind, SourcePos, read_capped};
 use crate::mesh::Mesh;
@@ -58,8 +58,7 @@ fn read_mesh(
     embedded: Option<&str>,
     what: &str,
 ) -> Result<Mesh, InputError> {
-    let base = model.source.parent().unwrap_or(Path::new("."));
-    let on_disk = base.join(path);
+    let on_disk = mesh_file(model, path);
     let error =
         |message: String| InputError::new(&model.source, SourcePos::default(), field, message);
     let text = match (read_mesh_file(&on_disk), embedded) {
@@ -95,14 +94,37 @@ fn read_mesh(
 /// a file this large is the wrong one, and reading stops here.
 const MAX_MESH_BYTES: u64 = 64 * 1024 * 1024;
 
+/// Where the mesh `path` of `model` is looked for on disk: relative to the model file.
+fn mesh_file(model: &Model, path: &str) -> PathBuf {
+    model.source.parent().unwrap_or(Path::new(".")).join(path)
+}
+
+/// The mesh files `model` reads, as (what each is, its path on disk): every bone's and the
+/// skin's, whether or not they exist (a missing shipped one falls back to the built-in copy).
+/// A run checks its outputs against them, so it never writes over a mesh.
+pub fn mesh_files(model: &Model) -> Vec<(String, PathBuf)> {
+    let bones = model.bones.iter().map(|b| {
+        (
+            format!("the mesh of bone `{}`", b.name),
+            mesh_file(model, &b.mesh),
+        )
+    });
+    let skin = model
+        .skin
+        .iter()
+        .map(|s| ("the skin mesh".to_string(), mesh_file(model, s)));
+    bones.chain(skin).collect()
+}
+
 /// The text of the OBJ file at `path`: a regular file (a device such as `/dev/zero` would never
-/// end) of at most [`MAX_MESH_BYTES`], in UTF-8.
+/// end, and opening a FIFO waits for a writer, so the type is checked before opening) of at
+/// most [`MAX_MESH_BYTES`], in UTF-8.
 fn read_mesh_file(path: &Path) -> std::io::Result<String> {
     use std::io::{Error, ErrorKind};
-    let file = std::fs::File::open(path)?;
-    if !file.metadata()?.is_file() {
+    if !std::fs::metadata(path)?.is_file() {
         return Err(Error::other("it is not a regular file"));
     }
+    let file = std::fs::File::open(path)?;
     let bytes = read_capped(file, MAX_MESH_BYTES)?.ok_or_else(|| {
         Error::other(format!(
             "it is larger than {} MB: is this the right file?",

@@ -29,7 +29,7 @@ pub mod spline;
 
 pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{
-    DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes, load_skin,
+    DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes, load_skin, mesh_files,
 };
 pub use mesh::{Mesh, MeshError};
 pub use model::{

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use serde_saphyr::Spanned;
 
-use crate::diagnostic::{InputError, InputErrorKind, SourcePos, parse_yaml, read_text, suggestion};
+use crate::diagnostic::{
+    InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
+};
 use crate::schema::{HillEntry, ModelFile};
 use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
 
@@ -14,6 +16,11 @@ use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
 /// coordinates lie within 2 m of the origin; beyond this bound f32 positions lose sub-0.01 mm
 /// precision and the simulation would be meaningless.
 pub const MAX_COORDINATE_MM: f32 = 10_000.0;
+
+/// The shortest muscle path at rest (mm): the thesis's shortest muscles, the thumb's and
+/// fingers' short tendons, are tens of millimetres long, so a path under a millimetre is a
+/// muscle whose control points coincide.
+pub const MIN_MUSCLE_LENGTH_MM: f32 = 1.0;
 
 /// Whether every component of `p` is finite and within [`MAX_COORDINATE_MM`].
 pub fn within_bounds(p: Vec3) -> bool {
@@ -516,11 +523,12 @@ impl Builder<'_> {
         let mut muscles = Vec::with_capacity(raw.muscles.value.len());
         for (i, entry) in raw.muscles.value.iter().enumerate() {
             let id = entry.id.value.as_str();
+            let shown = quote(id);
             if !seen.insert(id) {
                 return Err(self.err(
                     &entry.id,
                     format!("muscles[{i}].id"),
-                    format!("duplicate muscle id `{id}`"),
+                    format!("duplicate muscle id `{shown}`"),
                 ));
             }
             let count = entry.points.value.len();
@@ -528,7 +536,7 @@ impl Builder<'_> {
                 return Err(self.err(
                     &entry.points,
                     format!("muscles[{i}].points"),
-                    format!("muscle `{id}` has {count} control points; a cubic B-spline needs at least {MIN_CONTROL_POINTS}"),
+                    format!("muscle `{shown}` has {count} control points; a cubic B-spline needs at least {MIN_CONTROL_POINTS}"),
                 ));
             };
             let mut points = Vec::with_capacity(count);
@@ -539,7 +547,7 @@ impl Builder<'_> {
                         format!("muscles[{i}].points[{k}].bone"),
                         format!(
                             "unknown bone `{}`{}",
-                            p.bone.value,
+                            quote(&p.bone.value),
                             suggestion(&p.bone.value, bone_index.keys().copied())
                         ),
                     ));
@@ -564,12 +572,25 @@ impl Builder<'_> {
                     return Err(self.err(
                         &entry.id,
                         format!("muscles[{i}].hill.{name}"),
-                        format!("{v} is not a Hill parameter of muscle `{id}`: give a finite number >= 0"),
+                        format!("{v} is not a Hill parameter of muscle `{shown}`: give a finite number >= 0"),
                     ));
                 }
             }
             let rest: Vec<Vec3> = points.iter().map(|p| p.rest).collect();
             let rest_length = path.length(&rest);
+            if !(rest_length >= MIN_MUSCLE_LENGTH_MM) {
+                return Err(self.err(
+                    &entry.points,
+                    format!("muscles[{i}].points"),
+                    format!(
+                        "muscle `{}` is {rest_length} mm long at rest: its control points (nearly) \
+                         coincide, so it has no length to shorten and no direction to pull; give \
+                         points along its path, at least {MIN_MUSCLE_LENGTH_MM} mm long in all",
+                        shown
+                    ),
+                )
+                .kind(InputErrorKind::OutOfRange));
+            }
             muscles.push(Muscle {
                 id: id.to_string(),
                 points,

@@ -24,10 +24,92 @@ pub const AO_RADIUS_MM: f32 = 10.0;
 /// The most light occlusion takes from a vertex (a fraction).
 pub const AO_MAX: f32 = 0.75;
 
+/// A cell of [`AO_RADIUS_MM`] holding more vertices than this is dense: far more than any
+/// shipped bone puts there (a few hundred at most), as a scanned or subdivided mesh does. Its
+/// vertices are gathered into [`CLUSTER_MM`] clusters, as occluders and as receivers, so the
+/// bake stays linear in the vertex count instead of growing with its square.
+const DENSE_CELL_VERTICES: usize = 1024;
+/// The side of a cluster in a dense cell (mm): a tenth of the occlusion radius, below what a
+/// disc's falloff over [`AO_RADIUS_MM`] resolves.
+const CLUSTER_MM: f32 = AO_RADIUS_MM / 10.0;
+
+/// A vertex as an occluding disc: position, unit normal, area (mm^2).
+type Disc = (Vec3, Vec3, f32);
+
+/// The grid cell of a point.
+fn cell_of(p: Vec3) -> IVec3 {
+    (p / AO_RADIUS_MM).floor().as_ivec3()
+}
+
+/// The cluster of a disc in a dense cell: its [`CLUSTER_MM`] voxel and which way its normal
+/// points along each axis, so the two faces of a thin plate stay apart.
+fn cluster_of((p, n, _): &Disc) -> (IVec3, u8) {
+    let octant = u8::from(n.x >= 0.0) | u8::from(n.y >= 0.0) << 1 | u8::from(n.z >= 0.0) << 2;
+    ((*p / CLUSTER_MM).floor().as_ivec3(), octant)
+}
+
+/// The discs of one dense cell merged per cluster: the area-weighted mean position and normal,
+/// and the total area; keyed by cluster, in first-met order.
+fn merge_clusters(discs: &[Disc]) -> Vec<((IVec3, u8), Disc)> {
+    let mut order: Vec<(IVec3, u8)> = Vec::new();
+    let mut sums: HashMap<(IVec3, u8), (Vec3, Vec3, f32)> = HashMap::new();
+    for disc in discs {
+        let key = cluster_of(disc);
+        let sum = sums.entry(key).or_insert_with(|| {
+            order.push(key);
+            (Vec3::ZERO, Vec3::ZERO, 0.0)
+        });
+        let (p, n, area) = *disc;
+        sum.0 += p * area;
+        sum.1 += n * area;
+        sum.2 += area;
+    }
+    order
+        .into_iter()
+        .map(|key| {
+            let (p, n, area) = sums[&key];
+            let position = if area > 0.0 { p / area } else { p };
+            (key, (position, n.normalize_or_zero(), area))
+        })
+        .collect()
+}
+
+/// How much of the sky above `p` (facing `n`) the discs of `cells` within the occlusion radius
+/// hide, as the ambient factor.
+fn occlusion(cells: &HashMap<IVec3, Vec<Disc>>, p: Vec3, n: Vec3) -> f32 {
+    let mut total = 0.0f32;
+    let home = cell_of(p);
+    for z in -1..=1 {
+        for y in -1..=1 {
+            for x in -1..=1 {
+                let Some(near) = cells.get(&(home + IVec3::new(x, y, z))) else {
+                    continue;
+                };
+                for &(q, m, area) in near {
+                    let d = q - p;
+                    let r2 = d.length_squared();
+                    if !(1e-6..=AO_RADIUS_MM * AO_RADIUS_MM).contains(&r2) {
+                        continue;
+                    }
+                    let r = r2.sqrt();
+                    let dir = d / r;
+                    let (cos_r, cos_e) = (n.dot(dir), -m.dot(dir));
+                    if cos_r <= 0.0 || cos_e <= 0.0 {
+                        continue;
+                    }
+                    let falloff = 1.0 - r2 / (AO_RADIUS_MM * AO_RADIUS_MM);
+                    total += area * cos_e * cos_r / (std::f32::consts::PI * r2 + area) * falloff;
+                }
+            }
+        }
+    }
+    1.0 - AO_MAX * total.min(1.0)
+}
+
 /// The ambient factor (1: open sky, down to `1 - AO_MAX`) of every vertex of every mesh in
 /// `group`, which occlude one another as one rigid whole.
 pub fn bake(group: &[&Mesh]) -> Vec<Vec<f32>> {
-    let mut discs: Vec<(Vec3, Vec3, f32)> = Vec::new();
+    let mut discs: Vec<Disc> = Vec::new();
     for mesh in group {
         let mut area = vec![0.0f32; mesh.positions.len()];
         for t in mesh.indices.chunks_exact(3) {
@@ -45,49 +127,34 @@ pub fn bake(group: &[&Mesh]) -> Vec<Vec<f32>> {
                 .map(|((p, n), a)| (*p, *n, a)),
         );
     }
-    let key = |p: Vec3| (p / AO_RADIUS_MM).floor().as_ivec3();
-    let mut cells: HashMap<IVec3, Vec<usize>> = HashMap::new();
-    for (i, (p, _, _)) in discs.iter().enumerate() {
-        cells.entry(key(*p)).or_default().push(i);
+    let mut cells: HashMap<IVec3, Vec<Disc>> = HashMap::new();
+    for disc in &discs {
+        cells.entry(cell_of(disc.0)).or_default().push(*disc);
     }
-    let occlusion = |p: Vec3, n: Vec3| {
-        let mut total = 0.0f32;
-        let home = key(p);
-        for z in -1..=1 {
-            for y in -1..=1 {
-                for x in -1..=1 {
-                    let Some(near) = cells.get(&(home + IVec3::new(x, y, z))) else {
-                        continue;
-                    };
-                    for &j in near {
-                        let (q, m, area) = discs[j];
-                        let d = q - p;
-                        let r2 = d.length_squared();
-                        if !(1e-6..=AO_RADIUS_MM * AO_RADIUS_MM).contains(&r2) {
-                            continue;
-                        }
-                        let r = r2.sqrt();
-                        let dir = d / r;
-                        let (cos_r, cos_e) = (n.dot(dir), -m.dot(dir));
-                        if cos_r <= 0.0 || cos_e <= 0.0 {
-                            continue;
-                        }
-                        let falloff = 1.0 - r2 / (AO_RADIUS_MM * AO_RADIUS_MM);
-                        total +=
-                            area * cos_e * cos_r / (std::f32::consts::PI * r2 + area) * falloff;
-                    }
-                }
-            }
+    // Dense cells occlude, and are shaded, by clusters.
+    let mut clusters: HashMap<(IVec3, u8), Disc> = HashMap::new();
+    for near in cells.values_mut() {
+        if near.len() > DENSE_CELL_VERTICES {
+            let merged = merge_clusters(near);
+            *near = merged.iter().map(|(_, disc)| *disc).collect();
+            clusters.extend(merged);
         }
-        1.0 - AO_MAX * total.min(1.0)
+    }
+    let mut shaded: HashMap<(IVec3, u8), f32> = HashMap::new();
+    let mut ambient = |disc: &Disc| match clusters.get(&cluster_of(disc)) {
+        // A vertex of a dense cell takes its cluster's shade.
+        Some(&(p, n, _)) => *shaded
+            .entry(cluster_of(disc))
+            .or_insert_with(|| occlusion(&cells, p, n)),
+        None => occlusion(&cells, disc.0, disc.1),
     };
+    let mut next = discs.iter();
     group
         .iter()
         .map(|mesh| {
-            mesh.positions
-                .iter()
-                .zip(&mesh.normals)
-                .map(|(p, n)| occlusion(*p, *n))
+            next.by_ref()
+                .take(mesh.positions.len())
+                .map(&mut ambient)
                 .collect()
         })
         .collect()

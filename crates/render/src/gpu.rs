@@ -230,11 +230,12 @@ impl Gpu {
         } else {
             return Ok(());
         };
-        // Shrink both sides by one scale until the frame fits.
+        // Shrink both sides by one scale until the frame fits (sides rounded to the nearest
+        // pixel, so 16385x16 becomes 16384x16, not 16384x15).
         let (w, h) = (f64::from(width), f64::from(height));
         let mut scale = (f64::from(max_side) / w.max(h)).min(1.0);
         let fits = |scale: f64| {
-            let (fw, fh) = ((w * scale).floor() as u32, (h * scale).floor() as u32);
+            let (fw, fh) = ((w * scale).round() as u32, (h * scale).round() as u32);
             fw.max(1) <= max_side && fh.max(1) <= max_side && readback_bytes(fw, fh) <= max_bytes
         };
         while scale > 0.0 && !fits(scale) {
@@ -249,8 +250,8 @@ impl Gpu {
                 self.adapter.get_info().backend
             ),
             reason,
-            fit_width: ((w * scale).floor() as u32).max(1),
-            fit_height: ((h * scale).floor() as u32).max(1),
+            fit_width: ((w * scale).round() as u32).max(1),
+            fit_height: ((h * scale).round() as u32).max(1),
         })
     }
 }
