@@ -39,7 +39,7 @@ pub struct RunArgs {
     pub output: Option<PathBuf>,
     /// How many scenes of a batch render at once (default: one per four cores, 2 to 8: the
     /// software rasteriser already spreads each frame over every core).
-    #[arg(short, long, value_name = "N", value_parser = jobs)]
+    #[arg(short, long, value_name = "N", value_parser = Plain(jobs))]
     pub jobs: Option<u16>,
     /// Render only these frames (from 0): `24-47`, `3,5-10,47-96`, `1-100x5` (every fifth).
     /// The simulation still runs from t = 0, so they equal the same frames of a full render.
@@ -47,10 +47,10 @@ pub struct RunArgs {
     pub frames: Option<String>,
     /// Frame file names: `#` padding as Blender writes it (`shot_####.png`) or `%04d` as
     /// ffmpeg does.
-    #[arg(long, value_name = "PATTERN", default_value = DEFAULT_PATTERN, value_parser = FramePattern::parse)]
+    #[arg(long, value_name = "PATTERN", default_value = DEFAULT_PATTERN, value_parser = Plain(FramePattern::parse))]
     pub pattern: FramePattern,
     /// Render at this size instead of the scene's `resolution` (previews, tests): `WxH`.
-    #[arg(long, value_name = "WxH", value_parser = resolution)]
+    #[arg(long, value_name = "WxH", value_parser = Plain(resolution))]
     pub resolution: Option<[u32; 2]>,
     /// Leave frames already on disk (from the same clip, as manifest.json says, and whole:
     /// their SHA-256 as listed there) and render the rest: an interrupted render resumes.
@@ -156,6 +156,39 @@ fn resolution(text: &str) -> Result<[u32; 2], String> {
     Ok([w, h])
 }
 
+/// A value parser whose error is its own message, which quotes the value at most 80
+/// characters long: clap's would echo the whole value, however long.
+#[derive(Clone)]
+struct Plain<T>(fn(&str) -> Result<T, String>);
+
+impl<T: Clone + Send + Sync + 'static> clap::builder::TypedValueParser for Plain<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        let flag = arg
+            .and_then(clap::Arg::get_long)
+            .map_or_else(String::new, |long| format!("--{long}"));
+        let fail = |why: String| {
+            let why = if why.starts_with("--") {
+                why
+            } else {
+                format!("{flag}: {why}")
+            };
+            clap::Error::raw(clap::error::ErrorKind::ValueValidation, format!("{why}\n"))
+                .with_cmd(cmd)
+        };
+        let text = value
+            .to_str()
+            .ok_or_else(|| fail("the value is not UTF-8 text".into()))?;
+        (self.0)(text).map_err(fail)
+    }
+}
+
 /// The most scenes a batch renders at once.
 const MAX_JOBS: u16 = 64;
 
@@ -219,10 +252,10 @@ pub enum Command {
         /// The image or directory to test.
         test: PathBuf,
         /// Fail (exit 1) when a frame's mean FLIP error exceeds this (0 to 1).
-        #[arg(long, default_value_t = 0.01, value_parser = flip_threshold)]
+        #[arg(long, default_value_t = 0.01, value_parser = Plain(flip_threshold))]
         max_mean: f32,
         /// Also fail when a frame's 99th-percentile FLIP error exceeds this (0 to 1).
-        #[arg(long, value_parser = flip_threshold)]
+        #[arg(long, value_parser = Plain(flip_threshold))]
         max_p99: Option<f32>,
         /// Write a heat map of the differences (for directories: of the worst frame).
         #[arg(long, value_name = "OUT.png")]

@@ -35,22 +35,22 @@ impl FrameList {
                 return Err(bad("is empty"));
             }
             // A whole number, told apart from one too large to be any frame or step.
-            let whole = |s: &str, what: &str| {
+            let whole = |s: &str, what: &str, not_one: &str| {
                 s.trim().parse::<usize>().map_err(|e| match e.kind() {
                     std::num::IntErrorKind::PosOverflow => {
                         bad(&format!("has a {what} larger than any clip"))
                     }
-                    _ => bad(&format!("has no whole {what}")),
+                    _ => bad(not_one),
                 })
             };
             let (range, step) = match part.split_once('x') {
-                Some((r, s)) => (r, whole(s, "step")?),
+                Some((r, s)) => (r, whole(s, "step", "has no whole step")?),
                 None => (part, 1),
             };
             if step == 0 {
                 return Err(bad("steps by 0"));
             }
-            let number = |s: &str| whole(s, "frame number");
+            let number = |s: &str| whole(s, "frame number", "is not a frame number");
             let (first, end) = match range.split_once('-') {
                 Some((a, b)) => (number(a)?, number(b)?),
                 None => {
@@ -118,11 +118,11 @@ mod tests {
         for (text, says) in [
             ("", "is empty"),
             ("1,,2", "is empty"),
-            ("a-3", "has no whole frame number"),
+            ("a-3", "is not a frame number"),
             ("5-2", "runs backwards"),
             ("0-9x0", "steps by 0"),
             ("0-9x-1", "has no whole step"),
-            ("-3", "has no whole frame number"),
+            ("-3", "is not a frame number"),
             ("x99999999999999999999", "step larger than any clip"),
             ("99999999999999999999", "frame number larger than any clip"),
             ("0-100", "the clip's frames are 0-49"),

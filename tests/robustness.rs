@@ -3,6 +3,9 @@
 
 mod util;
 
+#[path = "robustness/file_safety.rs"]
+mod file_safety;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};

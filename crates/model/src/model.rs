@@ -578,7 +578,7 @@ impl Builder<'_> {
             }
             let rest: Vec<Vec3> = points.iter().map(|p| p.rest).collect();
             let rest_length = path.length(&rest);
-            if !(rest_length >= MIN_MUSCLE_LENGTH_MM) {
+            if rest_length.is_nan() || rest_length < MIN_MUSCLE_LENGTH_MM {
                 return Err(self.err(
                     &entry.points,
                     format!("muscles[{i}].points"),
