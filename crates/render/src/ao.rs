@@ -109,6 +109,11 @@ fn occlusion(cells: &HashMap<IVec3, Vec<Disc>>, p: Vec3, n: Vec3) -> f32 {
 /// The ambient factor (1: open sky, down to `1 - AO_MAX`) of every vertex of every mesh in
 /// `group`, which occlude one another as one rigid whole.
 pub fn bake(group: &[&Mesh]) -> Vec<Vec<f32>> {
+    bake_clustering_beyond(group, DENSE_CELL_VERTICES)
+}
+
+/// [`bake`], with cells of more than `dense` vertices clustered.
+fn bake_clustering_beyond(group: &[&Mesh], dense: usize) -> Vec<Vec<f32>> {
     let mut discs: Vec<Disc> = Vec::new();
     for mesh in group {
         let mut area = vec![0.0f32; mesh.positions.len()];
@@ -134,7 +139,7 @@ pub fn bake(group: &[&Mesh]) -> Vec<Vec<f32>> {
     // Dense cells occlude, and are shaded, by clusters.
     let mut clusters: HashMap<(IVec3, u8), Disc> = HashMap::new();
     for near in cells.values_mut() {
-        if near.len() > DENSE_CELL_VERTICES {
+        if near.len() > dense {
             let merged = merge_clusters(near);
             *near = merged.iter().map(|(_, disc)| *disc).collect();
             clusters.extend(merged);
@@ -167,12 +172,18 @@ mod tests {
     /// A square of `2 half` mm side at height `z`, facing `up` (or down), as two triangles
     /// over a grid of vertices 1 mm apart.
     fn plate(z: f32, half: i32, up: bool) -> Mesh {
-        let n = (2 * half + 1) as u32;
+        fine_plate(z, half, up, 1)
+    }
+
+    /// [`plate`] with `per_mm` vertices to the millimetre.
+    fn fine_plate(z: f32, half: i32, up: bool, per_mm: i32) -> Mesh {
+        let n = (2 * half * per_mm + 1) as u32;
+        let step = 1.0 / per_mm as f32;
         let positions = (0..n * n)
             .map(|k| {
                 Vec3::new(
-                    (k % n) as f32 - half as f32,
-                    (k / n) as f32 - half as f32,
+                    (k % n) as f32 * step - half as f32,
+                    (k / n) as f32 * step - half as f32,
                     z,
                 )
             })
@@ -213,5 +224,28 @@ mod tests {
         let high = plate(8.0, 10, false);
         let far = bake(&[&ground, &high]);
         assert!(far[0][centre] > covered[0][centre] && far[0][centre] < 1.0);
+    }
+
+    #[test]
+    fn a_dense_mesh_shaded_by_clusters_matches_the_exact_bake() {
+        // 4 vertices to the millimetre: about 2 600 a cell, so every cell is clustered when
+        // the threshold is 100.
+        let ground = fine_plate(0.0, 6, true, 4);
+        let roof = fine_plate(3.0, 6, false, 4);
+        let exact = bake_clustering_beyond(&[&ground, &roof], usize::MAX);
+        let clustered = bake_clustering_beyond(&[&ground, &roof], 100);
+        let worst = exact[0]
+            .iter()
+            .zip(&clustered[0])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        assert!(worst < 0.05, "largest difference {worst}");
+        let centre = ground.positions.len() / 2;
+        assert!(clustered[0][centre] < 0.7, "{}", clustered[0][centre]);
+        // The shipped threshold leaves a mesh this coarse exact.
+        assert_eq!(
+            bake(&[&plate(0.0, 10, true)]),
+            bake_clustering_beyond(&[&plate(0.0, 10, true)], usize::MAX)
+        );
     }
 }
