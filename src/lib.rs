@@ -31,6 +31,29 @@ mod thesis_tables;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// The readers of the files a run meets besides scenes, for the fuzzers (the scene parser is
+/// [`scene::Scene::parse`], the captured-track reader [`scene_poses::captured_track`]).
+pub mod fuzzing {
+    use std::path::Path;
+
+    /// Reads `bytes` as a `manifest.json` and checks it against a clip's identity, as a
+    /// resumed render does: a manifest or an error, never a panic.
+    pub fn manifest(bytes: &[u8]) -> anyhow::Result<()> {
+        let path = Path::new("manifest.json");
+        let manifest = crate::manifest::Manifest::parse(path, bytes)?;
+        manifest
+            .identity
+            .check_same_clip(&manifest.identity.clone(), Path::new("."))?;
+        let mut other = manifest.identity.clone();
+        other.program.push('x');
+        other.scene_sha256.push('x');
+        manifest
+            .identity
+            .check_same_clip(&other, Path::new("."))
+            .map(drop)
+    }
+}
+
 use clap::Parser;
 
 use cli::{Cli, Command};

@@ -79,8 +79,7 @@ impl Manifest {
     /// a writer) of at most [`MAX_MANIFEST_BYTES`].
     pub fn read(dir: &Path) -> Result<Option<Self>> {
         let path = dir.join(MANIFEST_NAME);
-        let not_ours =
-            |why: String| anyhow!("{} is not a hand-render manifest: {why}", path.display());
+        let not_ours = |why: String| not_ours(&path, why);
         match std::fs::metadata(&path) {
             Ok(m) if m.is_file() => {}
             Ok(_) => {
@@ -98,16 +97,38 @@ impl Manifest {
             .ok_or_else(|| {
                 not_ours(format!("it is larger than {} MB", MAX_MANIFEST_BYTES >> 20))
             })?;
-        serde_json::from_slice(&bytes).map(Some).map_err(|e| {
+        Self::parse(&path, &bytes).map(Some)
+    }
+
+    /// The manifest in `bytes`, read from `path` (which errors name). Its frames' file names
+    /// must be plain names in its directory: previews open them.
+    pub fn parse(path: &Path, bytes: &[u8]) -> Result<Self> {
+        let manifest: Self = serde_json::from_slice(bytes).map_err(|e| {
             let at = format!("line {}, column {}", e.line(), e.column());
-            not_ours(match e.classify() {
-                serde_json::error::Category::Data => format!(
-                    "its JSON lacks a manifest's fields or has a value of the wrong kind (at {at}); \
-                     render without --skip-existing and --frames to replace it"
+            not_ours(
+                path,
+                match e.classify() {
+                    serde_json::error::Category::Data => format!(
+                        "its JSON lacks a manifest's fields or has a value of the wrong kind (at \
+                         {at}); render without --skip-existing and --frames to replace it"
+                    ),
+                    _ => format!("it is not JSON, or it is cut short (at {at})"),
+                },
+            )
+        })?;
+        let plain = |name: &str| {
+            !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
+        };
+        if let Some((frame, entry)) = manifest.frames.iter().find(|(_, e)| !plain(&e.file)) {
+            return Err(not_ours(
+                path,
+                format!(
+                    "frame {frame}'s file `{}` is not a file name in its directory",
+                    hand_model::diagnostic::quote(&entry.file)
                 ),
-                _ => format!("it is not JSON, or it is cut short (at {at})"),
-            })
-        })
+            ));
+        }
+        Ok(manifest)
     }
 
     /// Writes the manifest into `dir` (through a `.partial` file, so a reader never sees half).
@@ -127,7 +148,11 @@ impl ClipIdentity {
         let mut differ = Vec::new();
         let mut field = |name: &str, ours: String, theirs: String| {
             if ours != theirs {
-                differ.push(format!("{name} ({theirs} there, {ours} now)"));
+                differ.push(format!(
+                    "{name} ({} there, {} now)",
+                    hand_model::diagnostic::quote(&theirs),
+                    hand_model::diagnostic::quote(&ours)
+                ));
             }
         };
         field("program", self.program.clone(), other.program.clone());
@@ -163,9 +188,15 @@ impl ClipIdentity {
     }
 }
 
-/// The first 12 hex digits of a hash, for messages.
+/// The first 12 hex digits of a hash, for messages (a manifest edited by hand may hold any
+/// text there).
 fn short(hash: &str) -> String {
-    format!("sha256 {}", &hash[..hash.len().min(12)])
+    format!("sha256 {}", hash.chars().take(12).collect::<String>())
+}
+
+/// The error for a `manifest.json` at `path` that is not one of ours, saying `why`.
+fn not_ours(path: &Path, why: String) -> anyhow::Error {
+    anyhow!("{} is not a hand-render manifest: {why}", path.display())
 }
 
 #[cfg(test)]

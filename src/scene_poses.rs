@@ -334,7 +334,12 @@ impl Header {
 /// telemetry format, so one run's telemetry, a data glove or a motion-capture export can
 /// drive a scene. Joints without a column stay at rest.
 fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
-    let text = read_text(path, "captured track")?;
+    captured_track(path, &read_text(path, "captured track")?, model)
+}
+
+/// The targets of a captured track's `text` (read from `path`, which errors name), checked
+/// against `model`: what `poses_from` reads, and what the fuzzers feed.
+pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTargets, InputError> {
     // Spreadsheet exports may start with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut lines = text

@@ -160,3 +160,83 @@ proptest! {
         }
     }
 }
+
+/// A captured track: a header of known and unknown columns, then rows of numbers and words.
+fn captured_track() -> impl Strategy<Value = String> {
+    let column = prop_oneof![
+        Just("t".to_string()),
+        Just("q.index.mcp".to_string()),
+        Just("q.wrist.flexion".to_string()),
+        Just("frame".to_string()),
+        Just("a.mla005k".to_string()),
+        "[a-z.\"]{0,8}",
+    ];
+    let cell = prop_oneof![
+        (-200.0f64..200.0).prop_map(|v| v.to_string()),
+        any::<f64>().prop_map(|v| format!("{v:e}")),
+        Just("nan".to_string()),
+        Just("\"3\"".to_string()),
+        "[a-z0-9. ]{0,4}",
+    ];
+    (
+        proptest::collection::vec(column, 1..6),
+        proptest::collection::vec(proptest::collection::vec(cell, 0..7), 0..6),
+    )
+        .prop_map(|(header, rows)| {
+            let mut text = header.join(",") + "\n";
+            for row in rows {
+                text += &(row.join(",") + "\n");
+            }
+            text
+        })
+}
+
+/// A manifest as the program writes it, to mutate.
+const MANIFEST: &str = r#"{
+  "program": "hand-render 0.1.0",
+  "scene_sha256": "2c26b46b68ffc68ff99b453c1d30413413422d706483bfa0f98a5e886266e7ae",
+  "model_sha256": "fcde2b2edba56bf408601fb721fe9b5c338d10ee429ea04fae5511b68fbf8fb9",
+  "adapter": "llvmpipe (LLVM 15.0.6, 256 bits)",
+  "backend": "Vulkan",
+  "resolution": [64, 36],
+  "msaa": 1,
+  "fps": 8.0,
+  "pattern": "frame_%04d.png",
+  "scene": "scene.yaml",
+  "clip_frames": 3,
+  "frame_list": "all",
+  "frames": {
+    "0": {"file": "frame_0000.png", "sha256": "ab"},
+    "1": {"file": "frame_0001.png", "sha256": "cd"}
+  }
+}"#;
+
+proptest! {
+    #![proptest_config(Config {
+        cases: 2000,
+        rng_seed: RngSeed::Fixed(0x637376),
+        failure_persistence: None,
+        ..Config::default()
+    })]
+
+    #[test]
+    fn captured_tracks_read_or_fail_cleanly(text in captured_track()) {
+        let path = Path::new("generated.csv");
+        if let Err(e) = hand_render::scene_poses::captured_track(path, &text, model()) {
+            let message = e.to_string();
+            prop_assert!(message.starts_with("generated.csv"), "{message}");
+            prop_assert!(message.len() < 1000, "{} bytes: {message}", message.len());
+        }
+    }
+
+    #[test]
+    fn mutated_manifests_read_or_fail_cleanly(text in mutated(MANIFEST)) {
+        if let Err(e) = hand_render::fuzzing::manifest(text.as_bytes()) {
+            let message = format!("{e:#}");
+            prop_assert!(message.len() < 1000, "{} bytes: {message}", message.len());
+            for internal in ["invalid type", "expected struct", "key must be", "expected usize"] {
+                prop_assert!(!message.contains(internal), "{message}");
+            }
+        }
+    }
+}
