@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::frame_pattern::{DEFAULT_PATTERN, FramePattern};
+use crate::output::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 use clap::{Args, Parser, Subcommand};
 use hand_model::diagnostic::quote;
 

@@ -4,28 +4,14 @@
 
 mod cli;
 mod commands;
-mod export;
-mod font;
-mod frame_list;
-mod frame_pattern;
-mod frame_writer;
-mod legend;
-mod manifest;
 mod model_source;
 mod muscle_color;
 mod output;
-mod overwrite_guard;
-mod plan;
-mod plots;
-mod png_file;
-mod previews;
-mod progress;
+mod pipeline;
+mod products;
 pub mod scene;
 pub mod scene_poses;
 pub mod scene_render;
-mod shortfall;
-mod signals;
-mod telemetry;
 mod thesis_tables;
 
 use std::io::Write;
@@ -40,7 +26,7 @@ pub mod fuzzing {
     /// resumed render does: a manifest or an error, never a panic.
     pub fn manifest(bytes: &[u8]) -> anyhow::Result<()> {
         let path = Path::new("manifest.json");
-        let manifest = crate::manifest::Manifest::parse(path, bytes)?;
+        let manifest = crate::output::manifest::Manifest::parse(path, bytes)?;
         manifest
             .identity
             .check_same_clip(&manifest.identity.clone(), Path::new("."))?;

@@ -341,7 +341,7 @@ fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
 /// against `model`: what `poses_from` reads, and what the fuzzers feed.
 pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTargets, InputError> {
     // Spreadsheet exports may start with a byte-order mark.
-    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()

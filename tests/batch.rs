@@ -189,5 +189,10 @@ fn every_shipped_scene_renders() {
         );
         count += 1;
     }
-    assert!(count >= 16, "{count} scenes");
+    assert_eq!(count, util::SHIPPED_SCENES.len());
+    assert_eq!(
+        util::shipped_scene_names(),
+        util::SHIPPED_SCENES,
+        "scenes/ changed: update util::SHIPPED_SCENES"
+    );
 }

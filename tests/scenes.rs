@@ -358,7 +358,12 @@ fn every_shipped_scene_simulates_cleanly() {
         );
         count += 1;
     }
-    assert!(count >= 6, "{count} scenes");
+    assert_eq!(count, util::SHIPPED_SCENES.len());
+    assert_eq!(
+        util::shipped_scene_names(),
+        util::SHIPPED_SCENES,
+        "scenes/ changed: update util::SHIPPED_SCENES"
+    );
 }
 
 #[test]

@@ -11,13 +11,14 @@ use anyhow::{Result, bail};
 use hand_model::Model;
 
 use crate::cli::RunArgs;
-use crate::commands::run::{Outcome, SceneJob, run_scene};
-use crate::signals::StopRequest;
+use crate::pipeline::execute::Outcome;
+use crate::pipeline::scene_job::{SceneJob, run_scene};
+use crate::pipeline::signals::StopRequest;
 
 /// Cores per concurrent scene by default: lavapipe and llvmpipe already draw each frame on
 /// every core, so more scenes at once only fill the gaps (simulation, PNG encoding, the
-/// framing pass) that one scene leaves. Measured on 2 cores, the six shipped scenes at
-/// 1280x720: 1 job 20.8 s, 2 jobs 18.2 s, 3 jobs 18.4 s (and 90 MB more per job)...
+/// framing pass) that one scene leaves, each job costing about 90 MB more (the README's
+/// batch section has a measurement)...
 const CORES_PER_JOB: usize = 4;
 /// ... so at least two, and no more than this many, at once.
 const JOBS_RANGE: (usize, usize) = (2, 8);
@@ -30,7 +31,7 @@ enum SceneEnd {
     },
     Failed(String),
     Stopped {
-        signal: crate::signals::Signal,
+        signal: crate::pipeline::signals::Signal,
         frames: usize,
     },
     NotStarted,
@@ -143,7 +144,7 @@ pub fn run(
         ),
     };
     if let Some(dir) = out {
-        crate::output::check_frames_dir(dir)?;
+        crate::output::file::check_frames_dir(dir)?;
     }
     let jobs = args
         .jobs
@@ -161,7 +162,7 @@ pub fn run(
     let bars = (!args.quiet && std::io::stderr().is_terminal()).then(indicatif::MultiProgress::new);
     let overall = bars.as_ref().map(|b| {
         let bar = b.add(indicatif::ProgressBar::new(scenes.len() as u64));
-        bar.set_style(crate::progress::bar_style("batch, scenes"));
+        bar.set_style(crate::pipeline::progress::bar_style("batch, scenes"));
         bar
     });
     std::thread::scope(|s| {

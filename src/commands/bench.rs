@@ -8,8 +8,9 @@ use anyhow::{Context, Result};
 use hand_model::Model;
 use hand_render_gpu::{BackendChoice, Background, SkinMode};
 
-use crate::commands::run::{Outcome, Outputs, execute};
-use crate::manifest::sha256_hex;
+use crate::output::manifest::sha256_hex;
+use crate::pipeline::execute::{Outcome, execute};
+use crate::pipeline::outputs::Outputs;
 use crate::scene::Scene;
 
 /// The benchmark's scene: the demo clip (2 s, 49 frames, a fist and a camera swing).

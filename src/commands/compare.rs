@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use crate::frame_writer::encode_png;
-use crate::output::OutputFile;
+use crate::output::file::OutputFile;
+use crate::output::frame_writer::encode_png;
 
 /// FLIP's viewing condition: a 0.7 m distance from a 0.7 m wide 3840-pixel monitor, the
 /// metric's default (about 67 pixels per degree).
@@ -111,13 +111,13 @@ fn pairs(reference: &Path, test: &Path) -> Result<Plan> {
 /// Fails before any comparison when `--diff` names an image being compared (the heat map
 /// would replace it) or standard output (where the report goes), or cannot be written.
 fn check_diff_path(path: &Path, pairs: &[(PathBuf, PathBuf)]) -> Result<()> {
-    if crate::output::destination(path)? == crate::output::Destination::Descriptor(1) {
+    if crate::output::file::destination(path)? == crate::output::file::Destination::Descriptor(1) {
         bail!(
             "--diff {}: the report goes to standard output; give the heat map a file name",
             path.display()
         );
     }
-    crate::output::check_destination("--diff", path)?;
+    crate::output::file::check_destination("--diff", path)?;
     let inputs: Vec<(String, PathBuf)> = pairs
         .iter()
         .flat_map(|(r, t)| {
@@ -127,7 +127,7 @@ fn check_diff_path(path: &Path, pairs: &[(PathBuf, PathBuf)]) -> Result<()> {
             ]
         })
         .collect();
-    crate::overwrite_guard::check(&[("--diff", path)], &inputs, None)
+    crate::pipeline::overwrite_guard::check(&[("--diff", path)], &inputs, None)
 }
 
 /// The thresholds a comparison passes within.
@@ -161,8 +161,11 @@ pub fn run(
         check_diff_path(path, &pairs)?;
     }
     for (r, t) in &pairs {
-        let result = flip(&crate::png_file::read(r)?, &crate::png_file::read(t)?)
-            .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
+        let result = flip(
+            &crate::output::png_file::read(r)?,
+            &crate::output::png_file::read(t)?,
+        )
+        .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
         let pass = limits.pass(&result);
         failed += usize::from(!pass);
         let name = r.file_name().map_or_else(

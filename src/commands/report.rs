@@ -8,7 +8,7 @@ use std::path::Path;
 use anyhow::{Context, Result, anyhow};
 use hand_model::Model;
 
-use crate::plan::RunPlan;
+use crate::pipeline::plan::RunPlan;
 use crate::scene::Scene;
 use crate::thesis_tables::{Column, TABLES, ThesisTable};
 

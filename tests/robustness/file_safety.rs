@@ -595,6 +595,40 @@ fn manifests_and_pngs_that_are_not_ours_are_said_so_in_our_words() {
             assert!(!err.contains(internal), "{manifest}: {err}");
         }
     }
+    // A manifest of this clip edited by hand: a hash of non-ASCII text is quoted, not sliced
+    // mid-character (a panic before).
+    std::fs::remove_file(frames.join("manifest.json")).unwrap();
+    let one = hand_render(&[
+        &scene,
+        Path::new("-o"),
+        &frames,
+        Path::new("--frames"),
+        Path::new("0"),
+        Path::new("-q"),
+    ]);
+    assert!(one.status.success(), "{}", stderr(&one));
+    let text = std::fs::read_to_string(frames.join("manifest.json")).unwrap();
+    let hash = text
+        .split("\"scene_sha256\": \"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap();
+    let edited = text.replace(hash, &format!("a{}", "é".repeat(20)));
+    std::fs::write(frames.join("manifest.json"), edited).unwrap();
+    let out = hand_render(&[
+        &scene,
+        Path::new("-o"),
+        &frames,
+        Path::new("--frames"),
+        Path::new("1"),
+        Path::new("-q"),
+    ]);
+    refused(
+        &out,
+        &["holds frames of another clip", "sha256 aéééééééééé"],
+    );
     // PNGs: damaged, foreign, and a bomb that declares 100000 x 100000 pixels.
     let good = dir.path("good.png");
     image::RgbaImage::new(8, 8).save(&good).unwrap();

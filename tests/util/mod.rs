@@ -69,3 +69,38 @@ pub fn render(dir: &Scratch, name: &str, scene: &str) -> Vec<PathBuf> {
     paths.sort();
     paths
 }
+
+/// The scenes shipped in `scenes/`, by name: the tests that run them all check that they
+/// found exactly these, so none is skipped unseen.
+pub const SHIPPED_SCENES: [&str; 17] = [
+    "count",
+    "demo",
+    "finger-drum",
+    "fist-poses",
+    "grip-release",
+    "index-flex",
+    "index-flex-extend",
+    "little-flex-extend",
+    "middle-flex-extend",
+    "point",
+    "rest",
+    "ring-flex-extend",
+    "studio",
+    "thumb-flex-extend",
+    "wave",
+    "wrist-abduct-adduct",
+    "wrist-flex-extend",
+];
+
+/// The names of the `*.yaml` files in `scenes/`, sorted.
+pub fn shipped_scene_names() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}

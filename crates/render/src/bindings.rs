@@ -1,8 +1,25 @@
-//! The pieces the render passes' bind groups and targets share: layout entries by kind, bind
-//! group entries, those that bind the frame uniforms and the key light's shadow maps, and a
-//! square texture that one pass draws into and a later one samples.
+//! The pieces the render passes' bind groups and targets share: the shader's binding slots by
+//! name, layout entries by kind, bind group entries, and a square texture that one pass draws
+//! into and a later one samples.
 
-use crate::shadow::ShadowMaps;
+/// The `@group(0)` binding slots of `shaders/hand.wgsl`, by the name of the variable each
+/// binds there (a test reads the shader and holds these to it).
+pub mod slot {
+    /// `frame`: the frame's uniforms (camera, lights, settings).
+    pub const FRAME: u32 = 0;
+    /// `shadow_map`: the anatomy's depth from the key light.
+    pub const SHADOW_MAP: u32 = 1;
+    /// `shadow_sampler`: the comparison sampler the shadow maps are read with.
+    pub const SHADOW_SAMPLER: u32 = 2;
+    /// `bodies`: each rigid body's transform this frame.
+    pub const BODIES: u32 = 3;
+    /// `skin_shadow_map`: a translucent skin's depth from the key light.
+    pub const SKIN_SHADOW_MAP: u32 = 4;
+    /// `floor_mask`: the floor's shadow coverage.
+    pub const FLOOR_MASK: u32 = 5;
+    /// `mask_sampler`: the bilinear sampler the floor mask is read with.
+    pub const MASK_SAMPLER: u32 = 6;
+}
 
 /// A uniform buffer binding visible to both stages.
 pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -45,30 +62,6 @@ pub fn sampler_entry(binding: u32, kind: wgpu::SamplerBindingType) -> wgpu::Bind
     }
 }
 
-/// The layout entries of the frame uniforms (0), the anatomy's shadow map (1), its comparison
-/// sampler (2) and the skin's shadow map (4), as `shaders/hand.wgsl` numbers them.
-pub fn shadow_layout_entries() -> [wgpu::BindGroupLayoutEntry; 4] {
-    [
-        uniform_entry(0),
-        texture_entry(1, wgpu::TextureSampleType::Depth),
-        sampler_entry(2, wgpu::SamplerBindingType::Comparison),
-        texture_entry(4, wgpu::TextureSampleType::Depth),
-    ]
-}
-
-/// The bind group entries that match [`shadow_layout_entries`].
-pub fn shadow_entries<'a>(
-    uniform: &'a wgpu::Buffer,
-    shadow: &'a ShadowMaps,
-) -> [wgpu::BindGroupEntry<'a>; 4] {
-    [
-        entry(0, uniform.as_entire_binding()),
-        entry(1, wgpu::BindingResource::TextureView(&shadow.anatomy)),
-        entry(2, wgpu::BindingResource::Sampler(&shadow.sampler)),
-        entry(4, wgpu::BindingResource::TextureView(&shadow.skin)),
-    ]
-}
-
 /// A bind group entry: `resource` at `binding`.
 pub fn entry(binding: u32, resource: wgpu::BindingResource<'_>) -> wgpu::BindGroupEntry<'_> {
     wgpu::BindGroupEntry { binding, resource }
@@ -97,4 +90,34 @@ pub fn square_target(
             view_formats: &[],
         })
         .create_view(&Default::default())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::slot;
+
+    #[test]
+    fn the_slots_are_the_shaders_binding_numbers() {
+        let shader = include_str!("../../../shaders/hand.wgsl");
+        let declared: Vec<(u32, &str)> = shader
+            .lines()
+            .filter_map(|line| {
+                let rest = line.trim().strip_prefix("@group(0) @binding(")?;
+                let (number, rest) = rest.split_once(')')?;
+                let name = rest.split_once("var")?.1.split(':').next()?;
+                let name = name.rsplit(['>', ' ']).next()?.trim();
+                Some((number.parse().ok()?, name))
+            })
+            .collect();
+        let named = [
+            (slot::FRAME, "frame"),
+            (slot::SHADOW_MAP, "shadow_map"),
+            (slot::SHADOW_SAMPLER, "shadow_sampler"),
+            (slot::BODIES, "bodies"),
+            (slot::SKIN_SHADOW_MAP, "skin_shadow_map"),
+            (slot::FLOOR_MASK, "floor_mask"),
+            (slot::MASK_SAMPLER, "mask_sampler"),
+        ];
+        assert_eq!(declared, named);
+    }
 }

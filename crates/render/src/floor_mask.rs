@@ -9,7 +9,7 @@
 //! comparison taps (the studio bench case's floor went from the costliest pass to one of the
 //! cheapest).
 
-use crate::bindings::{shadow_entries, shadow_layout_entries, square_target};
+use crate::bindings::square_target;
 use crate::pipelines::{PipelineSpec, build};
 use crate::shadow::ShadowMaps;
 
@@ -52,12 +52,12 @@ impl FloorMask {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("floor mask"),
-            entries: &shadow_layout_entries(),
+            entries: &ShadowMaps::layout_entries(),
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("floor mask"),
             layout: &layout,
-            entries: &shadow_entries(uniform, shadow),
+            entries: &shadow.entries(uniform),
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("floor mask"),

@@ -15,9 +15,7 @@ use hand_model::pose::RigidTransform;
 use hand_model::skin::DualQuat;
 use wgpu::util::DeviceExt;
 
-use crate::bindings::{
-    entry, sampler_entry, shadow_entries, shadow_layout_entries, texture_entry, uniform_entry,
-};
+use crate::bindings::{entry, sampler_entry, slot, texture_entry, uniform_entry};
 use crate::camera::Camera;
 use crate::crop::Crop;
 use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
@@ -159,16 +157,19 @@ impl Renderer {
         // The shadow passes read the uniforms; the main pass also the shadow maps.
         let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow"),
-            entries: &[uniform_entry(0), uniform_entry(3)],
+            entries: &[uniform_entry(slot::FRAME), uniform_entry(slot::BODIES)],
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &[
-                &shadow_layout_entries()[..],
+                &ShadowMaps::layout_entries()[..],
                 &[
-                    uniform_entry(3),
-                    texture_entry(5, wgpu::TextureSampleType::Float { filterable: true }),
-                    sampler_entry(6, wgpu::SamplerBindingType::Filtering),
+                    uniform_entry(slot::BODIES),
+                    texture_entry(
+                        slot::FLOOR_MASK,
+                        wgpu::TextureSampleType::Float { filterable: true },
+                    ),
+                    sampler_entry(slot::MASK_SAMPLER, wgpu::SamplerBindingType::Filtering),
                 ],
             ]
             .concat(),
@@ -177,19 +178,25 @@ impl Renderer {
             label: Some("shadow"),
             layout: &shadow_layout,
             entries: &[
-                entry(0, uniform.as_entire_binding()),
-                entry(3, bodies_uniform.as_entire_binding()),
+                entry(slot::FRAME, uniform.as_entire_binding()),
+                entry(slot::BODIES, bodies_uniform.as_entire_binding()),
             ],
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame"),
             layout: &layout,
             entries: &[
-                &shadow_entries(&uniform, &shadow)[..],
+                &shadow.entries(&uniform)[..],
                 &[
-                    entry(3, bodies_uniform.as_entire_binding()),
-                    entry(5, wgpu::BindingResource::TextureView(&floor_mask.view)),
-                    entry(6, wgpu::BindingResource::Sampler(&floor_mask.sampler)),
+                    entry(slot::BODIES, bodies_uniform.as_entire_binding()),
+                    entry(
+                        slot::FLOOR_MASK,
+                        wgpu::BindingResource::TextureView(&floor_mask.view),
+                    ),
+                    entry(
+                        slot::MASK_SAMPLER,
+                        wgpu::BindingResource::Sampler(&floor_mask.sampler),
+                    ),
                 ],
             ]
             .concat(),

@@ -6,15 +6,15 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::bindings::square_target;
+use crate::bindings::{entry, sampler_entry, slot, square_target, texture_entry, uniform_entry};
 
 /// Texels along each side of the shadow map: over the whole arm (about 700 mm across) a
 /// texel is about 0.35 mm, a tenth of a tendon's width.
 pub const SHADOW_MAP_SIZE: u32 = 2048;
 /// Texels along each side of a translucent skin's shadow map: the skin is smooth, so half the
 /// anatomy's resolution (0.7 mm a texel, read with the four-tap filter on the floor) is enough,
-/// for about a quarter of the pass's cost (the studio bench case went from 1.9 to 2.3 frames/s
-/// on a slow 2-core machine).
+/// and a quarter of the texels to rasterise and clear (`hand-render bench`'s studio case
+/// measures what that saves on a given adapter).
 pub const SKIN_SHADOW_MAP_SIZE: u32 = 1024;
 /// The light's view reaches this much beyond the model's rest bounds (fraction of their
 /// radius), so moving fingers stay inside it.
@@ -57,6 +57,37 @@ pub struct ShadowMaps {
 }
 
 impl ShadowMaps {
+    /// The layout entries of the frame uniforms, the anatomy's shadow map, its comparison
+    /// sampler and the skin's shadow map: what every pass that reads the maps binds.
+    pub fn layout_entries() -> [wgpu::BindGroupLayoutEntry; 4] {
+        [
+            uniform_entry(slot::FRAME),
+            texture_entry(slot::SHADOW_MAP, wgpu::TextureSampleType::Depth),
+            sampler_entry(slot::SHADOW_SAMPLER, wgpu::SamplerBindingType::Comparison),
+            texture_entry(slot::SKIN_SHADOW_MAP, wgpu::TextureSampleType::Depth),
+        ]
+    }
+
+    /// The bind group entries that match [`ShadowMaps::layout_entries`], with `uniform` the
+    /// frame's uniform buffer.
+    pub fn entries<'a>(&'a self, uniform: &'a wgpu::Buffer) -> [wgpu::BindGroupEntry<'a>; 4] {
+        [
+            entry(slot::FRAME, uniform.as_entire_binding()),
+            entry(
+                slot::SHADOW_MAP,
+                wgpu::BindingResource::TextureView(&self.anatomy),
+            ),
+            entry(
+                slot::SHADOW_SAMPLER,
+                wgpu::BindingResource::Sampler(&self.sampler),
+            ),
+            entry(
+                slot::SKIN_SHADOW_MAP,
+                wgpu::BindingResource::TextureView(&self.skin),
+            ),
+        ]
+    }
+
     /// Both maps in depth `format`; the skin's is one texel when no translucent skin needs it.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, skin_map: bool) -> Self {
         let map = |label: &str, size: u32| square_target(device, label, size, format);

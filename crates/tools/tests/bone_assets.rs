@@ -125,15 +125,12 @@ fn myo_sim() -> Option<PathBuf> {
 }
 
 #[test]
+#[ignore = "needs the myo-sim 0.2.3 wheel unpacked, named by MYO_SIM_DIR (README, How the model was derived: \
+            MYO_SIM_DIR=/tmp/w/myo_sim cargo test --release -p hand-tools --test bone_assets -- \
+            --ignored)"]
 fn meshes_are_regenerated_identically() {
     let (model, _) = shipped();
-    let Some(dir) = myo_sim() else {
-        eprintln!(
-            "SKIPPED: set MYO_SIM_DIR to the unpacked myo_sim folder of the myo-sim 0.2.3 wheel \
-             to check the registered bone meshes (see README, Bone meshes)"
-        );
-        return;
-    };
+    let dir = myo_sim().expect("MYO_SIM_DIR names the unpacked myo_sim folder of the wheel");
     let (generated, _) = hand_tools::make_meshes::bone_meshes(&model, Some(&dir)).unwrap();
     for (bone, (mesh, _)) in model.bones.iter().zip(generated) {
         let path = root()

@@ -9,9 +9,9 @@ use hand_model::{Mesh, Model, Skin};
 use hand_render_gpu::{Framing, SkinMode};
 use hand_sim::{ControlParams, HandSim, SimParams};
 
+use crate::pipeline::signals::StopRequest;
 use crate::scene::Scene;
 use crate::scene_render::FramingChoice;
-use crate::signals::StopRequest;
 
 /// Room around the rest-pose bounding box for the fingers and wrist to move (mm each side),
 /// for `framing: arm`.

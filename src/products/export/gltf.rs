@@ -12,7 +12,7 @@ use hand_model::{Mesh, Model};
 use serde_json::{Value, json};
 
 use super::{Recording, Skeleton};
-use crate::output::OutputFile;
+use crate::output::file::OutputFile;
 
 /// Metres per millimetre.
 const M_PER_MM: f32 = 0.001;

@@ -11,7 +11,7 @@ use glam::EulerRot;
 use hand_model::Model;
 
 use super::{Recording, Skeleton};
-use crate::output::OutputFile;
+use crate::output::file::OutputFile;
 
 /// A leaf body's end site lies this fraction of its own offset beyond its pivot: the fingertip
 /// estimate the model tools use for a distal phalanx (0.8 of the intermediate phalanx).

@@ -9,7 +9,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::output::OutputFile;
+use crate::output::file::OutputFile;
 
 /// The manifest's file name.
 pub const MANIFEST_NAME: &str = "manifest.json";

@@ -9,8 +9,8 @@ use image::imageops::FilterType;
 use image::{Delay, Frame};
 use plotters::prelude::*;
 
-use crate::font::FAMILY;
-use crate::output::OutputFile;
+use crate::output::file::OutputFile;
+use crate::products::font::FAMILY;
 
 /// The contact sheet's file name beside the frames.
 pub const CONTACT_SHEET_NAME: &str = "contact_sheet.png";
@@ -38,13 +38,13 @@ pub type FrameFiles = Vec<(usize, PathBuf)>;
 /// Writes `dir/contact_sheet.png`: every Nth of `frames` (N chosen to keep at most
 /// [`SHEET_MAX_FRAMES`]), each labelled with its frame number and time at `fps`.
 pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
-    crate::font::register()?;
+    crate::products::font::register()?;
     let step = frames.len().div_ceil(SHEET_MAX_FRAMES).max(1);
     let picked: Vec<&(usize, PathBuf)> = frames.iter().step_by(step).collect();
     let Some((_, first)) = picked.first() else {
         bail!("no frames to put on a contact sheet");
     };
-    let probe = crate::png_file::read(first)?;
+    let probe = crate::output::png_file::read(first)?;
     let thumb_h =
         (THUMB_WIDTH as f32 * probe.height() as f32 / probe.width() as f32).round() as u32;
     let columns = SHEET_COLUMNS.min(picked.len()) as u32;
@@ -53,7 +53,7 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
     let mut rgb = vec![0x1eu8; (w * h * 3) as usize];
     for (k, (index, path)) in picked.iter().enumerate() {
         let thumb = image::imageops::resize(
-            &crate::png_file::read(path)?,
+            &crate::output::png_file::read(path)?,
             THUMB_WIDTH,
             thumb_h,
             FilterType::Triangle,
@@ -77,7 +77,7 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
         root.present()
             .map_err(|e| anyhow!("labelling the contact sheet: {e}"))?;
     }
-    crate::frame_writer::write_rgb_png(&dir.join(CONTACT_SHEET_NAME), &rgb, w, h)
+    crate::output::frame_writer::write_rgb_png(&dir.join(CONTACT_SHEET_NAME), &rgb, w, h)
 }
 
 /// Writes `dir/preview.gif`: every one of `frames`, scaled to at most [`GIF_MAX_WIDTH`]
@@ -92,7 +92,7 @@ pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
             .with_context(|| format!("cannot write {}", writing.display()))?;
         let delay = Delay::from_numer_denom_ms(1000, (fps.round() as u32).max(1));
         for (_, path) in frames {
-            let mut img = crate::png_file::read(path)?;
+            let mut img = crate::output::png_file::read(path)?;
             if img.width() > GIF_MAX_WIDTH {
                 let h = (GIF_MAX_WIDTH as f32 * img.height() as f32 / img.width() as f32).round()
                     as u32;
@@ -121,7 +121,7 @@ pub fn check_ffmpeg() -> Result<()> {
 /// be there.
 pub fn mp4(dir: &Path, printf_pattern: &str, fps: f64) -> Result<()> {
     let target = dir.join(MP4_NAME);
-    let partial = crate::output::partial_name(&target);
+    let partial = crate::output::file::partial_name(&target);
     let out = Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate"])
         .arg(format!("{fps}"))

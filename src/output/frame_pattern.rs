@@ -3,7 +3,7 @@
 
 use hand_model::diagnostic::quote;
 
-use crate::output::PARTIAL_SUFFIX;
+use crate::output::file::PARTIAL_SUFFIX;
 
 /// A frame file name: a prefix, the frame number padded to a width, a suffix.
 #[derive(Clone, Debug, PartialEq, Eq)]

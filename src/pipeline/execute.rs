@@ -1,0 +1,215 @@
+//! One scene's run: simulate every frame, hand each listed one to the frame sink, write the
+//! telemetry, the exports and the plots, and say how it ended.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::pipeline::outputs::Outputs;
+use anyhow::Result;
+use hand_sim::SimFault;
+
+use crate::output::frame_list::FrameList;
+use crate::output::frame_pattern::FramePattern;
+use crate::output::telemetry::Telemetry;
+use crate::pipeline::plan::RunPlan;
+use crate::pipeline::progress::Progress;
+use crate::pipeline::shortfall::Shortfall;
+use crate::pipeline::signals::{Signal, StopRequest};
+use crate::pipeline::sink::FrameSink;
+use crate::products::export::Recording;
+use crate::scene::Scene;
+
+/// Wall time spent in each stage of a run (s).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    /// Frames produced.
+    pub frames: usize,
+    /// The whole frame loop, setup excluded.
+    pub total: f64,
+    /// Stepping the dynamics.
+    pub simulate: f64,
+    /// Building geometry, drawing and reading back.
+    pub draw: f64,
+    /// Encoding and writing PNGs (on the writer thread, overlapping the rest).
+    pub encode: f64,
+}
+
+/// How a run ended, short of an error.
+pub enum Outcome {
+    /// Every frame was produced.
+    Complete(Timings),
+    /// A signal stopped it after `frames` complete frames.
+    Interrupted {
+        /// The signal.
+        signal: Signal,
+        /// Frames written (or simulated) before it.
+        frames: usize,
+    },
+}
+
+/// Simulates `scene` (and renders it, as `outputs` says). Every check that can fail
+/// before the first frame runs before any output is touched; a simulation fault stops the
+/// run with an error after the last good frame, with the telemetry up to that frame kept.
+pub fn execute(
+    scene: &Scene,
+    model: &hand_model::Model,
+    outputs: &Outputs,
+    stop: Option<&StopRequest>,
+) -> Result<Outcome> {
+    let list = match outputs.frames {
+        Some(text) => FrameList::parse(text, scene.frame_count())
+            .map_err(|e| anyhow::anyhow!("{}: {e}", outputs.scene_path.display()))?,
+        None => FrameList::all(scene.frame_count()),
+    };
+    let mut plan = RunPlan::new(scene, model)?;
+    let mut sink = match outputs.frames_dir {
+        Some(dir) => Some(FrameSink::new(dir, outputs, &mut plan, stop)?),
+        None => None,
+    };
+    // A telemetry `.partial` left by a killed run is truncated by the new one and removed
+    // with it.
+    let mut telemetry = match outputs.telemetry {
+        Some(path) => Some(Telemetry::create(path, model, scene.targets.is_some())?),
+        None => None,
+    };
+    // The simulation runs from t = 0 to the last listed frame.
+    let frames = list.last().map_or(0, |last| last + 1);
+    let what = if sink.is_some() {
+        "rendering"
+    } else {
+        "simulating"
+    };
+    let mut progress = Progress::new(frames, outputs.quiet, what, outputs.label, outputs.bars);
+    let mut timings = Timings {
+        frames,
+        ..Timings::default()
+    };
+    let mut shortfall = scene.targets.as_ref().map(|_| Shortfall::new(model.dof()));
+    let mut recording = (outputs.exports.iter().any(Option::is_some) || outputs.plots.is_some())
+        .then(|| Recording::new(scene.options.fps));
+    let started = Instant::now();
+    let _watching = stop.map(StopRequest::watching);
+    for frame in 0..frames {
+        if let Some(signal) = stop.and_then(StopRequest::received) {
+            if let Some(sink) = &mut sink {
+                sink.close()?;
+            }
+            progress.abandon();
+            return Ok(Outcome::Interrupted {
+                signal,
+                frames: frame,
+            });
+        }
+        let t0 = Instant::now();
+        if frame > 0
+            && let Err(fault) = plan.sim.step_frame()
+        {
+            if let Some(sink) = &mut sink {
+                sink.close()?;
+            }
+            if let Some(file) = telemetry {
+                file.commit()?;
+            }
+            progress.abandon();
+            return Err(unstable(outputs, model, frame, &fault));
+        }
+        let snapshot = plan.sim.snapshot();
+        let targets = plan.sim.target_angles();
+        timings.simulate += t0.elapsed().as_secs_f64();
+        if let (Some(targets), Some(watch)) = (&targets, &mut shortfall) {
+            watch.observe(snapshot.time, &snapshot.joint_angles, targets);
+        }
+        if let Some(file) = &mut telemetry {
+            file.row(frame, &snapshot, targets.as_deref())?;
+        }
+        if let Some(r) = &mut recording {
+            r.push(&snapshot, targets.as_deref());
+        }
+        if let Some(sink) = &mut sink
+            && list.contains(frame)
+        {
+            let t1 = Instant::now();
+            sink.draw(frame, &snapshot)?;
+            timings.draw += t1.elapsed().as_secs_f64();
+        }
+        progress.tick();
+    }
+    if let Some(sink) = &mut sink {
+        timings.encode = sink.close()?;
+        if outputs.frames.is_none() {
+            warn_of_stale_frames(sink.dir(), &outputs.pattern, frames);
+        }
+        for note in sink.resume_notes() {
+            progress.note(&note);
+        }
+    }
+    if let Some(file) = telemetry {
+        file.commit()?;
+    }
+    if let Some(r) = &recording {
+        if let Some(path) = outputs.exports[0] {
+            crate::products::export::gltf::write(path, model, &plan.meshes, r)?;
+        }
+        if let Some(path) = outputs.exports[1] {
+            crate::products::export::bvh::write(path, model, r)?;
+        }
+        if let Some(dir) = outputs.plots {
+            crate::products::plots::write(dir, model, r)?;
+        }
+    }
+    timings.total = started.elapsed().as_secs_f64();
+    progress.finish();
+    if let Some(watch) = shortfall {
+        for warning in watch.warnings(model) {
+            eprintln!(
+                "hand-render: warning: {}: {warning}",
+                outputs.scene_path.display()
+            );
+        }
+    }
+    Ok(Outcome::Complete(timings))
+}
+
+/// The error for a simulation that went unstable while stepping to `frame`.
+fn unstable(
+    outputs: &Outputs,
+    model: &hand_model::Model,
+    frame: usize,
+    fault: &SimFault,
+) -> anyhow::Error {
+    let last = frame - 1;
+    let kept = match outputs.frames_dir {
+        Some(dir) => format!(
+            "the last good frame written is {}",
+            dir.join(outputs.pattern.name(last)).display()
+        ),
+        None => format!("the last good frame is {last}"),
+    };
+    let telemetry = if outputs.telemetry.is_some() {
+        format!("; the telemetry ends at frame {last}")
+    } else {
+        String::new()
+    };
+    anyhow::anyhow!(
+        "{}: the simulation went unstable in frame {frame} (t = {:.4} s): {}; {kept}{telemetry}. \
+         Lower the activations, gravity or Hill parameters that drive it",
+        outputs.scene_path.display(),
+        fault.time,
+        fault.what.describe(model),
+    )
+}
+
+/// A longer clip rendered into the same directory before leaves frames past this one's end,
+/// which `frame_%04d.png` readers would append. They are not ours to delete: say so.
+fn warn_of_stale_frames(dir: &Path, pattern: &FramePattern, frames: usize) {
+    let stale = (frames..)
+        .take_while(|&i| dir.join(pattern.name(i)).exists())
+        .count();
+    if stale > 0 {
+        eprintln!(
+            "hand-render: warning: {} holds {stale} older frames after this clip ({} on); remove them before encoding a video",
+            dir.display(),
+            pattern.name(frames)
+        );
+    }
+}
