@@ -139,6 +139,13 @@ mod properties {
     use proptest::prelude::*;
     use proptest::test_runner::{Config, RngSeed};
 
+    /// `ci` cases, times `HAND_RENDER_PROPERTY_SCALE` when it is set (as the parser properties).
+    fn scaled_cases(ci: u32) -> u32 {
+        let scale = std::env::var("HAND_RENDER_PROPERTY_SCALE").ok();
+        let scale: f64 = scale.and_then(|s| s.parse().ok()).unwrap_or(1.0);
+        (f64::from(ci) * scale).clamp(1.0, f64::from(u32::MAX)) as u32
+    }
+
     /// Keys at strictly increasing times in [0, 10] s with values in [0, 1].
     fn keys() -> impl Strategy<Value = Vec<(f32, f32)>> {
         proptest::collection::vec((0.001f32..1.0, 0.0f32..=1.0), 1..12).prop_map(|steps| {
@@ -156,7 +163,7 @@ mod properties {
 
     proptest! {
         #![proptest_config(Config {
-            cases: 2000,
+            cases: scaled_cases(2000),
             rng_seed: RngSeed::Fixed(0x68616e64),
             failure_persistence: None,
             ..Config::default()

@@ -1,11 +1,10 @@
 //! Scene files through the binary: bad input is named precisely, telemetry is complete and
 //! repeatable.
 
-mod util;
-
 use std::path::Path;
 
-use util::{Scratch, hand_render};
+use crate::util;
+use crate::util::{Scratch, hand_render};
 
 /// Runs a bad scene and returns stderr, checking the exit code and the file:line prefix.
 fn rejected(name: &str, text: &str, line: usize) -> String {

@@ -1,10 +1,8 @@
 //! `hand-render report SCENE`: the thesis's tables beside the scene's lengths.
 
-mod util;
-
 use std::path::Path;
 
-use util::{hand_render, hand_render_ok};
+use crate::util::{hand_render, hand_render_ok};
 
 /// The six numbers of muscle `id`'s row: scene and thesis per column.
 fn row(out: &str, id: &str) -> Vec<f64> {

@@ -1,5 +1,4 @@
 //! Helpers for the end-to-end tests: a scratch directory and the built binary.
-#![allow(dead_code)] // each test binary uses a different subset
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,8 +1,6 @@
 //! The hand's forward dynamics, tested by their effects: angles, lengths, forces.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use hand_model::pose::muscle_length;
 use hand_sim::virtual_work::muscle_joint_torques;
 

@@ -1,16 +1,13 @@
 //! Whatever the binary is fed, it answers with a clear error, keeps every frame it wrote and
 //! never destroys a file: faults, limits, output nodes, signals and debris.
 
-mod util;
-
-#[path = "robustness/file_safety.rs"]
 mod file_safety;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use util::{Scratch, hand_render};
+use crate::util::{Scratch, hand_render};
 
 fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

@@ -1,13 +1,11 @@
 //! `--gltf` and `--bvh` read back: the hierarchy, one key per frame, and rotations that
 //! reproduce the simulated poses (from the telemetry's joint angles) within 0.1 degrees.
 
-mod util;
-
 use std::path::Path;
 
+use crate::util::{Scratch, hand_render_ok};
 use glam::{EulerRot, Quat};
 use hand_model::pose::{RigidTransform, body_transforms};
-use util::{Scratch, hand_render_ok};
 
 const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.5, 1.0]]\n  \
                      thumb.flexors: [[0.0, 0.0], [0.5, 0.8]]\n  wrist.flexors: [[0.0, 0.0], [0.5, 0.6]]\n";

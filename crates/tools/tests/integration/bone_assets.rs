@@ -126,7 +126,7 @@ fn myo_sim() -> Option<PathBuf> {
 
 #[test]
 #[ignore = "needs the myo-sim 0.2.3 wheel unpacked, named by MYO_SIM_DIR (README, How the model was derived: \
-            MYO_SIM_DIR=/tmp/w/myo_sim cargo test --release -p hand-tools --test bone_assets -- \
+            MYO_SIM_DIR=/tmp/w/myo_sim cargo test --release -p hand-tools --test integration -- \
             --ignored)"]
 fn meshes_are_regenerated_identically() {
     let (model, _) = shipped();

@@ -9,6 +9,14 @@ use hand_render::scene::Scene;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
+/// `ci` cases (what CI runs), times `HAND_RENDER_PROPERTY_SCALE` when it is set: a long run
+/// sets it to 10 or 100 (README, Fuzzing and properties).
+fn scaled_cases(ci: u32) -> u32 {
+    let scale = std::env::var("HAND_RENDER_PROPERTY_SCALE").ok();
+    let scale: f64 = scale.and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    (f64::from(ci) * scale).clamp(1.0, f64::from(u32::MAX)) as u32
+}
+
 fn model() -> &'static hand_model::Model {
     static MODEL: OnceLock<hand_model::Model> = OnceLock::new();
     MODEL.get_or_init(|| hand_model::default_model().unwrap())
@@ -115,13 +123,13 @@ fn check_scene(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-const DEMO: &str = include_str!("../scenes/demo.yaml");
-const INDEX_FLEX: &str = include_str!("../scenes/index-flex.yaml");
-const MODEL_FILE: &str = include_str!("../assets/hand/model.yaml");
+const DEMO: &str = include_str!("../../scenes/demo.yaml");
+const INDEX_FLEX: &str = include_str!("../../scenes/index-flex.yaml");
+const MODEL_FILE: &str = include_str!("../../assets/hand/model.yaml");
 
 proptest! {
     #![proptest_config(Config {
-        cases: 10000,
+        cases: scaled_cases(10000),
         rng_seed: RngSeed::Fixed(0x7363656e65),
         failure_persistence: None,
         ..Config::default()
@@ -145,7 +153,7 @@ proptest! {
 
 proptest! {
     #![proptest_config(Config {
-        cases: 500,
+        cases: scaled_cases(500),
         rng_seed: RngSeed::Fixed(0x6d6f64656c),
         failure_persistence: None,
         ..Config::default()
@@ -213,7 +221,7 @@ const MANIFEST: &str = r#"{
 
 proptest! {
     #![proptest_config(Config {
-        cases: 2000,
+        cases: scaled_cases(2000),
         rng_seed: RngSeed::Fixed(0x637376),
         failure_persistence: None,
         ..Config::default()

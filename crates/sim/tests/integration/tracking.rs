@@ -1,8 +1,7 @@
 //! The pose controller: keyed joint angles reached, and held, by the muscles.
 
-mod common;
-
-use common::{Xorshift, hand, joint, timeline};
+use crate::common;
+use crate::common::{Xorshift, hand, joint, timeline};
 use hand_model::poses::PoseLibrary;
 use hand_sim::{
     ControlParams, HandSim, PoseSnapshot, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline,

@@ -1,9 +1,7 @@
 //! Full extensor activation reaches the thesis's extended poses: each finger's and the
 //! thumb's muscles change length by about what Tables 5.1-5.5 give for "fully extended".
 
-mod common;
-
-use common::{hand, run_snapshots, timeline};
+use crate::common::{hand, run_snapshots, timeline};
 
 /// One muscle's (id, length at rest, length fully extended) in mm.
 type Lengths = (&'static str, f32, f32);

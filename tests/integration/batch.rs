@@ -1,11 +1,10 @@
 //! Batches: several scenes, or a directory of them, each rendered into its own directory;
 //! one failing scene does not stop the others.
 
-mod util;
-
 use std::path::Path;
 
-use util::{Scratch, hand_render};
+use crate::util;
+use crate::util::{Scratch, hand_render};
 
 const SCENE: &str = "duration: 0.25\nfps: 12\nresolution: [64, 36]\nmsaa: 1\n";
 

@@ -1,11 +1,9 @@
 //! Pose-keyed scenes through the binary: errors named precisely, targets in the telemetry,
 //! captured tracks fed back, shortfalls reported, the pose library listed and checked.
 
-mod util;
-
 use std::path::Path;
 
-use util::{Scratch, hand_render};
+use crate::util::{Scratch, hand_render};
 
 fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

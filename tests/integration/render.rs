@@ -1,10 +1,9 @@
 //! End to end: a scene rendered to PNG frames on the software adapter.
 
-mod util;
-
 use std::path::Path;
 
-use util::{Scratch, render};
+use crate::util;
+use crate::util::{Scratch, render};
 
 /// A short clip of the index finger flexing, seen whole (`framing: arm`, so the forearm is
 /// in the picture too and nothing touches the frame's edges).

@@ -1,6 +1,5 @@
 //! Helpers shared by the dynamics tests.
 // Each test binary that includes this module uses a different subset of it.
-#![allow(dead_code)]
 
 use hand_model::{Mesh, Model};
 use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};

@@ -11,12 +11,10 @@
 //! the difference heat map land in `target/golden-failures/`, named after the case and the
 //! adapter.
 
-mod util;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use util::{Scratch, hand_render};
+use crate::util::{Scratch, hand_render};
 
 /// The adapter the references were rendered with.
 const REFERENCE_ADAPTER: &str = "llvmpipe";

@@ -1,10 +1,8 @@
 //! `hand-render compare`: exit 0 within the threshold, 1 beyond it, 2 on bad input.
 
-mod util;
-
 use std::path::Path;
 
-use util::{Scratch, hand_render};
+use crate::util::{Scratch, hand_render};
 
 fn save(
     dir: &Scratch,

@@ -1,8 +1,6 @@
 //! With collisions on, a fist's fingertips stop at the palm instead of passing through it.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use hand_sim::{HandSim, SimOptions, SimParams};
 use rapier3d::parry::query::PointQuery;
 use rapier3d::parry::shape::ConvexPolyhedron;

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use super::util::{Scratch, hand_render};
 use super::{edited_model, stderr};
+use crate::util::{Scratch, hand_render};
 
 /// A short clip, small enough to draw in a moment.
 const SHORT: &str = "duration: 0.25\nfps: 8\nresolution: [64, 36]\nmsaa: 1\n";

@@ -1,13 +1,11 @@
 //! Previews and plots beside the frames: a labelled contact sheet, an animated GIF, plots of
 //! the clip's joints and muscles; `--mp4` without ffmpeg fails before any work.
 
-mod util;
-
 use std::path::Path;
 use std::process::Command;
 
+use crate::util::{Scratch, hand_render_ok};
 use image::AnimationDecoder;
-use util::{Scratch, hand_render_ok};
 
 const SCENE: &str = "duration: 1.0\nfps: 24\nresolution: [160, 90]\nmsaa: 1\n\
                      poses:\n  - { t: 0.0, pose: rest }\n  - { t: 1.0, pose: point }\n";

@@ -1,13 +1,11 @@
 //! Render-farm workflow end to end: frame lists, file patterns, resuming with
 //! `--skip-existing`, and the manifest that keeps one clip's frames together.
 
-mod util;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use util::{Scratch, hand_render, hand_render_ok};
+use crate::util::{Scratch, hand_render, hand_render_ok};
 
 /// A 1 s clip at 12 fps (13 frames), small enough to render quickly.
 const SCENE: &str = "duration: 1.0\nfps: 12\nresolution: [96, 54]\nmsaa: 4\ncamera: radial\n\

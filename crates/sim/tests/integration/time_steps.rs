@@ -1,9 +1,8 @@
 //! The physics step does not depend on the output frame rate, frames sample the simulation
 //! at their own time, and a simulation that blows up is stopped with a fault.
 
-mod common;
-
-use common::{hand, joint, run_with, timeline};
+use crate::common;
+use crate::common::{hand, joint, run_with, timeline};
 use hand_sim::{Fault, HandSim, SimOptions, SimParams};
 
 /// Index, thumb and wrist flexors switched fully on at t = 0, the index ramped later.

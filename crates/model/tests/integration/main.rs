@@ -1,0 +1,5 @@
+//! The model crate's integration tests, in one crate so that they compile and link once.
+
+mod loader_errors;
+mod skin;
+mod thesis_model;
