@@ -12,7 +12,6 @@ mod products;
 pub mod scene;
 pub mod scene_poses;
 pub mod scene_render;
-mod thesis_tables;
 
 use std::io::Write;
 use std::process::ExitCode;

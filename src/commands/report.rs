@@ -10,7 +10,7 @@ use hand_model::Model;
 
 use crate::pipeline::plan::RunPlan;
 use crate::scene::Scene;
-use crate::thesis_tables::{Column, TABLES, ThesisTable};
+use hand_model::thesis_tables::{Column, TABLES, ThesisTable};
 
 /// Per frame: time (s), joint angles (radians), muscle lengths (mm).
 type Frames = Vec<(f32, Vec<f32>, Vec<f32>)>;

@@ -26,6 +26,7 @@ pub mod poses;
 pub mod schema;
 pub mod skin;
 pub mod spline;
+pub mod thesis_tables;
 
 pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{

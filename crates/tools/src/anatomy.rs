@@ -3,6 +3,7 @@
 
 use glam::{Quat, Vec3};
 use hand_model::SplinePath;
+use hand_model::thesis_tables::{Column, WRIST_TABLE};
 
 use crate::appendix::{Appendix, MuscleRows};
 
@@ -40,17 +41,6 @@ pub const WRIST_MUSCLES: [&str; 6] = [
     "mla004",
     "mla008_wrist",
     "mla010",
-];
-
-/// Table 5.6: (muscle, fully flexed, fully extended) lengths, used to fit the wrist centre.
-#[allow(clippy::excessive_precision)] // the digits as the thesis prints them
-const TABLE_5_6_FLEX_EXT: [(&str, f32, f32); 6] = [
-    ("mla002", 343.670898, 327.408081),
-    ("mha003", 266.060788, 272.086907),
-    ("mla003", 389.088774, 378.175849),
-    ("mla004", 352.301125, 337.426388),
-    ("mla008_wrist", 367.213934, 381.504770),
-    ("mla010", 305.500122, 310.819099),
 ];
 
 /// Active ranges of motion in degrees (flexion positive), measured from the model's rest pose.
@@ -413,9 +403,11 @@ impl Deriver<'_> {
         let (lo, hi) = hand_model::mesh::bounds(switches.iter().copied());
         let switch_estimate = Vec3::new(x, (lo.y + hi.y) / 2.0, (lo.z + hi.z) / 2.0);
 
-        let muscles: Vec<(&MuscleRows, f32, f32)> = TABLE_5_6_FLEX_EXT
-            .iter()
-            .map(|(id, f, e)| Ok((self.muscle(id)?, *f, *e)))
+        // Table 5.6's fully flexed and fully extended lengths.
+        let muscles: Vec<(&MuscleRows, f32, f32)> = WRIST_TABLE
+            .column(Column::FullyFlexed)
+            .zip(WRIST_TABLE.column(Column::FullyExtended))
+            .map(|((id, f), (_, e))| Ok((self.muscle(id)?, f as f32, e as f32)))
             .collect::<Result<_, String>>()?;
         // The axes come from the geometry at the first estimate. The fit moves the centre only
         // across the flexion axis (along it, lengths do not change and the centre is not

@@ -2,43 +2,14 @@
 
 use hand_model::mass::body_masses;
 use hand_model::pose::muscle_length;
+use hand_model::thesis_tables::rest_lengths;
 use hand_model::{Model, default_model, load_meshes};
-
-/// The "At Rest" columns of Tables 5.1-5.6. Table 5.5 prints mla011b and mla012u as
-/// mha011b and mha012u; Table 5.6 lists "At Rest" third, after fully flexed and extended.
-const REST_LENGTHS: [(&str, f64); 25] = [
-    ("mla007", 308.099939),
-    ("mla008_thumb", 209.334723),
-    ("mla013", 360.915243),
-    ("mla005k", 514.961266),
-    ("mla005r", 487.930814),
-    ("mla011d", 416.269679),
-    ("mla012l", 334.696352),
-    ("mla005c", 504.662531),
-    ("mla005g", 470.747805),
-    ("mla011a", 447.768248),
-    ("mla012a", 392.363353),
-    ("mla005n", 500.044760),
-    ("mla005p", 469.285095),
-    ("mla011c", 388.046624),
-    ("mla012k", 454.244883),
-    ("mha007c", 467.589788),
-    ("mha007a", 446.556490),
-    ("mla011b", 331.566456),
-    ("mla012u", 461.338340),
-    ("mla002", 336.214140),
-    ("mha003", 270.005433),
-    ("mla003", 384.657201),
-    ("mla004", 344.995824),
-    ("mla008_wrist", 375.268552),
-    ("mla010", 308.048770),
-];
 
 #[test]
 fn rest_lengths_match_tables_5_1_to_5_6() {
     let model = default_model().unwrap();
     let mut worst = 0.0f64;
-    for (id, expected) in REST_LENGTHS {
+    for (id, expected) in rest_lengths() {
         let m = &model.muscles[model.muscle(id).unwrap_or_else(|| panic!("no muscle {id}"))];
         let err = (f64::from(m.rest_length) - expected).abs() / expected;
         assert!(

@@ -136,3 +136,46 @@ pub const TABLES: [ThesisTable; 6] = [
         ],
     },
 ];
+
+impl ThesisTable {
+    /// The length the table gives `muscle` in `column` (mm), if it has both.
+    pub fn length(&self, muscle: &str, column: Column) -> Option<f64> {
+        let at = self.columns.iter().position(|c| *c == column)?;
+        let (_, lengths) = self.rows.iter().find(|(id, _)| *id == muscle)?;
+        lengths.get(at).copied()
+    }
+
+    /// Every muscle of the table with its length in `column` (mm), in the table's order.
+    pub fn column(&self, column: Column) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.rows
+            .iter()
+            .filter_map(move |(id, _)| Some((*id, self.length(id, column)?)))
+    }
+}
+
+/// The wrist's table (Table 5.6).
+pub const WRIST_TABLE: &ThesisTable = &TABLES[5];
+
+/// Every muscle's rest length as Tables 5.1-5.6 print it (mm), table by table.
+pub fn rest_lengths() -> impl Iterator<Item = (&'static str, f64)> {
+    TABLES.iter().flat_map(|t| t.column(Column::AtRest))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tables_give_every_muscle_one_rest_length() {
+        let rest: Vec<(&str, f64)> = rest_lengths().collect();
+        assert_eq!(rest.len(), 25);
+        assert_eq!(
+            WRIST_TABLE.length("mla002", Column::FullyExtended),
+            Some(327.408081)
+        );
+        assert_eq!(
+            rest.iter().find(|(id, _)| *id == "mla011d").map(|r| r.1),
+            Some(416.269679)
+        );
+    }
+}
