@@ -4,13 +4,13 @@
 use std::path::Path;
 use std::time::Instant;
 
-use crate::pipeline::outputs::Outputs;
 use anyhow::Result;
 use hand_sim::SimFault;
 
 use crate::output::frame_list::FrameList;
 use crate::output::frame_pattern::FramePattern;
 use crate::output::telemetry::Telemetry;
+use crate::pipeline::outputs::Outputs;
 use crate::pipeline::plan::RunPlan;
 use crate::pipeline::progress::Progress;
 use crate::pipeline::shortfall::Shortfall;
@@ -62,112 +62,186 @@ pub fn execute(
         None => FrameList::all(scene.frame_count()),
     };
     let mut plan = RunPlan::new(scene, model)?;
-    let mut sink = match outputs.frames_dir {
-        Some(dir) => Some(FrameSink::new(dir, outputs, &mut plan, stop)?),
-        None => None,
-    };
-    // A telemetry `.partial` left by a killed run is truncated by the new one and removed
-    // with it.
-    let mut telemetry = match outputs.telemetry {
-        Some(path) => Some(Telemetry::create(path, model, scene.targets.is_some())?),
-        None => None,
-    };
-    // The simulation runs from t = 0 to the last listed frame.
-    let frames = list.last().map_or(0, |last| last + 1);
-    let what = if sink.is_some() {
-        "rendering"
-    } else {
-        "simulating"
-    };
-    let mut progress = Progress::new(frames, outputs.quiet, what, outputs.label, outputs.bars);
-    let mut timings = Timings {
-        frames,
-        ..Timings::default()
-    };
-    let mut shortfall = scene.targets.as_ref().map(|_| Shortfall::new(model.dof()));
-    let mut recording = (outputs.exports.iter().any(Option::is_some) || outputs.plots.is_some())
-        .then(|| Recording::new(scene.options.fps));
-    let started = Instant::now();
+    let mut run = FrameLoop::open(scene, model, outputs, &mut plan, &list, stop)?;
     let _watching = stop.map(StopRequest::watching);
-    for frame in 0..frames {
-        if let Some(signal) = stop.and_then(StopRequest::received) {
-            if let Some(sink) = &mut sink {
-                sink.close()?;
-            }
-            progress.abandon();
-            return Ok(Outcome::Interrupted {
-                signal,
-                frames: frame,
-            });
+    match run.run(&mut plan, &list, stop)? {
+        LoopEnd::AllFrames => run.complete(&plan, model, outputs),
+        LoopEnd::Stopped { signal, frames } => {
+            // The telemetry is dropped unwritten: the file is left as it was.
+            run.end_early()?;
+            Ok(Outcome::Interrupted { signal, frames })
         }
-        let t0 = Instant::now();
-        if frame > 0
-            && let Err(fault) = plan.sim.step_frame()
-        {
-            if let Some(sink) = &mut sink {
-                sink.close()?;
-            }
-            if let Some(file) = telemetry {
+        LoopEnd::Unstable { frame, fault } => {
+            if let Some(file) = run.telemetry.take() {
                 file.commit()?;
             }
-            progress.abandon();
-            return Err(unstable(outputs, model, frame, &fault));
-        }
-        let snapshot = plan.sim.snapshot();
-        let targets = plan.sim.target_angles();
-        timings.simulate += t0.elapsed().as_secs_f64();
-        if let (Some(targets), Some(watch)) = (&targets, &mut shortfall) {
-            watch.observe(snapshot.time, &snapshot.joint_angles, targets);
-        }
-        if let Some(file) = &mut telemetry {
-            file.row(frame, &snapshot, targets.as_deref())?;
-        }
-        if let Some(r) = &mut recording {
-            r.push(&snapshot, targets.as_deref());
-        }
-        if let Some(sink) = &mut sink
-            && list.contains(frame)
-        {
-            let t1 = Instant::now();
-            sink.draw(frame, &snapshot)?;
-            timings.draw += t1.elapsed().as_secs_f64();
-        }
-        progress.tick();
-    }
-    if let Some(sink) = &mut sink {
-        timings.encode = sink.close()?;
-        if outputs.frames.is_none() {
-            warn_of_stale_frames(sink.dir(), &outputs.pattern, frames);
-        }
-        for note in sink.resume_notes() {
-            progress.note(&note);
+            run.end_early()?;
+            Err(unstable(outputs, model, frame, &fault))
         }
     }
-    if let Some(file) = telemetry {
-        file.commit()?;
+}
+
+/// Why the frame loop ended.
+enum LoopEnd {
+    /// Every frame up to the last listed one is done.
+    AllFrames,
+    /// A signal asked to stop, after `frames` complete frames.
+    Stopped { signal: Signal, frames: usize },
+    /// The simulation went unstable stepping to `frame`.
+    Unstable { frame: usize, fault: SimFault },
+}
+
+/// What the frame loop feeds: the frame sink, the telemetry, the recording for exports and
+/// plots, the shortfall watch, and the progress and timings it reports.
+struct FrameLoop {
+    /// Frames simulated: from t = 0 to the last listed frame.
+    frames: usize,
+    sink: Option<FrameSink>,
+    telemetry: Option<Telemetry>,
+    recording: Option<Recording>,
+    shortfall: Option<Shortfall>,
+    progress: Progress,
+    timings: Timings,
+    started: Instant,
+}
+
+impl FrameLoop {
+    /// Opens the run's outputs: the frame sink (adapter, renderer, output directory) and
+    /// the telemetry (a `.partial` left by a killed run is truncated and removed with it).
+    fn open(
+        scene: &Scene,
+        model: &hand_model::Model,
+        outputs: &Outputs,
+        plan: &mut RunPlan,
+        list: &FrameList,
+        stop: Option<&StopRequest>,
+    ) -> Result<Self> {
+        let sink = match outputs.frames_dir {
+            Some(dir) => Some(FrameSink::new(dir, outputs, plan, stop)?),
+            None => None,
+        };
+        let telemetry = match outputs.telemetry {
+            Some(path) => Some(Telemetry::create(path, model, scene.targets.is_some())?),
+            None => None,
+        };
+        let frames = list.last().map_or(0, |last| last + 1);
+        let what = if sink.is_some() {
+            "rendering"
+        } else {
+            "simulating"
+        };
+        let exports = outputs.exports.iter().any(Option::is_some) || outputs.plots.is_some();
+        Ok(Self {
+            frames,
+            sink,
+            telemetry,
+            recording: exports.then(|| Recording::new(scene.options.fps)),
+            shortfall: scene.targets.as_ref().map(|_| Shortfall::new(model.dof())),
+            progress: Progress::new(frames, outputs.quiet, what, outputs.label, outputs.bars),
+            timings: Timings {
+                frames,
+                ..Timings::default()
+            },
+            started: Instant::now(),
+        })
     }
-    if let Some(r) = &recording {
-        if let Some(path) = outputs.exports[0] {
-            crate::products::export::gltf::write(path, model, &plan.meshes, r)?;
+
+    /// Steps, records and draws every frame, until the last, a signal or a fault.
+    fn run(
+        &mut self,
+        plan: &mut RunPlan,
+        list: &FrameList,
+        stop: Option<&StopRequest>,
+    ) -> Result<LoopEnd> {
+        for frame in 0..self.frames {
+            if let Some(signal) = stop.and_then(StopRequest::received) {
+                return Ok(LoopEnd::Stopped {
+                    signal,
+                    frames: frame,
+                });
+            }
+            let t0 = Instant::now();
+            if frame > 0
+                && let Err(fault) = plan.sim.step_frame()
+            {
+                return Ok(LoopEnd::Unstable { frame, fault });
+            }
+            let snapshot = plan.sim.snapshot();
+            let targets = plan.sim.target_angles();
+            self.timings.simulate += t0.elapsed().as_secs_f64();
+            if let (Some(targets), Some(watch)) = (&targets, &mut self.shortfall) {
+                watch.observe(snapshot.time, &snapshot.joint_angles, targets);
+            }
+            if let Some(file) = &mut self.telemetry {
+                file.row(frame, &snapshot, targets.as_deref())?;
+            }
+            if let Some(r) = &mut self.recording {
+                r.push(&snapshot, targets.as_deref());
+            }
+            if let Some(sink) = &mut self.sink
+                && list.contains(frame)
+            {
+                let t1 = Instant::now();
+                sink.draw(frame, &snapshot)?;
+                self.timings.draw += t1.elapsed().as_secs_f64();
+            }
+            self.progress.tick();
         }
-        if let Some(path) = outputs.exports[1] {
-            crate::products::export::bvh::write(path, model, r)?;
-        }
-        if let Some(dir) = outputs.plots {
-            crate::products::plots::write(dir, model, r)?;
-        }
+        Ok(LoopEnd::AllFrames)
     }
-    timings.total = started.elapsed().as_secs_f64();
-    progress.finish();
-    if let Some(watch) = shortfall {
-        for warning in watch.warnings(model) {
-            eprintln!(
-                "hand-render: warning: {}: {warning}",
-                outputs.scene_path.display()
-            );
+
+    /// Ends a run cut short: the frames in flight are written, with the manifest.
+    fn end_early(mut self) -> Result<()> {
+        if let Some(sink) = &mut self.sink {
+            sink.close()?;
         }
+        self.progress.abandon();
+        Ok(())
     }
-    Ok(Outcome::Complete(timings))
+
+    /// Ends a complete run: the frames, the telemetry, the exports and the plots written,
+    /// and what the run noticed said.
+    fn complete(
+        mut self,
+        plan: &RunPlan,
+        model: &hand_model::Model,
+        outputs: &Outputs,
+    ) -> Result<Outcome> {
+        if let Some(sink) = &mut self.sink {
+            self.timings.encode = sink.close()?;
+            if outputs.frames.is_none() {
+                warn_of_stale_frames(sink.dir(), &outputs.pattern, self.frames);
+            }
+            for note in sink.resume_notes() {
+                self.progress.note(&note);
+            }
+        }
+        if let Some(file) = self.telemetry {
+            file.commit()?;
+        }
+        if let Some(r) = &self.recording {
+            if let Some(path) = outputs.exports[0] {
+                crate::products::export::gltf::write(path, model, &plan.meshes, r)?;
+            }
+            if let Some(path) = outputs.exports[1] {
+                crate::products::export::bvh::write(path, model, r)?;
+            }
+            if let Some(dir) = outputs.plots {
+                crate::products::plots::write(dir, model, r)?;
+            }
+        }
+        self.timings.total = self.started.elapsed().as_secs_f64();
+        self.progress.finish();
+        if let Some(watch) = self.shortfall {
+            for warning in watch.warnings(model) {
+                eprintln!(
+                    "hand-render: warning: {}: {warning}",
+                    outputs.scene_path.display()
+                );
+            }
+        }
+        Ok(Outcome::Complete(self.timings))
+    }
 }
 
 /// The error for a simulation that went unstable while stepping to `frame`.

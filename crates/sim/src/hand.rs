@@ -45,7 +45,7 @@ impl Default for SimOptions {
     }
 }
 
-/// One muscle as the simulator drives it.
+/// One muscle as the simulator drives it, and its state after the last step.
 struct MuscleDrive {
     hill: HillParams,
     path: SplinePath,
@@ -53,6 +53,21 @@ struct MuscleDrive {
     bodies: Vec<Option<usize>>,
     /// Each control point in its body's local frame (sim frame for the forearm).
     local: Vec<Vec3>,
+    /// Length, activation and tension at the current pose.
+    state: MuscleState,
+}
+
+/// One hinge as the simulator steps it: how the world reads it, and what follows from that.
+struct Hinge {
+    readout: HingeReadout,
+    /// Its angle at the current pose (radians), read once after each step.
+    angle: f32,
+    /// Since when it has been more than the tolerance outside its range (s).
+    outside_since: Option<f64>,
+    /// Per model body: whether the hinge moves the body.
+    moves: Vec<bool>,
+    /// The rest-pose inertia about its axis of everything it moves (kg mm^2).
+    inertia: f32,
 }
 
 /// One muscle's path as last measured: derived from the pose, kept until the pose changes.
@@ -84,10 +99,9 @@ pub struct HandSim {
     handles: Vec<RigidBodyHandle>,
     /// Each model body's centre of mass at rest (sim frame).
     rest_centres: Vec<Vec3>,
-    hinges: Vec<HingeReadout>,
+    hinges: Vec<Hinge>,
     muscles: Vec<MuscleDrive>,
     activation: ActivationState,
-    state: Vec<MuscleState>,
     scratch: Scratch,
     /// Model coordinates of the sim frame's origin (the first joint): f32 stays precise.
     origin: Vec3,
@@ -100,14 +114,6 @@ pub struct HandSim {
     timeline: Timeline,
     /// Scratch: every muscle's excitation at one instant.
     excitation: Vec<f32>,
-    /// Every hinge's angle at the current pose (radians), read once after each step.
-    angles: Vec<f32>,
-    /// Per hinge, since when it has been more than the tolerance outside its range (s).
-    outside_since: Vec<Option<f64>>,
-    /// Per hinge, per model body: whether the hinge moves the body.
-    hinge_moves: Vec<Vec<bool>>,
-    /// Per hinge: the rest-pose inertia about its axis of everything it moves (kg mm^2).
-    hinge_inertia: Vec<f32>,
     /// The pose controller, when the scene keys target poses.
     tracking: Option<tracking::Tracking>,
 }
@@ -162,7 +168,7 @@ impl HandSim {
         let mut world = World::new(step, options.gravity);
         let rest_centres: Vec<Vec3> = masses.iter().map(|m| m.centre - origin).collect();
         let handles = world.add_bodies(model, &masses, &rest_centres);
-        let hinges = world.add_hinges(
+        let readouts = world.add_hinges(
             model,
             &handles,
             &rest_centres,
@@ -189,12 +195,12 @@ impl HandSim {
         let mut excitation = vec![0.0; count];
         timeline.excitations_at(0.0, &mut excitation);
         activation.settle(&excitation);
-        let (hinge_moves, hinge_inertia) = hinges
-            .iter()
+        let hinges = readouts
+            .into_iter()
             .zip(model.joints())
-            .map(|(hinge, (_, joint))| {
+            .map(|(readout, (_, joint))| {
                 let moves: Vec<bool> = (0..model.bodies.len())
-                    .map(|c| model.is_ancestor(hinge.body, c))
+                    .map(|c| model.is_ancestor(readout.body, c))
                     .collect();
                 let inertia: f32 = masses
                     .iter()
@@ -205,15 +211,20 @@ impl HandSim {
                         b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
                     })
                     .sum();
-                (moves, inertia)
+                Hinge {
+                    readout,
+                    angle: 0.0,
+                    outside_since: None,
+                    moves,
+                    inertia,
+                }
             })
-            .unzip();
+            .collect();
         let mut sim = Self {
             world,
             handles,
             rest_centres,
             activation,
-            state: vec![MuscleState::default(); count],
             scratch: Scratch {
                 paths: (0..count).map(|_| PathMeasure::default()).collect(),
                 wrench: Vec::new(),
@@ -224,10 +235,6 @@ impl HandSim {
             fps: options.fps,
             timeline,
             excitation,
-            angles: Vec::new(),
-            outside_since: vec![None; hinges.len()],
-            hinge_moves,
-            hinge_inertia,
             hinges,
             muscles,
             tracking: None,
@@ -332,20 +339,19 @@ impl HandSim {
     /// Gives each free hinge's implicit spring the stiffness of the side of rest it is on:
     /// the passive spring is bilinear, softer in extension (see [`SimParams`]).
     fn update_springs(&mut self) {
-        for h in 0..self.hinges.len() {
-            let hinge = &self.hinges[h];
-            if hinge.locked {
+        for hinge in &mut self.hinges {
+            let (angle, readout) = (hinge.angle, &mut hinge.readout);
+            if readout.locked {
                 continue;
             }
-            let k = if self.angles[h] < 0.0 {
-                hinge.extension_stiffness
+            let k = if angle < 0.0 {
+                readout.extension_stiffness
             } else {
-                hinge.flexion_stiffness
+                readout.flexion_stiffness
             };
-            if k != hinge.stiffness {
-                let child = hinge.child;
-                self.world.set_spring_stiffness(child, k);
-                self.hinges[h].stiffness = k;
+            if k != readout.stiffness {
+                self.world.set_spring_stiffness(readout.child, k);
+                readout.stiffness = k;
             }
         }
     }
@@ -355,7 +361,7 @@ impl HandSim {
         self.scratch
             .paths
             .iter()
-            .zip(&self.state)
+            .zip(self.muscles.iter().map(|m| &m.state))
             .enumerate()
             .find_map(|(i, (path, state))| {
                 let quantity = if !path.length.is_finite() {
@@ -391,11 +397,11 @@ impl HandSim {
     /// than the dwell, at time `now`.
     fn joint_fault(&mut self, now: f64) -> Option<Fault> {
         use crate::fault::{RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
-        for (i, hinge) in self.hinges.iter().enumerate() {
-            let angle = self.angles[i].to_degrees();
-            let [lo, hi] = hinge.range_deg;
+        for (i, hinge) in self.hinges.iter_mut().enumerate() {
+            let angle = hinge.angle.to_degrees();
+            let [lo, hi] = hinge.readout.range_deg;
             let excess = (lo - angle).max(angle - hi);
-            let since = &mut self.outside_since[i];
+            let since = &mut hinge.outside_since;
             // NaN counts as infinitely far outside.
             if excess.is_nan() || excess > RANGE_TOLERANCE_DEG {
                 let start = *since.get_or_insert(now);
@@ -440,9 +446,9 @@ impl HandSim {
 
     /// Every muscle's tension from its measured path and current activation.
     fn pull_muscles(&mut self) {
-        for (i, (m, g)) in self.muscles.iter().zip(&self.scratch.paths).enumerate() {
+        for (i, (m, g)) in self.muscles.iter_mut().zip(&self.scratch.paths).enumerate() {
             let a = self.activation.activation(i);
-            self.state[i] = MuscleState {
+            m.state = MuscleState {
                 length: g.length,
                 activation: a,
                 tension: m.hill.tension(a, g.length, g.rate).total(),
@@ -457,8 +463,8 @@ impl HandSim {
         scratch
             .wrench
             .resize(self.handles.len(), (Vec3::ZERO, Vec3::ZERO));
-        for ((m, g), state) in self.muscles.iter().zip(&scratch.paths).zip(&self.state) {
-            let t = state.tension;
+        for (m, g) in self.muscles.iter().zip(&scratch.paths) {
+            let t = m.state.tension;
             if t <= 0.0 {
                 continue;
             }
@@ -480,11 +486,10 @@ impl HandSim {
         }
     }
 
-    /// Reads every hinge's angle off the bodies into [`HandSim::angles`].
+    /// Reads every hinge's angle off the bodies.
     fn read_angles(&mut self) {
-        self.angles.clear();
-        for hinge in &self.hinges {
-            self.angles.push(hinge_angle(&self.world, hinge));
+        for hinge in &mut self.hinges {
+            hinge.angle = hinge_angle(&self.world, &hinge.readout);
         }
     }
 
@@ -503,12 +508,11 @@ impl HandSim {
                 }
             })
             .collect();
-        let joint_angles = self.angles.clone();
         PoseSnapshot {
             time: self.time() as f32,
             bodies,
-            joint_angles,
-            muscles: self.state.clone(),
+            joint_angles: self.hinges.iter().map(|h| h.angle).collect(),
+            muscles: self.muscles.iter().map(|m| m.state).collect(),
         }
     }
 }
@@ -547,6 +551,7 @@ impl MuscleDrive {
             path: m.path.clone(),
             bodies,
             local,
+            state: MuscleState::default(),
         })
     }
 }

@@ -55,7 +55,7 @@ impl HandSim {
             .filter(|&m| !self.timeline.drives(m))
             .collect();
         let tracked = (0..self.hinges.len())
-            .filter(|&h| targets.joints[h].is_some() && !self.hinges[h].locked)
+            .filter(|&h| targets.joints[h].is_some() && !self.hinges[h].readout.locked)
             .collect();
         let count = controlled.len();
         self.tracking = Some(Tracking {
@@ -106,13 +106,13 @@ impl HandSim {
         t.b.clear();
         let w = t.params.frequency;
         for &h in &t.tracked {
-            let hinge = &self.hinges[h];
+            let hinge = &self.hinges[h].readout;
             let parent = &self.world.bodies[hinge.parent];
             let child = &self.world.bodies[hinge.child];
             let rotation: Quat = parent.position().rotation;
             let axis = rotation * hinge.axis;
             let pivot = child.position().transform_point(hinge.anchor);
-            let q = self.angles[h];
+            let q = self.hinges[h].angle;
             let rate = (child.angvel() - parent.angvel()).dot(axis);
             let target = t.targets.joints[h]
                 .as_ref()
@@ -124,7 +124,7 @@ impl HandSim {
                 + w * w * (target.angle - q);
             let (k, d) = (hinge.stiffness, hinge.damping);
             let gravity = self.gravity_torque(h, pivot, axis);
-            let inertia = self.hinge_inertia[h];
+            let inertia = self.hinges[h].inertia;
             // The torque that gives this acceleration over one backward-Euler step of the
             // joint's implicit spring and damper (rapier units), then in N mm.
             let torque =
@@ -145,7 +145,7 @@ impl HandSim {
                     t.a[row_start + k_controlled] = arm * capacity.active / scale;
                     k_controlled += 1;
                 } else {
-                    fixed += arm * self.state[m].tension;
+                    fixed += arm * self.muscles[m].state.tension;
                 }
             }
             t.b.push((torque - fixed) / scale);
@@ -171,7 +171,7 @@ impl HandSim {
     /// Muscle `m`'s moment arm about hinge `h` at the measured pose (mm, `-dL/dq`).
     fn moment_arm(&self, m: usize, h: usize, pivot: Vec3, axis: Vec3) -> f32 {
         let path = &self.scratch.paths[m];
-        let moves = &self.hinge_moves[h];
+        let moves = &self.hinges[h].moves;
         -self.muscles[m]
             .bodies
             .iter()
@@ -189,7 +189,7 @@ impl HandSim {
         }
         self.handles
             .iter()
-            .zip(&self.hinge_moves[h])
+            .zip(&self.hinges[h].moves)
             .filter(|(_, moved)| **moved)
             .map(|(&handle, _)| {
                 let rb = &self.world.bodies[handle];
