@@ -122,114 +122,11 @@ impl Scene {
         let raw: SceneFile = parse_yaml(path, text)?;
         let err =
             |at: SourcePos, field: &str, message: String| InputError::new(path, at, field, message);
-        let duration = raw.duration.value;
-        if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION_S) {
-            return Err(err(
-                SourcePos::of(&raw.duration),
-                "duration",
-                format!(
-                    "{duration} is not a duration: give a number of seconds in (0, {MAX_DURATION_S}]"
-                ),
-            )
-            .kind(InputErrorKind::OutOfRange));
-        }
-        let fps = match &raw.fps {
-            Some(f) if !(f.value.is_finite() && f.value > 0.0 && f.value <= MAX_FPS) => {
-                return Err(err(
-                    SourcePos::of(f),
-                    "fps",
-                    format!(
-                        "{} is not a frame rate: give frames per second in (0, {MAX_FPS}]",
-                        f.value
-                    ),
-                )
-                .kind(InputErrorKind::OutOfRange));
-            }
-            Some(f) => f.value,
-            None => 24.0,
-        };
-        let frames = frame_count(duration, fps);
-        if frames > MAX_FRAMES {
-            let at = raw
-                .fps
-                .as_ref()
-                .map_or(SourcePos::of(&raw.duration), SourcePos::of);
-            return Err(err(
-                at,
-                "duration",
-                format!(
-                    "duration {duration} s at {fps} fps asks for {frames} frames; at most {MAX_FRAMES} are allowed: shorten the clip or lower fps"
-                ),
-            )
-            .kind(InputErrorKind::Limit));
-        }
+        let (duration, fps) = clip_timing(&raw, &err)?;
         let duration_f32 = duration as f32;
-        let mut timeline = Timeline::new(model.muscles.len());
-        let mut entries: Vec<_> = raw.activations.iter().flatten().collect();
-        // File order, so the first error reported is the first in the file. A muscle named
-        // directly overrides its groups whatever the order (see `Timeline`).
-        entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
-        for (name, keys) in entries {
-            let field = format!("activations.{}", quote(&name.value));
-            let track = track(path, &field, keys, duration_f32)?;
-            if let Some(m) = model.muscle(&name.value) {
-                timeline.set_direct(m, track);
-            } else if let Some(g) = model.group(&name.value) {
-                for &m in &g.muscles {
-                    timeline.add_group(m, track.clone());
-                }
-            } else {
-                let names = model
-                    .muscles
-                    .iter()
-                    .map(|m| m.id.as_str())
-                    .chain(model.groups.iter().map(|g| g.name.as_str()));
-                return Err(err(
-                    SourcePos::of(name),
-                    &field,
-                    format!(
-                        "unknown muscle or group `{}`{}; `hand-render muscles` lists them",
-                        quote(&name.value),
-                        suggestion(&name.value, names)
-                    ),
-                )
-                .kind(InputErrorKind::UnknownName));
-            }
-        }
-        let mut locked = Vec::new();
-        for (i, joint) in raw.locked.iter().flatten().enumerate() {
-            if model.joint(&joint.value).is_none() {
-                let names = model.joints().map(|(_, j)| j.name.as_str());
-                return Err(err(
-                    SourcePos::of(joint),
-                    &format!("locked[{i}]"),
-                    format!(
-                        "unknown joint `{}`{}",
-                        quote(&joint.value),
-                        suggestion(&joint.value, names)
-                    ),
-                )
-                .kind(InputErrorKind::UnknownName));
-            }
-            locked.push(joint.value.clone());
-        }
-        let gravity = match &raw.gravity {
-            Some(g) => {
-                let v = Vec3::from(g.value);
-                if !(v.is_finite() && v.length() <= MAX_GRAVITY_MM_S2) {
-                    return Err(err(
-                        SourcePos::of(g),
-                        "gravity",
-                        format!(
-                            "give an acceleration [x, y, z] in mm/s^2 of at most {MAX_GRAVITY_MM_S2} (100 g) in magnitude; Earth's is [0, 0, -9810]"
-                        ),
-                    )
-                    .kind(InputErrorKind::OutOfRange));
-                }
-                v
-            }
-            None => Vec3::ZERO,
-        };
+        let timeline = timeline(path, raw.activations.as_ref(), duration_f32, model)?;
+        let locked = locked_joints(raw.locked.as_deref(), model, &err)?;
+        let gravity = gravity(raw.gravity.as_ref(), &err)?;
         let render = RenderEntries {
             resolution: raw.resolution,
             msaa: raw.msaa,
@@ -279,6 +176,147 @@ impl Scene {
             },
         })
     }
+}
+
+/// The builder of an error at a position for a field, as [`Scene::parse`] makes them.
+type ErrorAt<'a> = dyn Fn(SourcePos, &str, String) -> InputError + 'a;
+
+/// The clip's duration and frame rate, checked against their limits and [`MAX_FRAMES`].
+fn clip_timing(raw: &SceneFile, err: &ErrorAt) -> Result<(f64, f64), InputError> {
+    let duration = raw.duration.value;
+    if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION_S) {
+        return Err(err(
+            SourcePos::of(&raw.duration),
+            "duration",
+            format!(
+                "{duration} is not a duration: give a number of seconds in (0, {MAX_DURATION_S}]"
+            ),
+        )
+        .kind(InputErrorKind::OutOfRange));
+    }
+    let fps = match &raw.fps {
+        Some(f) if !(f.value.is_finite() && f.value > 0.0 && f.value <= MAX_FPS) => {
+            return Err(err(
+                SourcePos::of(f),
+                "fps",
+                format!(
+                    "{} is not a frame rate: give frames per second in (0, {MAX_FPS}]",
+                    f.value
+                ),
+            )
+            .kind(InputErrorKind::OutOfRange));
+        }
+        Some(f) => f.value,
+        None => 24.0,
+    };
+    let frames = frame_count(duration, fps);
+    if frames > MAX_FRAMES {
+        let at = raw
+            .fps
+            .as_ref()
+            .map_or(SourcePos::of(&raw.duration), SourcePos::of);
+        return Err(err(
+                at,
+                "duration",
+                format!(
+                    "duration {duration} s at {fps} fps asks for {frames} frames; at most {MAX_FRAMES} are allowed: shorten the clip or lower fps"
+                ),
+            )
+            .kind(InputErrorKind::Limit));
+    }
+    Ok((duration, fps))
+}
+
+/// Every muscle's excitation over time from `activations` (muscles and groups by name).
+fn timeline(
+    path: &Path,
+    activations: Option<&HashMap<Spanned<String>, Keyframes>>,
+    duration_f32: f32,
+    model: &Model,
+) -> Result<Timeline, InputError> {
+    let err =
+        |at: SourcePos, field: &str, message: String| InputError::new(path, at, field, message);
+    let mut timeline = Timeline::new(model.muscles.len());
+    let mut entries: Vec<_> = activations.into_iter().flatten().collect();
+    // File order, so the first error reported is the first in the file. A muscle named
+    // directly overrides its groups whatever the order (see `Timeline`).
+    entries.sort_by_key(|(name, _)| (name.referenced.line(), name.referenced.column()));
+    for (name, keys) in entries {
+        let field = format!("activations.{}", quote(&name.value));
+        let track = track(path, &field, keys, duration_f32)?;
+        if let Some(m) = model.muscle(&name.value) {
+            timeline.set_direct(m, track);
+        } else if let Some(g) = model.group(&name.value) {
+            for &m in &g.muscles {
+                timeline.add_group(m, track.clone());
+            }
+        } else {
+            let names = model
+                .muscles
+                .iter()
+                .map(|m| m.id.as_str())
+                .chain(model.groups.iter().map(|g| g.name.as_str()));
+            return Err(err(
+                SourcePos::of(name),
+                &field,
+                format!(
+                    "unknown muscle or group `{}`{}; `hand-render muscles` lists them",
+                    quote(&name.value),
+                    suggestion(&name.value, names)
+                ),
+            )
+            .kind(InputErrorKind::UnknownName));
+        }
+    }
+    Ok(timeline)
+}
+
+/// The joints `locked` names, each checked against the model.
+fn locked_joints(
+    names: Option<&[Spanned<String>]>,
+    model: &Model,
+    err: &ErrorAt,
+) -> Result<Vec<String>, InputError> {
+    let mut locked = Vec::new();
+    for (i, joint) in names.into_iter().flatten().enumerate() {
+        if model.joint(&joint.value).is_none() {
+            let names = model.joints().map(|(_, j)| j.name.as_str());
+            return Err(err(
+                SourcePos::of(joint),
+                &format!("locked[{i}]"),
+                format!(
+                    "unknown joint `{}`{}",
+                    quote(&joint.value),
+                    suggestion(&joint.value, names)
+                ),
+            )
+            .kind(InputErrorKind::UnknownName));
+        }
+        locked.push(joint.value.clone());
+    }
+    Ok(locked)
+}
+
+/// The scene's gravity (mm/s^2), zero when not given.
+fn gravity(gravity: Option<&Spanned<[f32; 3]>>, err: &ErrorAt) -> Result<Vec3, InputError> {
+    let gravity = match gravity {
+        Some(g) => {
+            let v = Vec3::from(g.value);
+            if !(v.is_finite() && v.length() <= MAX_GRAVITY_MM_S2) {
+                return Err(err(
+                        SourcePos::of(g),
+                        "gravity",
+                        format!(
+                            "give an acceleration [x, y, z] in mm/s^2 of at most {MAX_GRAVITY_MM_S2} (100 g) in magnitude; Earth's is [0, 0, -9810]"
+                        ),
+                    )
+                    .kind(InputErrorKind::OutOfRange));
+            }
+            v
+        }
+        None => Vec3::ZERO,
+    };
+    Ok(gravity)
 }
 
 /// One frame at t = 0 and one per 1/fps up to `duration`, counted without overflow.

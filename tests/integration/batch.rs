@@ -188,10 +188,5 @@ fn every_shipped_scene_renders() {
         );
         count += 1;
     }
-    assert_eq!(count, util::SHIPPED_SCENES.len());
-    assert_eq!(
-        util::shipped_scene_names(),
-        util::SHIPPED_SCENES,
-        "scenes/ changed: update util::SHIPPED_SCENES"
-    );
+    util::check_every_shipped_scene_was_run(count);
 }

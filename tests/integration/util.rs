@@ -103,3 +103,14 @@ pub fn shipped_scene_names() -> Vec<String> {
     names.sort();
     names
 }
+
+/// Fails unless a test that ran every scene in `scenes/` ran `count`, and `scenes/` holds
+/// exactly [`SHIPPED_SCENES`]: a scene added or removed must be named there.
+pub fn check_every_shipped_scene_was_run(count: usize) {
+    assert_eq!(count, SHIPPED_SCENES.len());
+    assert_eq!(
+        shipped_scene_names(),
+        SHIPPED_SCENES,
+        "scenes/ changed: update util::SHIPPED_SCENES"
+    );
+}
