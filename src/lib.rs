@@ -5,13 +5,12 @@
 mod cli;
 mod commands;
 mod model_source;
-mod muscle_color;
 mod output;
 mod pipeline;
 mod products;
-pub mod scene;
-pub mod scene_poses;
-pub mod scene_render;
+
+// The scene language lives in `hand-scene`; its modules are re-exported where they were.
+pub use hand_scene::{scene, scene_poses, scene_render};
 
 use std::io::Write;
 use std::process::ExitCode;

@@ -4,6 +4,7 @@
 pub mod execute;
 pub mod outputs;
 pub mod overwrite_guard;
+pub mod painter;
 pub mod plan;
 pub mod printer;
 pub mod progress;

@@ -10,16 +10,17 @@ use hand_render_gpu::colormap::TENDON_PALE;
 use hand_render_gpu::{CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
 use hand_sim::PoseSnapshot;
 
-use crate::muscle_color::{MuscleColor, MusclePainter};
 use crate::output::file::remove_stale_partials;
 use crate::output::frame_pattern::FramePattern;
 use crate::output::frame_writer::FrameWriter;
 use crate::output::manifest::{ClipIdentity, FrameEntry, Manifest, sha256_hex};
 use crate::pipeline::outputs::Outputs;
+use crate::pipeline::painter::MusclePainter;
 use crate::pipeline::plan::RunPlan;
 use crate::pipeline::printer::say;
 use crate::pipeline::signals::StopRequest;
 use crate::scene_render::FramingChoice;
+use hand_scene::muscle_color::MuscleColor;
 
 /// The renderer, the camera track and the PNG writer of one run, and its manifest.
 pub struct FrameSink {

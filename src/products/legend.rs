@@ -7,8 +7,8 @@ use hand_render_gpu::colormap::{diverging, sequential};
 use hand_render_gpu::settings::linear_to_srgb;
 use plotters::prelude::*;
 
-use crate::muscle_color::{MuscleColor, STRAIN_AT_FULL_COLOUR};
 use crate::products::font::FAMILY;
+use hand_scene::muscle_color::{MuscleColor, STRAIN_AT_FULL_COLOUR};
 
 /// The panel's width as a fraction of the frame's, and its bounds (pixels).
 const WIDTH_FRACTION: f32 = 0.28;

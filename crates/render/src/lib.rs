@@ -6,27 +6,21 @@
 //! shadow.
 #![deny(missing_docs)]
 
-pub mod ao;
-pub mod belly;
 mod bindings;
-pub mod camera;
-pub mod colormap;
-pub mod crop;
-pub mod floor;
 mod floor_mask;
 mod frame_targets;
-pub mod geometry;
 pub mod gpu;
 mod pipelines;
 mod renderer;
-pub mod settings;
 mod shadow;
 mod skin_buffers;
-pub mod tube_occlusion;
 
-pub use camera::{Camera, CameraTrack, Framing, Preset};
-pub use geometry::HandGeometry;
+// What it draws comes from the CPU side, `hand-draw`, re-exported whole.
 pub use gpu::{AdapterSummary, BackendChoice, Gpu, RenderError, list_adapters};
+pub use hand_draw::{
+    Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, HandGeometry, Preset,
+    RenderSettings, SKIN_OPACITY, SkinMode,
+};
+pub use hand_draw::{ao, belly, camera, colormap, crop, floor, geometry, settings, tube_occlusion};
 pub use renderer::Renderer;
-pub use settings::{Background, DEFAULT_SKIN_COLOR, RenderSettings, SKIN_OPACITY, SkinMode};
 pub use skin_buffers::MAX_SKIN_BODIES;

@@ -10,12 +10,12 @@
 
 use anyhow::{Result, anyhow, bail};
 use glam::{UVec3, Vec3};
+use hand_draw::HandGeometry;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
 use hand_model::mesh_query::closest_on_triangle;
 use hand_model::pose::RigidTransform;
 use hand_model::{Mesh, Model};
-use hand_render_gpu::HandGeometry;
 
 use crate::decimate::{compact, decimate, order_for_drawing};
 use crate::quality::improve;

@@ -2,11 +2,11 @@
 
 use crate::muscle_color::MuscleColor;
 use glam::Vec3;
-use hand_model::MAX_COORDINATE_MM;
-use hand_model::diagnostic::{InputError, SourcePos, quote, quoted_list};
-use hand_render_gpu::{
+use hand_draw::{
     Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, Preset, RenderSettings, SkinMode,
 };
+use hand_model::MAX_COORDINATE_MM;
+use hand_model::diagnostic::{InputError, SourcePos, quote, quoted_list};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
@@ -388,7 +388,7 @@ fn explicit(
 ) -> Result<Camera, (String, String)> {
     let (eye, target) = (Vec3::from(eye), Vec3::from(target));
     let up = up.map_or(Vec3::Z, Vec3::from);
-    let fov_deg = fov.unwrap_or(hand_render_gpu::camera::PRESET_FOV_DEG);
+    let fov_deg = fov.unwrap_or(hand_draw::camera::PRESET_FOV_DEG);
     for (name, point) in [("eye", eye), ("target", target)] {
         if !hand_model::within_bounds(point) {
             return Err((

@@ -5,12 +5,12 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
+use hand_draw::SkinMode;
 use hand_model::Model;
 use hand_model::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use hand_model::poses::JointAngles;
-use hand_render_gpu::SkinMode;
 use hand_sim::{PoseTargets, SimOptions, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;

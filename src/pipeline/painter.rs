@@ -1,29 +1,11 @@
-//! `muscle_color`: what a muscle's colour shows, as OpenSim Creator offers it: its activation,
-//! its tension as a fraction of its peak force, or its strain from rest length.
+//! Each frame's muscle colours, as the scene's `muscle_color` says: activation, tension as a
+//! fraction of peak force, strain from rest length, or the anatomical plate's materials.
 
 use anyhow::Result;
 use hand_model::Model;
 use hand_render_gpu::colormap::{BELLY_RED_BROWN, diverging, sequential};
+use hand_scene::muscle_color::{MuscleColor, STRAIN_AT_FULL_COLOUR};
 use hand_sim::PoseSnapshot;
-
-/// The strain (fraction of rest length) at which the length map saturates: the finger
-/// muscles' paths change by up to about 10 % over their joints' ranges.
-pub const STRAIN_AT_FULL_COLOUR: f32 = 0.10;
-
-/// What the muscles' colours show.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum MuscleColor {
-    /// Activation in [0, 1], slate blue to red.
-    #[default]
-    Activation,
-    /// Tension over peak isometric force, slate blue to red.
-    Force,
-    /// Strain from rest length, orange (shortened) through grey to blue (lengthened), full
-    /// colour at [`STRAIN_AT_FULL_COLOUR`].
-    Length,
-    /// No quantity: the materials of an anatomical plate, bellies red-brown and tendons pale.
-    Anatomy,
-}
 
 /// Turns pose snapshots into per-muscle colours for one colouring.
 pub struct MusclePainter {
