@@ -258,9 +258,8 @@ impl Header {
             joints: Vec::new(),
             time: usize::MAX,
         };
-        let mut column = 1;
         let mut seen: HashMap<&str, usize> = HashMap::new();
-        for (c, raw) in line.split(',').enumerate() {
+        for (c, (column, raw)) in cells(line).enumerate() {
             let name = unquote(raw);
             if let Some(first) = seen.insert(name, c) {
                 return Err(cell_error(
@@ -314,7 +313,6 @@ impl Header {
             };
             header.names.push(name.to_string());
             header.joints.push(joint);
-            column += raw.len() + 1;
         }
         if header.time == usize::MAX {
             return Err(cell_error(
@@ -355,29 +353,67 @@ pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTarg
             "the file is empty: it needs a header `t,q.<joint>,...` and rows".into(),
         ));
     };
-    let header = Header::parse(path, header, model)?;
-    let joints: Vec<(&str, [f32; 2])> = model
-        .joints()
-        .map(|(_, j)| (j.name.as_str(), j.range_deg))
-        .collect();
-    let mut tracks: Vec<Vec<(f64, f32)>> = vec![Vec::new(); model.dof()];
-    let mut last_time: Option<f64> = None;
-    let mut values = Vec::with_capacity(header.names.len());
+    let mut reader = TrackReader::new(path, Header::parse(path, header, model)?, model);
     for (row, line) in lines {
-        let line_no = row + 1;
-        let cells = line.split(',').count();
-        if cells != header.names.len() {
+        reader.row(row + 1, line)?;
+    }
+    reader.finish()
+}
+
+/// The cells of a CSV line, each with the 1-based character column it starts at.
+fn cells(line: &str) -> impl Iterator<Item = (usize, &str)> {
+    let mut column = 1;
+    line.split(',').map(move |cell| {
+        let at = column;
+        column += cell.chars().count() + 1;
+        (at, cell)
+    })
+}
+
+/// A captured track being read row by row: its header, and each joint's keys so far.
+struct TrackReader<'a> {
+    path: &'a Path,
+    header: Header,
+    /// Each joint's name and range (degrees), `Model::joints` order.
+    joints: Vec<(&'a str, [f32; 2])>,
+    /// Each joint's keys: time (s), angle (radians).
+    tracks: Vec<Vec<(f64, f32)>>,
+    last_time: Option<f64>,
+    /// Scratch: the row's values, per column (0 where not read).
+    values: Vec<f64>,
+}
+
+impl<'a> TrackReader<'a> {
+    fn new(path: &'a Path, header: Header, model: &'a Model) -> Self {
+        Self {
+            path,
+            values: Vec::with_capacity(header.names.len()),
+            header,
+            joints: model
+                .joints()
+                .map(|(_, j)| (j.name.as_str(), j.range_deg))
+                .collect(),
+            tracks: vec![Vec::new(); model.dof()],
+            last_time: None,
+        }
+    }
+
+    /// Reads row `line` (at 1-based `line_no`): its numbers, its time after the last, and
+    /// each joint's angle within the joint's range.
+    fn row(&mut self, line_no: usize, line: &str) -> Result<(), InputError> {
+        let (path, header) = (self.path, &self.header);
+        let count = line.split(',').count();
+        if count != header.names.len() {
             return Err(cell_error(
                 path,
                 line_no,
                 1,
                 "",
-                format!("row has {} cells, the header {}", cells, header.names.len()),
+                format!("row has {} cells, the header {}", count, header.names.len()),
             ));
         }
-        values.clear();
-        let mut column = 1;
-        for (c, cell) in line.split(',').enumerate() {
+        self.values.clear();
+        for (c, (column, cell)) in cells(line).enumerate() {
             let wanted = c == header.time || header.joints[c].is_some();
             let value = if wanted {
                 let text = unquote(cell);
@@ -397,11 +433,10 @@ pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTarg
             } else {
                 0.0
             };
-            values.push(value);
-            column += cell.len() + 1;
+            self.values.push(value);
         }
-        let t = values[header.time];
-        if let Some(last) = last_time.filter(|last| t <= *last) {
+        let t = self.values[header.time];
+        if let Some(last) = self.last_time.filter(|last| t <= *last) {
             return Err(cell_error(
                 path,
                 line_no,
@@ -413,11 +448,11 @@ pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTarg
             )
             .kind(InputErrorKind::OutOfRange));
         }
-        last_time = Some(t);
+        self.last_time = Some(t);
         for (c, joint) in header.joints.iter().enumerate() {
             let Some(j) = *joint else { continue };
-            let q = values[c] as f32;
-            let (name, [lo, hi]) = joints[j];
+            let q = self.values[c] as f32;
+            let (name, [lo, hi]) = self.joints[j];
             if q < lo - CAPTURE_RANGE_TOLERANCE_DEG || q > hi + CAPTURE_RANGE_TOLERANCE_DEG {
                 return Err(cell_error(
                     path,
@@ -430,29 +465,35 @@ pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTarg
                 )
                 .kind(InputErrorKind::OutOfRange));
             }
-            tracks[j].push((t, q.clamp(lo, hi).to_radians()));
+            self.tracks[j].push((t, q.clamp(lo, hi).to_radians()));
         }
+        Ok(())
     }
-    if last_time.is_none() {
-        return Err(cell_error(
-            path,
-            1,
-            1,
-            "",
-            "the file has a header but no rows".into(),
-        ));
+
+    /// The targets: a monotone cubic through each joint's keys (rest where it has none).
+    fn finish(self) -> Result<PoseTargets, InputError> {
+        if self.last_time.is_none() {
+            return Err(cell_error(
+                self.path,
+                1,
+                1,
+                "",
+                "the file has a header but no rows".into(),
+            ));
+        }
+        Ok(PoseTargets {
+            joints: self
+                .tracks
+                .into_iter()
+                .map(|keys| {
+                    let keys = if keys.is_empty() {
+                        vec![(0.0, 0.0)]
+                    } else {
+                        keys
+                    };
+                    Some(TargetTrack::monotone_cubic(keys))
+                })
+                .collect(),
+        })
     }
-    Ok(PoseTargets {
-        joints: tracks
-            .into_iter()
-            .map(|keys| {
-                let keys = if keys.is_empty() {
-                    vec![(0.0, 0.0)]
-                } else {
-                    keys
-                };
-                Some(TargetTrack::monotone_cubic(keys))
-            })
-            .collect(),
-    })
 }
