@@ -110,21 +110,7 @@ impl Renderer {
         settings: RenderSettings,
     ) -> Result<Self, RenderError> {
         gpu.check_frame_size(settings.width, settings.height)?;
-        let skin = match (settings.skin, skin) {
-            (SkinMode::Off, _) => None,
-            (_, Some(skin)) => Some(skin),
-            (_, None) => {
-                return Err(RenderError::Gpu(
-                    "a skin was asked for, but none given".into(),
-                ));
-            }
-        };
-        if skin.is_some() && geometry.body_count() > MAX_SKIN_BODIES {
-            return Err(RenderError::Gpu(format!(
-                "the skin follows at most {MAX_SKIN_BODIES} bodies; the model has {}",
-                geometry.body_count()
-            )));
-        }
+        let skin = drawn_skin(&settings, skin, geometry.body_count())?;
         let device = &gpu.device;
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("hand.wgsl"),
@@ -154,53 +140,12 @@ impl Renderer {
             settings.floor_shadow(),
             &constants,
         );
-        // The shadow passes read the uniforms; the main pass also the shadow maps.
-        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow"),
-            entries: &[uniform_entry(slot::FRAME), uniform_entry(slot::BODIES)],
-        });
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame"),
-            entries: &[
-                &ShadowMaps::layout_entries()[..],
-                &[
-                    uniform_entry(slot::BODIES),
-                    texture_entry(
-                        slot::FLOOR_MASK,
-                        wgpu::TextureSampleType::Float { filterable: true },
-                    ),
-                    sampler_entry(slot::MASK_SAMPLER, wgpu::SamplerBindingType::Filtering),
-                ],
-            ]
-            .concat(),
-        });
-        let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow"),
-            layout: &shadow_layout,
-            entries: &[
-                entry(slot::FRAME, uniform.as_entire_binding()),
-                entry(slot::BODIES, bodies_uniform.as_entire_binding()),
-            ],
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &layout,
-            entries: &[
-                &shadow.entries(&uniform)[..],
-                &[
-                    entry(slot::BODIES, bodies_uniform.as_entire_binding()),
-                    entry(
-                        slot::FLOOR_MASK,
-                        wgpu::BindingResource::TextureView(&floor_mask.view),
-                    ),
-                    entry(
-                        slot::MASK_SAMPLER,
-                        wgpu::BindingResource::Sampler(&floor_mask.sampler),
-                    ),
-                ],
-            ]
-            .concat(),
-        });
+        let FrameBindings {
+            shadow_layout,
+            layout,
+            shadow_bind_group,
+            bind_group,
+        } = FrameBindings::new(device, &uniform, &bodies_uniform, &shadow, &floor_mask);
         let pipelines = Self::pipelines(
             device,
             &shader,
@@ -746,5 +691,101 @@ fn frame_uniform(
             .unwrap_or(Vec3::Z)
             .extend(FLOOR_SHADOW_DENSITY)
             .to_array(),
+    }
+}
+
+/// The skin the settings draw, if any: `skin` when they ask for one, an error when they ask
+/// for one and none is given or it would follow more bodies than the shader holds.
+fn drawn_skin<'a>(
+    settings: &RenderSettings,
+    skin: Option<&'a Skin>,
+    body_count: usize,
+) -> Result<Option<&'a Skin>, RenderError> {
+    let skin = match (settings.skin, skin) {
+        (SkinMode::Off, _) => return Ok(None),
+        (_, Some(skin)) => skin,
+        (_, None) => {
+            return Err(RenderError::Gpu(
+                "a skin was asked for, but none given".into(),
+            ));
+        }
+    };
+    if body_count > MAX_SKIN_BODIES {
+        return Err(RenderError::Gpu(format!(
+            "the skin follows at most {MAX_SKIN_BODIES} bodies; the model has {body_count}"
+        )));
+    }
+    Ok(Some(skin))
+}
+
+/// The bind groups of a frame and their layouts: the shadow passes read the uniforms; the
+/// main pass also the shadow maps and the floor mask.
+struct FrameBindings {
+    shadow_layout: wgpu::BindGroupLayout,
+    layout: wgpu::BindGroupLayout,
+    shadow_bind_group: wgpu::BindGroup,
+    bind_group: wgpu::BindGroup,
+}
+
+impl FrameBindings {
+    fn new(
+        device: &wgpu::Device,
+        uniform: &wgpu::Buffer,
+        bodies_uniform: &wgpu::Buffer,
+        shadow: &ShadowMaps,
+        floor_mask: &FloorMask,
+    ) -> Self {
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow"),
+            entries: &[uniform_entry(slot::FRAME), uniform_entry(slot::BODIES)],
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("frame"),
+            entries: &[
+                &ShadowMaps::layout_entries()[..],
+                &[
+                    uniform_entry(slot::BODIES),
+                    texture_entry(
+                        slot::FLOOR_MASK,
+                        wgpu::TextureSampleType::Float { filterable: true },
+                    ),
+                    sampler_entry(slot::MASK_SAMPLER, wgpu::SamplerBindingType::Filtering),
+                ],
+            ]
+            .concat(),
+        });
+        let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow"),
+            layout: &shadow_layout,
+            entries: &[
+                entry(slot::FRAME, uniform.as_entire_binding()),
+                entry(slot::BODIES, bodies_uniform.as_entire_binding()),
+            ],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layout,
+            entries: &[
+                &shadow.entries(uniform)[..],
+                &[
+                    entry(slot::BODIES, bodies_uniform.as_entire_binding()),
+                    entry(
+                        slot::FLOOR_MASK,
+                        wgpu::BindingResource::TextureView(&floor_mask.view),
+                    ),
+                    entry(
+                        slot::MASK_SAMPLER,
+                        wgpu::BindingResource::Sampler(&floor_mask.sampler),
+                    ),
+                ],
+            ]
+            .concat(),
+        });
+        Self {
+            shadow_layout,
+            layout,
+            shadow_bind_group,
+            bind_group,
+        }
     }
 }
