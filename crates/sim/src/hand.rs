@@ -1,7 +1,7 @@
 //! The muscle-driven hand as a rapier3d multibody, stepped frame by frame.
 
 use glam::{Quat, Vec3};
-use hand_model::mass::body_masses;
+use hand_model::mass::{BodyMass, body_masses};
 use hand_model::pose::RigidTransform;
 use hand_model::{Mesh, Model, Muscle, SplinePath};
 use rapier3d::prelude::*;
@@ -130,34 +130,7 @@ impl HandSim {
         options: &SimOptions,
         timeline: Timeline,
     ) -> Result<Self, SimError> {
-        if !(options.fps.is_finite() && options.fps > 0.0) {
-            return Err(SimError::new(
-                SimErrorKind::FrameRate,
-                format!("fps must be positive, not {}", options.fps),
-            ));
-        }
-        if !(params.max_step.is_finite() && params.max_step > 0.0) {
-            return Err(SimError::new(
-                SimErrorKind::Params,
-                format!("max_step must be positive, not {}", params.max_step),
-            ));
-        }
-        if let Some(name) = options.locked.iter().find(|n| model.joint(n).is_none()) {
-            return Err(SimError::new(
-                SimErrorKind::UnknownJoint,
-                format!("unknown joint `{name}` in locked"),
-            ));
-        }
-        if timeline.len() != model.muscles.len() {
-            return Err(SimError::new(
-                SimErrorKind::Timeline,
-                format!(
-                    "the timeline drives {} muscles, the model has {}",
-                    timeline.len(),
-                    model.muscles.len()
-                ),
-            ));
-        }
+        check_setup(model, params, options, &timeline)?;
         let masses = body_masses(model, meshes);
         let origin = model
             .joints()
@@ -195,31 +168,7 @@ impl HandSim {
         let mut excitation = vec![0.0; count];
         timeline.excitations_at(0.0, &mut excitation);
         activation.settle(&excitation);
-        let hinges = readouts
-            .into_iter()
-            .zip(model.joints())
-            .map(|(readout, (_, joint))| {
-                let moves: Vec<bool> = (0..model.bodies.len())
-                    .map(|c| model.is_ancestor(readout.body, c))
-                    .collect();
-                let inertia: f32 = masses
-                    .iter()
-                    .zip(&moves)
-                    .filter(|(_, m)| **m)
-                    .map(|(b, _)| {
-                        let lever = joint.axis.cross(b.centre - joint.position);
-                        b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
-                    })
-                    .sum();
-                Hinge {
-                    readout,
-                    angle: 0.0,
-                    outside_since: None,
-                    moves,
-                    inertia,
-                }
-            })
-            .collect();
+        let hinges = derive_hinges(model, readouts, &masses);
         let mut sim = Self {
             world,
             handles,
@@ -515,6 +464,75 @@ impl HandSim {
             muscles: self.muscles.iter().map(|m| m.state).collect(),
         }
     }
+}
+
+/// Fails, saying which, when the frame rate, the step, a locked joint's name or the timeline's
+/// width cannot make a simulation of `model`.
+fn check_setup(
+    model: &Model,
+    params: &SimParams,
+    options: &SimOptions,
+    timeline: &Timeline,
+) -> Result<(), SimError> {
+    if !(options.fps.is_finite() && options.fps > 0.0) {
+        return Err(SimError::new(
+            SimErrorKind::FrameRate,
+            format!("fps must be positive, not {}", options.fps),
+        ));
+    }
+    if !(params.max_step.is_finite() && params.max_step > 0.0) {
+        return Err(SimError::new(
+            SimErrorKind::Params,
+            format!("max_step must be positive, not {}", params.max_step),
+        ));
+    }
+    if let Some(name) = options.locked.iter().find(|n| model.joint(n).is_none()) {
+        return Err(SimError::new(
+            SimErrorKind::UnknownJoint,
+            format!("unknown joint `{name}` in locked"),
+        ));
+    }
+    if timeline.len() != model.muscles.len() {
+        return Err(SimError::new(
+            SimErrorKind::Timeline,
+            format!(
+                "the timeline drives {} muscles, the model has {}",
+                timeline.len(),
+                model.muscles.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Each hinge the world reads, with the bodies it moves and the rest-pose inertia about its
+/// axis of everything it moves (from the bodies' `masses`).
+fn derive_hinges(model: &Model, readouts: Vec<HingeReadout>, masses: &[BodyMass]) -> Vec<Hinge> {
+    readouts
+        .into_iter()
+        .zip(model.joints())
+        .map(|(readout, (_, joint))| {
+            let moves: Vec<bool> = (0..model.bodies.len())
+                .map(|c| model.is_ancestor(readout.body, c))
+                .collect();
+            let inertia: f32 = masses
+                .iter()
+                .zip(&moves)
+                .filter(|(_, m)| **m)
+                .map(|(b, _)| {
+                    let lever = joint.axis.cross(b.centre - joint.position);
+                    b.mass * lever.length_squared() + joint.axis.dot(b.inertia * joint.axis)
+                })
+                .sum();
+            Hinge {
+                readout,
+                angle: 0.0,
+                outside_since: None,
+                moves,
+                inertia,
+            }
+        })
+        .collect()
 }
 
 /// A hinge's angle from its rest orientation (radians, wrapped to (-pi, pi]).
