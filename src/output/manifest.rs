@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
+use hand_model::diagnostic::{OpenRegularError, open_regular, read_capped};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -80,19 +81,19 @@ impl Manifest {
     pub fn read(dir: &Path) -> Result<Option<Self>> {
         let path = dir.join(MANIFEST_NAME);
         let not_ours = |why: String| not_ours(&path, why);
-        match std::fs::metadata(&path) {
-            Ok(m) if m.is_file() => {}
-            Ok(_) => {
+        let file = match open_regular(&path) {
+            Ok(file) => file,
+            Err(OpenRegularError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Ok(None);
+            }
+            Err(OpenRegularError::Io(e)) => bail!("cannot read {}: {e}", path.display()),
+            Err(_) => {
                 return Err(not_ours(
                     "it is not a regular file (a FIFO or a device?); remove it".into(),
                 ));
             }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => bail!("cannot read {}: {e}", path.display()),
-        }
-        let file = std::fs::File::open(&path)
-            .with_context(|| format!("cannot read {}", path.display()))?;
-        let bytes = hand_model::diagnostic::read_capped(file, MAX_MANIFEST_BYTES)
+        };
+        let bytes = read_capped(file, MAX_MANIFEST_BYTES)
             .with_context(|| format!("cannot read {}", path.display()))?
             .ok_or_else(|| {
                 not_ours(format!("it is larger than {} MB", MAX_MANIFEST_BYTES >> 20))

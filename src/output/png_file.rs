@@ -1,10 +1,11 @@
 //! Reading PNG files that a user hands over (`compare`'s images, a clip's frames), with
 //! errors in words that say what is wrong with the file, not the decoder's internals.
 
-use std::io::Cursor;
+use std::io::{Cursor, Read};
 use std::path::Path;
 
 use anyhow::{Result, anyhow, bail};
+use hand_model::diagnostic::{OpenRegularError, open_regular};
 use image::{ImageError, ImageFormat, ImageReader, RgbaImage};
 
 /// The most memory one decoded image may take (bytes): 16384 x 16384 RGBA, the largest frame
@@ -17,12 +18,14 @@ const PNG_SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
 /// The PNG at `path`, as RGBA8. A file that is not a regular file, not a PNG, damaged, or
 /// larger decoded than [`MAX_DECODED_BYTES`] gets an error naming it and saying which.
 pub fn read(path: &Path) -> Result<RgbaImage> {
-    let kind =
-        std::fs::metadata(path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
-    if !kind.is_file() {
-        bail!("{} is not a regular file: give a PNG image", path.display());
-    }
-    let bytes = std::fs::read(path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+    let cannot_read = |e: std::io::Error| anyhow!("cannot read {}: {e}", path.display());
+    let mut file = match open_regular(path) {
+        Ok(file) => file,
+        Err(OpenRegularError::Io(e)) => return Err(cannot_read(e)),
+        Err(_) => bail!("{} is not a regular file: give a PNG image", path.display()),
+    };
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(cannot_read)?;
     if !bytes.starts_with(PNG_SIGNATURE) {
         bail!(
             "{} is not a PNG image (it does not start with PNG's signature)",

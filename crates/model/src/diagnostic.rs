@@ -158,27 +158,48 @@ pub const QUOTE_LIMIT: usize = 80;
 /// 200 KB, so anything this large is the wrong file, and reading stops here.
 pub const MAX_INPUT_BYTES: u64 = 16 * 1024 * 1024;
 
-/// Reads a UTF-8 text file of at most [`MAX_INPUT_BYTES`]; `what` names it in errors
-/// ("scene file", "model file").
-/// Anything but a regular file is refused before it is opened: opening a FIFO waits for a
-/// writer, and a device may never end.
-pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
-    let kind = std::fs::metadata(path).map_err(|e| InputError::unreadable(path, what, e))?;
+/// Why [`open_regular`] opened nothing.
+#[derive(Debug)]
+pub enum OpenRegularError {
+    /// The file system's own error (the file does not exist, no permission ...).
+    Io(std::io::Error),
+    /// The path names a directory.
+    Directory,
+    /// The path names something else that is not a regular file (a FIFO, socket or device).
+    NotRegular,
+}
+
+/// Opens `path` for reading if it leads to a regular file. The type is checked before
+/// opening: opening a FIFO waits for a writer, and a device may never end.
+pub fn open_regular(path: &Path) -> Result<std::fs::File, OpenRegularError> {
+    let kind = std::fs::metadata(path).map_err(OpenRegularError::Io)?;
+    if kind.is_dir() {
+        return Err(OpenRegularError::Directory);
+    }
     if !kind.is_file() {
-        let it = if kind.is_dir() {
-            "a directory"
-        } else {
-            "not a regular file (a FIFO, socket or device?)"
-        };
-        return Err(InputError::new(
+        return Err(OpenRegularError::NotRegular);
+    }
+    std::fs::File::open(path).map_err(OpenRegularError::Io)
+}
+
+/// Reads a UTF-8 text file of at most [`MAX_INPUT_BYTES`]; `what` names it in errors
+/// ("scene file", "model file"). Anything but a regular file is refused unopened.
+pub fn read_text(path: &Path, what: &str) -> Result<String, InputError> {
+    let it = match open_regular(path) {
+        Ok(file) => Ok(file),
+        Err(OpenRegularError::Io(e)) => return Err(InputError::unreadable(path, what, e)),
+        Err(OpenRegularError::Directory) => Err("a directory"),
+        Err(OpenRegularError::NotRegular) => Err("not a regular file (a FIFO, socket or device?)"),
+    };
+    let file = it.map_err(|it| {
+        InputError::new(
             path,
             SourcePos::default(),
             "",
             format!("the {what} is {it}: give the path of a file"),
         )
-        .kind(InputErrorKind::Io));
-    }
-    let file = std::fs::File::open(path).map_err(|e| InputError::unreadable(path, what, e))?;
+        .kind(InputErrorKind::Io)
+    })?;
     let Some(bytes) =
         read_capped(file, MAX_INPUT_BYTES).map_err(|e| InputError::unreadable(path, what, e))?
     else {

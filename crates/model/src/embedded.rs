@@ -2,7 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::diagnostic::{InputError, InputErrorKind, SourcePos, read_capped};
+use crate::diagnostic::{
+    InputError, InputErrorKind, OpenRegularError, SourcePos, open_regular, read_capped,
+};
 use crate::mesh::Mesh;
 use crate::model::{MAX_COORDINATE_MM, Model, within_bounds};
 use crate::skin::Skin;
@@ -121,10 +123,10 @@ pub fn mesh_files(model: &Model) -> Vec<(String, PathBuf)> {
 /// most [`MAX_MESH_BYTES`], in UTF-8.
 fn read_mesh_file(path: &Path) -> std::io::Result<String> {
     use std::io::{Error, ErrorKind};
-    if !std::fs::metadata(path)?.is_file() {
-        return Err(Error::other("it is not a regular file"));
-    }
-    let file = std::fs::File::open(path)?;
+    let file = open_regular(path).map_err(|e| match e {
+        OpenRegularError::Io(e) => e,
+        _ => Error::other("it is not a regular file"),
+    })?;
     let bytes = read_capped(file, MAX_MESH_BYTES)?.ok_or_else(|| {
         Error::other(format!(
             "it is larger than {} MB: is this the right file?",
