@@ -3,8 +3,8 @@
 use std::io::Write;
 
 use anyhow::Result;
-use hand_model::Model;
 use hand_model::mass::body_masses;
+use hand_model::{BodyId, Model};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -41,7 +41,7 @@ struct ModelRow<'a> {
 pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
     let meshes = hand_model::load_meshes(model)?;
     let masses = body_masses(model, &meshes);
-    let name_of = |b: Option<usize>| b.map(|b| model.bodies[b].name.as_str());
+    let name_of = |b: Option<BodyId>| b.map(|b| model.bodies[b].name.as_str());
     let row = ModelRow {
         name: &model.name,
         units: "mm, kg, degrees",
@@ -64,10 +64,10 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
             .collect(),
         joints: model
             .joints()
-            .map(|(r, j)| JointRow {
+            .map(|(_, j)| JointRow {
                 name: &j.name,
-                body: &model.bodies[r.body].name,
-                parent: name_of(model.bodies[r.body].parent).unwrap_or(""),
+                body: &model.bodies[j.body].name,
+                parent: name_of(model.bodies[j.body].parent).unwrap_or(""),
                 position: j.position.to_array(),
                 axis: j.axis.to_array(),
                 range: j.range_deg,

@@ -22,8 +22,8 @@ fn rows(model: &Model) -> Vec<MuscleRow<'_>> {
     model
         .muscles
         .iter()
-        .enumerate()
-        .map(|(i, m)| MuscleRow {
+        .zip(model.muscle_ids())
+        .map(|(m, i)| MuscleRow {
             id: &m.id,
             group: model.groups_of(i).join(","),
             points: m.points.len(),

@@ -115,7 +115,7 @@ fn print_table(
         let mut line = format!("{id:<14}");
         for (pick, value) in picks.iter().zip(thesis.iter()) {
             let scene = match pick {
-                Some(f) => frames[*f].2[m],
+                Some(f) => frames[*f].2[m.index()],
                 None => model.muscles[m].rest_length,
             };
             line.push_str(&format!("{scene:>11.3}{value:>11.3}"));

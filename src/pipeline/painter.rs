@@ -64,8 +64,9 @@ mod tests {
     #[test]
     fn each_colouring_reads_its_own_quantity() {
         let model = hand_model::default_model().unwrap();
-        let fdp = model.muscle("mla011d").unwrap();
-        let peak = hand_sim::hill_params(&model.muscles[fdp])
+        let fdp_id = model.muscle("mla011d").unwrap();
+        let fdp = fdp_id.index();
+        let peak = hand_sim::hill_params(&model.muscles[fdp_id])
             .unwrap()
             .peak_force();
         // Every muscle half active, pulling half its peak, the first shortened and the rest

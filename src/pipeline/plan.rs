@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
-use hand_model::{Mesh, Model, Skin};
+use hand_model::{BodyId, Mesh, Model, Skin};
 use hand_render_gpu::{Framing, SkinMode};
 use hand_sim::{ControlParams, HandSim, SimParams};
 
@@ -85,7 +85,7 @@ impl<'a> RunPlan<'a> {
     /// ends the pass early (the run itself reports it).
     fn clip_hand_points(&self, stop: Option<&StopRequest>) -> Result<Vec<Vec3>> {
         let model = self.model;
-        let boxes: Vec<(usize, [Vec3; 8])> = model
+        let boxes: Vec<(BodyId, [Vec3; 8])> = model
             .bones
             .iter()
             .zip(&self.meshes)
@@ -114,7 +114,7 @@ impl<'a> RunPlan<'a> {
             }
             let bodies = sim.snapshot().bodies;
             for (body, corners) in &boxes {
-                points.extend(corners.iter().map(|c| bodies[*body].apply(*c)));
+                points.extend(corners.iter().map(|c| bodies[body.index()].apply(*c)));
             }
         }
         Ok(points)

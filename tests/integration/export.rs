@@ -37,7 +37,7 @@ fn telemetry_poses(model: &hand_model::Model, csv: &Path) -> Vec<Vec<RigidTransf
 fn local(model: &hand_model::Model, bodies: &[RigidTransform], b: usize) -> Quat {
     match model.bodies[b].parent {
         None => bodies[b].rotation,
-        Some(p) => bodies[p].rotation.inverse() * bodies[b].rotation,
+        Some(p) => bodies[p.index()].rotation.inverse() * bodies[b].rotation,
     }
 }
 
@@ -81,7 +81,7 @@ fn gltf_holds_the_hierarchy_and_reproduces_the_poses() {
         let parent = nodes
             .iter()
             .position(|n| n.children().any(|c| c.index() == i));
-        assert_eq!(parent, body.parent, "{}", body.name);
+        assert_eq!(parent, body.parent.map(|p| p.index()), "{}", body.name);
         assert!(nodes[i].mesh().is_some(), "{} has its bones", body.name);
     }
     let scene = doc.default_scene().unwrap();

@@ -74,13 +74,10 @@ impl HandGeometry {
         }
         // Each body's bones occlude one another rigidly.
         let mut ambient = vec![Vec::new(); meshes.len()];
-        for body in 0..model.bodies.len() {
-            let bones: Vec<usize> = (0..model.bones.len())
-                .filter(|&b| model.bones[b].body == body)
-                .collect();
-            let group: Vec<&Mesh> = bones.iter().map(|&b| &meshes[b]).collect();
-            for (b, ao) in bones.iter().zip(crate::ao::bake(&group)) {
-                ambient[*b] = ao;
+        for body in &model.bodies {
+            let group: Vec<&Mesh> = body.bones.iter().map(|&b| &meshes[b.index()]).collect();
+            for (b, ao) in body.bones.iter().zip(crate::ao::bake(&group)) {
+                ambient[b.index()] = ao;
             }
         }
         let mut geometry = Self {
@@ -161,7 +158,7 @@ impl HandGeometry {
         out.reserve(self.vertex_count);
         for ((bone, mesh), ambient) in self.model.bones.iter().zip(&self.meshes).zip(&self.ambient)
         {
-            let t = bodies[bone.body];
+            let t = bodies[bone.body.index()];
             out.extend(mesh.positions.iter().zip(&mesh.normals).zip(ambient).map(
                 |((p, n), ao)| Vertex {
                     position: t.apply(*p).to_array(),
@@ -357,7 +354,7 @@ mod tests {
         g2.fill(&rest, &[], &mut v);
         let radii = ring_radii(&g2, &v, "mla011d");
         assert!((max(&radii) - (400.0 / std::f32::consts::PI).sqrt()).abs() < 0.1);
-        let belly_share = g2.profiles[m].fibre_length() / model.muscles[m].rest_length;
+        let belly_share = g2.profiles[m.index()].fibre_length() / model.muscles[m].rest_length;
         assert!((belly_share - 0.6).abs() < 0.01, "{belly_share}");
     }
 
@@ -384,7 +381,7 @@ mod tests {
         g.fill(&flexed, &activations, &mut v);
         let shortening = model.muscles[m].rest_length
             - hand_model::pose::muscle_length(&model, &model.muscles[m], &q);
-        let fibres = g.profiles[m].fibre_length();
+        let fibres = g.profiles[m.index()].fibre_length();
         // Volume kept: radius^2 * fibre length is constant.
         let expected = (fibres / (fibres - shortening))
             .sqrt()

@@ -17,6 +17,7 @@
 pub mod diagnostic;
 mod embedded;
 pub mod frame;
+mod ids;
 pub mod mass;
 pub mod mesh;
 pub mod mesh_query;
@@ -32,10 +33,11 @@ pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{
     DEFAULT_MODEL_LABEL, default_model, default_model_yaml, load_meshes, load_skin, mesh_files,
 };
+pub use ids::{BodyId, BoneId, JointId, MuscleId};
 pub use mesh::{Mesh, MeshError};
 pub use model::{
-    Body, BodyId, Bone, BoneId, ControlPoint, Joint, JointRef, MAX_COORDINATE_MM, MAX_PCSA_CM2,
-    Model, Muscle, MuscleGroup, MuscleId, within_bounds,
+    Body, Bone, ControlPoint, Joint, MAX_COORDINATE_MM, MAX_PCSA_CM2, Model, Muscle, MuscleGroup,
+    within_bounds,
 };
 pub use skin::Skin;
 pub use spline::SplinePath;

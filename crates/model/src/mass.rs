@@ -27,19 +27,21 @@ pub fn body_masses(model: &Model, meshes: &[Mesh]) -> Vec<BodyMass> {
             let mass: f32 = body
                 .bones
                 .iter()
-                .map(|&b| solids[b].volume * model.bone_density)
+                .map(|&b| solids[b.index()].volume * model.bone_density)
                 .sum();
             let centre = if mass > 0.0 {
                 body.bones
                     .iter()
-                    .map(|&b| solids[b].centroid * solids[b].volume * model.bone_density)
+                    .map(|&b| {
+                        solids[b.index()].centroid * solids[b.index()].volume * model.bone_density
+                    })
                     .sum::<Vec3>()
                     / mass
             } else {
                 Vec3::ZERO
             };
             let inertia = body.bones.iter().fold(Mat3::ZERO, |acc, &b| {
-                let s = &solids[b];
+                let s = &solids[b.index()];
                 let m = s.volume * model.bone_density;
                 let d = s.centroid - centre;
                 let shift = Mat3::from_diagonal(Vec3::splat(d.length_squared())) - outer(d, d);

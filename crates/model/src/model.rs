@@ -9,7 +9,8 @@ use serde_saphyr::Spanned;
 use crate::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
-use crate::schema::{HillEntry, ModelFile};
+use crate::ids::{BodyId, BoneId, JointId, MuscleId};
+use crate::schema::{BodyEntry, HillEntry, JointEntry, ModelFile};
 use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
 
 /// The largest coordinate a model may use (mm, each axis, either sign): 10 m. The thesis's
@@ -26,13 +27,6 @@ pub const MIN_MUSCLE_LENGTH_MM: f32 = 1.0;
 pub fn within_bounds(p: Vec3) -> bool {
     p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_MM
 }
-
-/// Index of a bone in [`Model::bones`].
-pub type BoneId = usize;
-/// Index of a rigid body in [`Model::bodies`].
-pub type BodyId = usize;
-/// Index of a muscle in [`Model::muscles`].
-pub type MuscleId = usize;
 
 /// The largest physiological cross-sectional area a model file may give a muscle (cm^2): well
 /// above the largest human muscle's (the soleus, about 230 cm^2 by Fukunaga et al. 1992).
@@ -58,6 +52,8 @@ pub struct Bone {
 pub struct Joint {
     /// Name (`index.mcp`, `wrist.flexion` ...).
     pub name: String,
+    /// The child body the hinge moves (with everything distal to it).
+    pub body: BodyId,
     /// A point on the axis, in rest-pose world coordinates (mm).
     pub position: Vec3,
     /// Unit axis; a positive angle is flexion (radial deviation for `wrist.abduction`).
@@ -157,15 +153,6 @@ pub struct Model {
     pub skin: Option<String>,
 }
 
-/// A joint's place in the model: its body and its index among that body's joints.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct JointRef {
-    /// The child body the joint moves.
-    pub body: BodyId,
-    /// Which of that body's joints (0 or 1).
-    pub axis: usize,
-}
-
 impl Model {
     /// Parses and validates a model from YAML text; `file` names it in errors.
     pub fn from_yaml(file: &Path, text: &str) -> Result<Self, InputError> {
@@ -178,14 +165,23 @@ impl Model {
         Self::from_yaml(path, &read_text(path, "model file")?)
     }
 
-    /// Every joint in body order, with where it sits.
-    pub fn joints(&self) -> impl Iterator<Item = (JointRef, &Joint)> {
-        self.bodies.iter().enumerate().flat_map(|(body, b)| {
-            b.joints
-                .iter()
-                .enumerate()
-                .map(move |(axis, j)| (JointRef { body, axis }, j))
-        })
+    /// Every joint with its id, in body order (each body's joints parent-side first).
+    pub fn joints(&self) -> impl Iterator<Item = (JointId, &Joint)> {
+        self.bodies
+            .iter()
+            .flat_map(|b| &b.joints)
+            .enumerate()
+            .map(|(i, j)| (JointId::new(i), j))
+    }
+
+    /// Every body with its id, parents before children.
+    pub fn body_ids(&self) -> impl DoubleEndedIterator<Item = BodyId> + ExactSizeIterator {
+        BodyId::all(self.bodies.len())
+    }
+
+    /// Every muscle with its id, in model order.
+    pub fn muscle_ids(&self) -> impl DoubleEndedIterator<Item = MuscleId> + ExactSizeIterator {
+        MuscleId::all(self.muscles.len())
     }
 
     /// The number of degrees of freedom (one per hinge).
@@ -193,14 +189,34 @@ impl Model {
         self.bodies.iter().map(|b| b.joints.len()).sum()
     }
 
+    /// The joint with this id (one of this model's).
+    pub fn joint_at(&self, id: JointId) -> &Joint {
+        self.bodies
+            .iter()
+            .flat_map(|b| &b.joints)
+            .nth(id.index())
+            .expect("a joint id of this model")
+    }
+
     /// The joint with this name.
-    pub fn joint(&self, name: &str) -> Option<(JointRef, &Joint)> {
+    pub fn joint(&self, name: &str) -> Option<(JointId, &Joint)> {
         self.joints().find(|(_, j)| j.name == name)
+    }
+
+    /// The body with this name.
+    pub fn body(&self, name: &str) -> Option<BodyId> {
+        self.bodies
+            .iter()
+            .position(|b| b.name == name)
+            .map(BodyId::new)
     }
 
     /// The muscle with this id.
     pub fn muscle(&self, id: &str) -> Option<MuscleId> {
-        self.muscles.iter().position(|m| m.id == id)
+        self.muscles
+            .iter()
+            .position(|m| m.id == id)
+            .map(MuscleId::new)
     }
 
     /// The group with this name.
@@ -307,11 +323,11 @@ impl Builder<'_> {
             .bodies
             .iter()
             .enumerate()
-            .map(|(i, b)| (b.name.value.as_str(), i))
+            .map(|(i, b)| (b.name.value.as_str(), BodyId::new(i)))
             .collect();
         let bones = self.bones(&raw, &body_index)?;
         for (i, bone) in bones.iter().enumerate() {
-            bodies[bone.body].bones.push(i);
+            bodies[bone.body].bones.push(BoneId::new(i));
         }
         if let Some((i, empty)) = bodies.iter().enumerate().find(|(_, b)| b.bones.is_empty()) {
             return Err(self.err(
@@ -338,7 +354,7 @@ impl Builder<'_> {
     }
 
     fn bodies(&self, raw: &ModelFile) -> Result<Vec<Body>, InputError> {
-        let mut index: HashMap<&str, BodyId> = HashMap::new();
+        let mut index: HashMap<&str, usize> = HashMap::new();
         let mut joint_names: HashSet<&str> = HashSet::new();
         let mut bodies = Vec::with_capacity(raw.bodies.len());
         for (i, entry) in raw.bodies.iter().enumerate() {
@@ -350,40 +366,7 @@ impl Builder<'_> {
                     format!("duplicate body name `{name}`"),
                 ));
             }
-            let parent = match &entry.parent {
-                None if i == 0 => None,
-                None => {
-                    return Err(self.err(
-                        &entry.name,
-                        format!("bodies[{i}].parent"),
-                        format!(
-                            "body `{name}` needs a parent: only the first body is the fixed root"
-                        ),
-                    ));
-                }
-                Some(p) if i == 0 => {
-                    return Err(self.err(
-                        p,
-                        format!("bodies[{i}].parent"),
-                        "the first body is the fixed root and has no parent",
-                    ));
-                }
-                Some(p) => match index.get(p.value.as_str()) {
-                    Some(&parent) if parent != i => Some(parent),
-                    _ => {
-                        let earlier = raw.bodies[..i].iter().map(|b| b.name.value.as_str());
-                        return Err(self.err(
-                            p,
-                            format!("bodies[{i}].parent"),
-                            format!(
-                                "unknown parent body `{}`: a parent must be listed before its child{}",
-                                p.value,
-                                suggestion(&p.value, earlier)
-                            ),
-                        ));
-                    }
-                },
-            };
+            let parent = self.parent(raw, i, entry, &index)?;
             let joints = entry.joints.as_ref().map_or(&[][..], |j| &j.value[..]);
             let expected = if parent.is_some() { 1..=2 } else { 0..=0 };
             if !expected.contains(&joints.len()) {
@@ -416,36 +399,7 @@ impl Builder<'_> {
                         format!("duplicate joint name `{}`", j.name.value),
                     ));
                 }
-                if !within_bounds(Vec3::from(j.position)) {
-                    return Err(self.out_of_bounds(&j.name, format!("{field}.position")));
-                }
-                let axis = Vec3::from(j.axis.value);
-                if !axis.is_finite() || axis.length() < 1e-6 {
-                    return Err(self.err(
-                        &j.axis,
-                        format!("{field}.axis"),
-                        "must be a non-zero direction [x, y, z]",
-                    ));
-                }
-                let [lo, hi] = j.range.value;
-                if !(lo.is_finite() && hi.is_finite() && lo <= 0.0 && 0.0 <= hi && lo < hi) {
-                    return Err(self.err(
-                        &j.range,
-                        format!("{field}.range"),
-                        format!("[{lo}, {hi}] is not a valid range: need [low, high] degrees with low <= 0 <= high, low < high (the rest pose is 0)"),
-                    ));
-                }
-                built.push(Joint {
-                    name: j.name.value.clone(),
-                    position: Vec3::from(j.position),
-                    axis: axis.normalize(),
-                    range_deg: [lo, hi],
-                    stiffness: self.positive(
-                        &j.stiffness,
-                        format!("{field}.stiffness"),
-                        "stiffness in N mm/rad",
-                    )?,
-                });
+                built.push(self.joint(j, BodyId::new(i), &field)?);
             }
             bodies.push(Body {
                 name: name.to_string(),
@@ -463,6 +417,85 @@ impl Builder<'_> {
             ));
         }
         Ok(bodies)
+    }
+
+    /// The parent of body `i` (`entry`), given the bodies listed before it (`index`): none for
+    /// the first body, one listed earlier for every other.
+    fn parent(
+        &self,
+        raw: &ModelFile,
+        i: usize,
+        entry: &BodyEntry,
+        index: &HashMap<&str, usize>,
+    ) -> Result<Option<BodyId>, InputError> {
+        let name = entry.name.value.as_str();
+        Ok(match &entry.parent {
+            None if i == 0 => None,
+            None => {
+                return Err(self.err(
+                    &entry.name,
+                    format!("bodies[{i}].parent"),
+                    format!("body `{name}` needs a parent: only the first body is the fixed root"),
+                ));
+            }
+            Some(p) if i == 0 => {
+                return Err(self.err(
+                    p,
+                    format!("bodies[{i}].parent"),
+                    "the first body is the fixed root and has no parent",
+                ));
+            }
+            Some(p) => match index.get(p.value.as_str()) {
+                Some(&parent) if parent != i => Some(BodyId::new(parent)),
+                _ => {
+                    let earlier = raw.bodies[..i].iter().map(|b| b.name.value.as_str());
+                    return Err(self.err(
+                        p,
+                        format!("bodies[{i}].parent"),
+                        format!(
+                            "unknown parent body `{}`: a parent must be listed before its child{}",
+                            p.value,
+                            suggestion(&p.value, earlier)
+                        ),
+                    ));
+                }
+            },
+        })
+    }
+
+    /// One hinge of body `body`, checked; `field` names it in errors.
+    fn joint(&self, j: &JointEntry, body: BodyId, field: &str) -> Result<Joint, InputError> {
+        if !within_bounds(Vec3::from(j.position)) {
+            return Err(self.out_of_bounds(&j.name, format!("{field}.position")));
+        }
+        let axis = Vec3::from(j.axis.value);
+        if !axis.is_finite() || axis.length() < 1e-6 {
+            return Err(self.err(
+                &j.axis,
+                format!("{field}.axis"),
+                "must be a non-zero direction [x, y, z]",
+            ));
+        }
+        let [lo, hi] = j.range.value;
+        if !(lo.is_finite() && hi.is_finite() && lo <= 0.0 && 0.0 <= hi && lo < hi) {
+            return Err(self.err(
+                &j.range,
+                format!("{field}.range"),
+                format!("[{lo}, {hi}] is not a valid range: need [low, high] degrees with low <= 0 <= high, low < high (the rest pose is 0)"),
+            ));
+        }
+        Ok(Joint {
+            name: j.name.value.clone(),
+            body,
+            position: Vec3::from(j.position),
+            axis: axis.normalize(),
+            range_deg: [lo, hi],
+            stiffness: self.positive(
+                &j.stiffness,
+                format!("{field}.stiffness"),
+                "stiffness in N mm/rad",
+            )?,
+        })
     }
 
     fn bones(
@@ -517,7 +550,7 @@ impl Builder<'_> {
         let bone_index: HashMap<&str, BoneId> = bones
             .iter()
             .enumerate()
-            .map(|(i, b)| (b.name.as_str(), i))
+            .map(|(i, b)| (b.name.as_str(), BoneId::new(i)))
             .collect();
         let mut seen: HashSet<&str> = HashSet::new();
         let mut muscles = Vec::with_capacity(raw.muscles.value.len());
@@ -557,7 +590,7 @@ impl Builder<'_> {
                 }
                 points.push(ControlPoint {
                     bone,
-                    body: bones[bone].body,
+                    body: bones[bone.index()].body,
                     rest: Vec3::from(p.at),
                 });
             }
@@ -623,7 +656,7 @@ impl Builder<'_> {
         let muscle_index: HashMap<&str, MuscleId> = muscles
             .iter()
             .enumerate()
-            .map(|(i, m)| (m.id.as_str(), i))
+            .map(|(i, m)| (m.id.as_str(), MuscleId::new(i)))
             .collect();
         let mut seen: HashSet<&str> = HashSet::new();
         let mut groups = Vec::with_capacity(raw.groups.len());

@@ -61,7 +61,9 @@ fn forward_kinematics(model: &Model, angles: &[f32]) -> (Vec<RigidTransform>, Ve
     let mut axes = Vec::with_capacity(angles.len());
     let mut next = 0;
     for body in &model.bodies {
-        let mut t = body.parent.map_or(RigidTransform::IDENTITY, |p| bodies[p]);
+        let mut t = body
+            .parent
+            .map_or(RigidTransform::IDENTITY, |p| bodies[p.index()]);
         for joint in &body.joints {
             let angle = angles.get(next).copied().unwrap_or(0.0);
             next += 1;
@@ -86,7 +88,7 @@ pub fn muscle_points(muscle: &Muscle, transforms: &[RigidTransform], out: &mut V
         muscle
             .points
             .iter()
-            .map(|p| transforms[p.body].apply(p.rest)),
+            .map(|p| transforms[p.body.index()].apply(p.rest)),
     );
 }
 

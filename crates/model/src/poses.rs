@@ -8,6 +8,7 @@ use std::path::Path;
 
 use serde_saphyr::Spanned;
 
+use crate::JointId;
 use crate::diagnostic::{InputError, InputErrorKind, SourcePos, parse_yaml, quote, suggestion};
 use crate::model::Model;
 
@@ -117,7 +118,7 @@ pub fn pose_from_map(
             SourcePos::of(angle),
             model,
         )?;
-        angles_deg[i] = angle_deg;
+        angles_deg[i.index()] = angle_deg;
     }
     Ok(NamedPose {
         name: name.to_string(),
@@ -125,8 +126,7 @@ pub fn pose_from_map(
     })
 }
 
-/// Checks that `joint` exists and `angle_deg` lies within its range; returns the joint's
-/// index in `Model::joints` order.
+/// Checks that `joint` exists and `angle_deg` lies within its range; returns the joint.
 pub fn check_joint_angle(
     file: &Path,
     field: &str,
@@ -135,8 +135,8 @@ pub fn check_joint_angle(
     angle_deg: f32,
     angle_at: SourcePos,
     model: &Model,
-) -> Result<usize, InputError> {
-    let Some(i) = model.joints().position(|(_, j)| j.name == joint) else {
+) -> Result<JointId, InputError> {
+    let Some((id, j)) = model.joint(joint) else {
         let names = model.joints().map(|(_, j)| j.name.as_str());
         return Err(InputError::new(
             file,
@@ -150,7 +150,6 @@ pub fn check_joint_angle(
         )
         .kind(InputErrorKind::UnknownName));
     };
-    let (_, j) = model.joints().nth(i).expect("index from position");
     let [lo, hi] = j.range_deg;
     if !(angle_deg.is_finite() && (lo..=hi).contains(&angle_deg)) {
         return Err(InputError::new(
@@ -163,5 +162,5 @@ pub fn check_joint_angle(
         )
         .kind(InputErrorKind::OutOfRange));
     }
-    Ok(i)
+    Ok(id)
 }

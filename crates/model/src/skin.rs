@@ -14,9 +14,9 @@ use std::collections::HashMap;
 
 use glam::{IVec3, Quat, Vec3};
 
-use crate::Mesh;
 use crate::model::Model;
 use crate::pose::RigidTransform;
+use crate::{BodyId, Mesh};
 
 /// Bodies a vertex may follow.
 pub const MAX_INFLUENCES: usize = 4;
@@ -260,16 +260,18 @@ struct JointBand {
 
 /// One band per body with a parent.
 fn joint_bands(model: &Model) -> Vec<JointBand> {
-    let pivot = |b: usize| model.bodies[b].joints.first().map(|j| j.position);
+    let pivot = |b: BodyId| model.bodies[b].joints.first().map(|j| j.position);
     // Where a body's segment ends: the mean of its children's pivots.
-    let far_end = |b: usize| {
-        let ends: Vec<Vec3> = (0..model.bodies.len())
+    let far_end = |b: BodyId| {
+        let ends: Vec<Vec3> = model
+            .body_ids()
             .filter(|&c| model.bodies[c].parent == Some(b))
             .filter_map(pivot)
             .collect();
         (!ends.is_empty()).then(|| ends.iter().sum::<Vec3>() / ends.len() as f32)
     };
-    (0..model.bodies.len())
+    model
+        .body_ids()
         .filter_map(|child| {
             let parent = model.bodies[child].parent?;
             let centre = pivot(child)?;
@@ -289,8 +291,8 @@ fn joint_bands(model: &Model) -> Vec<JointBand> {
             };
             let half_width = BLEND_FRACTION * parent_length.min(child_length);
             (long != Vec3::ZERO && half_width > 0.0).then_some(JointBand {
-                parent,
-                child,
+                parent: parent.index(),
+                child: child.index(),
                 centre,
                 long,
                 half_width,
@@ -318,7 +320,7 @@ impl NearestBody {
                 cells
                     .entry(Self::key(p, Self::CELL_MM))
                     .or_default()
-                    .push((p, bone.body));
+                    .push((p, bone.body.index()));
             }
         }
         Self {

@@ -25,7 +25,7 @@ fn hand_points(
         .flat_map(|(bone, mesh)| {
             mesh.positions
                 .iter()
-                .map(move |p| bodies[bone.body].apply(*p))
+                .map(move |p| bodies[bone.body.index()].apply(*p))
         })
         .collect()
 }

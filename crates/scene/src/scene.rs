@@ -16,60 +16,54 @@ use serde::Deserialize;
 use serde_saphyr::Spanned;
 
 use crate::scene_poses::{PoseEntries, PoseKey};
-use crate::scene_render::{CameraEntry, RenderEntries, RenderPlan};
+use crate::scene_render::{RenderEntries, RenderPlan, with_render_keys};
 
 /// Keyframes of one muscle or group: `[[time s, activation], ...]`.
 type Keyframes = Spanned<Vec<Spanned<[f32; 2]>>>;
 
-/// The scene file as written.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneFile {
-    duration: Spanned<f64>,
-    #[serde(default)]
-    fps: Option<Spanned<f64>>,
-    #[serde(default)]
-    activations: Option<HashMap<Spanned<String>, Keyframes>>,
-    #[serde(default)]
-    locked: Option<Vec<Spanned<String>>>,
-    #[serde(default)]
-    gravity: Option<Spanned<[f32; 3]>>,
-    #[serde(default)]
-    activation_dynamics: bool,
-    #[serde(default)]
-    collisions: bool,
-    #[serde(default)]
-    resolution: Option<Spanned<[u32; 2]>>,
-    #[serde(default)]
-    msaa: Option<Spanned<u32>>,
-    #[serde(default)]
-    background: Option<Spanned<String>>,
-    #[serde(default)]
-    camera: Option<Spanned<CameraEntry>>,
-    #[serde(default)]
-    framing: Option<Spanned<String>>,
-    /// `muscle_color: activation | force | length`
-    #[serde(default)]
-    muscle_color: Option<Spanned<String>>,
-    /// `shadows: on | off`
-    #[serde(default)]
-    shadows: Option<Spanned<String>>,
-    /// `skin: off | opaque | translucent`
-    #[serde(default)]
-    skin: Option<Spanned<String>>,
-    /// `skin_color: "#rrggbb"`
-    #[serde(default)]
-    skin_color: Option<Spanned<String>>,
-    /// `floor: off | shadow`
-    #[serde(default)]
-    floor: Option<Spanned<String>>,
-    #[serde(default)]
-    poses: Option<Spanned<Vec<PoseKey>>>,
-    #[serde(default)]
-    poses_from: Option<Spanned<String>>,
-    #[serde(default)]
-    named_poses: Option<HashMap<Spanned<String>, JointAngles>>,
+/// Defines the scene file as written: the keys below, with the render keys that
+/// [`with_render_keys`] lists among them, and the move of the render keys into a [`RenderEntries`].
+macro_rules! scene_file {
+    ($($(#[$doc:meta])* $key:ident: $ty:ty,)*) => {
+        /// The scene file as written.
+        #[derive(Debug, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct SceneFile {
+            duration: Spanned<f64>,
+            #[serde(default)]
+            fps: Option<Spanned<f64>>,
+            #[serde(default)]
+            activations: Option<HashMap<Spanned<String>, Keyframes>>,
+            #[serde(default)]
+            locked: Option<Vec<Spanned<String>>>,
+            #[serde(default)]
+            gravity: Option<Spanned<[f32; 3]>>,
+            #[serde(default)]
+            activation_dynamics: bool,
+            #[serde(default)]
+            collisions: bool,
+            // The render keys sit here, so that an unknown key's list of valid ones keeps
+            // this order.
+            $($(#[$doc])* #[serde(default)] $key: Option<Spanned<$ty>>,)*
+            #[serde(default)]
+            poses: Option<Spanned<Vec<PoseKey>>>,
+            #[serde(default)]
+            poses_from: Option<Spanned<String>>,
+            #[serde(default)]
+            named_poses: Option<HashMap<Spanned<String>, JointAngles>>,
+        }
+
+        impl SceneFile {
+            /// Moves the render keys out, leaving `None`.
+            fn take_render_entries(&mut self) -> RenderEntries {
+                RenderEntries {
+                    $($key: self.$key.take(),)*
+                }
+            }
+        }
+    };
 }
+with_render_keys!(scene_file! {});
 
 /// The most frames one scene may ask for: a million (11.6 hours at 24 fps), so a typo in
 /// `duration` or `fps` fails at once instead of starting a render that never ends.
@@ -119,7 +113,7 @@ impl Scene {
 
     /// Validates scene `text` (read from `path`) against `model`.
     pub fn parse(path: &Path, text: &str, model: &Model) -> Result<Self, InputError> {
-        let raw: SceneFile = parse_yaml(path, text)?;
+        let mut raw: SceneFile = parse_yaml(path, text)?;
         let err =
             |at: SourcePos, field: &str, message: String| InputError::new(path, at, field, message);
         let (duration, fps) = clip_timing(&raw, &err)?;
@@ -127,19 +121,9 @@ impl Scene {
         let timeline = timeline(path, raw.activations.as_ref(), duration_f32, model)?;
         let locked = locked_joints(raw.locked.as_deref(), model, &err)?;
         let gravity = gravity(raw.gravity.as_ref(), &err)?;
-        let render = RenderEntries {
-            resolution: raw.resolution,
-            msaa: raw.msaa,
-            background: raw.background,
-            camera: raw.camera,
-            framing: raw.framing,
-            muscle_color: raw.muscle_color,
-            shadows: raw.shadows,
-            skin: raw.skin,
-            skin_color: raw.skin_color,
-            floor: raw.floor,
-        }
-        .plan(duration_f32, &|at, field, message| err(at, field, message))?;
+        let render = raw
+            .take_render_entries()
+            .plan(duration_f32, &|at, field, message| err(at, field, message))?;
         if render.settings.skin != SkinMode::Off && model.skin.is_none() {
             return Err(err(
                 render.skin_at,

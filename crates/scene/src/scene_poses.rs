@@ -204,7 +204,7 @@ fn keyframed(
                 SourcePos::of(angle),
                 model,
             )?;
-            current[at] = angle.value;
+            current[at.index()] = angle.value;
         }
         for (track, q) in tracks.iter_mut().zip(&current) {
             track.push((t, q.to_radians()));

@@ -121,30 +121,47 @@ pub struct RenderPlan {
     cameras: Vec<(f32, CameraChoice)>,
 }
 
-/// The render keys of a scene file, as written.
-#[derive(Debug, Default)]
-pub struct RenderEntries {
-    /// `resolution: [w, h]`
-    pub resolution: Option<Spanned<[u32; 2]>>,
-    /// `msaa: 1 | 4`
-    pub msaa: Option<Spanned<u32>>,
-    /// `background: "#rrggbb" | transparent`
-    pub background: Option<Spanned<String>>,
-    /// `camera: ...`
-    pub camera: Option<Spanned<CameraEntry>>,
-    /// `framing: hand | arm`
-    pub framing: Option<Spanned<String>>,
-    /// `muscle_color: activation | force | length`
-    pub muscle_color: Option<Spanned<String>>,
-    /// `shadows: on | off`
-    pub shadows: Option<Spanned<String>>,
-    /// `skin: off | opaque | translucent`
-    pub skin: Option<Spanned<String>>,
-    /// `skin_color: "#rrggbb"`
-    pub skin_color: Option<Spanned<String>>,
-    /// `floor: off | shadow`
-    pub floor: Option<Spanned<String>>,
+/// The render keys of a scene file, listed once: expands to `$then! { $($before)* keys }`,
+/// each key as `/// doc` `name: Type,` (written `name: Type` in the scene, every key optional),
+/// for the scene file's struct and [`RenderEntries`] to build their fields from.
+macro_rules! with_render_keys {
+    ($then:ident ! { $($before:tt)* }) => {
+        $then! { $($before)*
+            /// `resolution: [w, h]`
+            resolution: [u32; 2],
+            /// `msaa: 1 | 4`
+            msaa: u32,
+            /// `background: "#rrggbb" | transparent`
+            background: String,
+            /// `camera: ...`
+            camera: $crate::scene_render::CameraEntry,
+            /// `framing: hand | arm`
+            framing: String,
+            /// `muscle_color: activation | force | length | anatomy`
+            muscle_color: String,
+            /// `shadows: on | off`
+            shadows: String,
+            /// `skin: off | opaque | translucent`
+            skin: String,
+            /// `skin_color: "#rrggbb"`
+            skin_color: String,
+            /// `floor: off | shadow`
+            floor: String,
+        }
+    };
 }
+pub(crate) use with_render_keys;
+
+macro_rules! render_entries {
+    ($($(#[$doc:meta])* $key:ident: $ty:ty,)*) => {
+        /// The render keys of a scene file, as written.
+        #[derive(Debug, Default)]
+        pub struct RenderEntries {
+            $($(#[$doc])* pub $key: Option<Spanned<$ty>>,)*
+        }
+    };
+}
+with_render_keys!(render_entries! {});
 
 /// The value of the keyword field `field`: `default` when absent, the named one of `choices`,
 /// or an error at it saying it is not a `what` and to use `valid`.
@@ -176,13 +193,83 @@ fn keyword<T: Copy>(
 /// The default background: a dark slate, sRGB.
 const DEFAULT_BACKGROUND: [u8; 3] = [0x1e, 0x22, 0x28];
 
+/// The image keys, validated: its size, where the size was written, samples and background.
+struct Image {
+    width: u32,
+    height: u32,
+    resolution_at: SourcePos,
+    msaa: u32,
+    background: Background,
+}
+
+/// The look keys, validated.
+struct Look {
+    shadows: bool,
+    skin: SkinMode,
+    skin_color: [u8; 3],
+    floor: bool,
+}
+
+/// Builds an error at a position for a field.
+type ErrorAt<'a> = &'a dyn Fn(SourcePos, &str, String) -> InputError;
+
 impl RenderEntries {
     /// Validates the render keys; `err` builds an error at a position for a field.
-    pub fn plan(
-        self,
-        duration: f32,
-        err: &dyn Fn(SourcePos, &str, String) -> InputError,
-    ) -> Result<RenderPlan, InputError> {
+    pub fn plan(self, duration: f32, err: ErrorAt) -> Result<RenderPlan, InputError> {
+        let image = self.image(err)?;
+        let framing = keyword(
+            &self.framing,
+            "framing",
+            FramingChoice::Hand,
+            &[("hand", FramingChoice::Hand), ("arm", FramingChoice::Arm)],
+            "framing",
+            "`hand` (the hand and wrist, the default) or `arm` (the whole model)",
+            err,
+        )?;
+        let muscle_color = keyword(
+            &self.muscle_color,
+            "muscle_color",
+            MuscleColor::Activation,
+            &[
+                ("activation", MuscleColor::Activation),
+                ("force", MuscleColor::Force),
+                ("length", MuscleColor::Length),
+                ("anatomy", MuscleColor::Anatomy),
+            ],
+            "muscle colouring",
+            "`activation` (the default), `force` (tension as a fraction of peak force), \
+             `length` (strain from rest) or `anatomy` (red-brown bellies, pale tendons)",
+            err,
+        )?;
+        let look = self.look(err)?;
+        let cameras = match self.camera {
+            None => vec![(0.0, CameraChoice::Preset(Preset::ThreeQuarter))],
+            Some(c) => {
+                let at = SourcePos::of(&c);
+                cameras(c.value, duration).map_err(|(field, message)| err(at, &field, message))?
+            }
+        };
+        Ok(RenderPlan {
+            settings: RenderSettings {
+                width: image.width,
+                height: image.height,
+                msaa: image.msaa,
+                background: image.background,
+                shadows: look.shadows,
+                skin: look.skin,
+                skin_color: look.skin_color,
+                floor: look.floor,
+            },
+            resolution_at: image.resolution_at,
+            skin_at: self.skin.as_ref().map(SourcePos::of).unwrap_or_default(),
+            framing,
+            muscle_color,
+            cameras,
+        })
+    }
+
+    /// `resolution`, `msaa` and `background`.
+    fn image(&self, err: ErrorAt) -> Result<Image, InputError> {
         let (resolution_at, [width, height]) = match &self.resolution {
             Some(r) => (SourcePos::of(r), r.value),
             None => (SourcePos::default(), [1280, 720]),
@@ -220,30 +307,17 @@ impl RenderEntries {
             })?,
             None => Background::Color(DEFAULT_BACKGROUND),
         };
-        let framing = keyword(
-            &self.framing,
-            "framing",
-            FramingChoice::Hand,
-            &[("hand", FramingChoice::Hand), ("arm", FramingChoice::Arm)],
-            "framing",
-            "`hand` (the hand and wrist, the default) or `arm` (the whole model)",
-            err,
-        )?;
-        let muscle_color = keyword(
-            &self.muscle_color,
-            "muscle_color",
-            MuscleColor::Activation,
-            &[
-                ("activation", MuscleColor::Activation),
-                ("force", MuscleColor::Force),
-                ("length", MuscleColor::Length),
-                ("anatomy", MuscleColor::Anatomy),
-            ],
-            "muscle colouring",
-            "`activation` (the default), `force` (tension as a fraction of peak force), \
-             `length` (strain from rest) or `anatomy` (red-brown bellies, pale tendons)",
-            err,
-        )?;
+        Ok(Image {
+            width,
+            height,
+            resolution_at,
+            msaa,
+            background,
+        })
+    }
+
+    /// `shadows`, `skin`, `skin_color` and `floor`.
+    fn look(&self, err: ErrorAt) -> Result<Look, InputError> {
         let shadows = keyword(
             &self.shadows,
             "shadows",
@@ -300,29 +374,11 @@ impl RenderEntries {
                 "`shadow` catches the key light's shadow: add `shadows: on` to the scene".into(),
             ));
         }
-        let cameras = match self.camera {
-            None => vec![(0.0, CameraChoice::Preset(Preset::ThreeQuarter))],
-            Some(c) => {
-                let at = SourcePos::of(&c);
-                cameras(c.value, duration).map_err(|(field, message)| err(at, &field, message))?
-            }
-        };
-        Ok(RenderPlan {
-            settings: RenderSettings {
-                width,
-                height,
-                msaa,
-                background,
-                shadows,
-                skin,
-                skin_color,
-                floor,
-            },
-            resolution_at,
-            skin_at: self.skin.as_ref().map(SourcePos::of).unwrap_or_default(),
-            framing,
-            muscle_color,
-            cameras,
+        Ok(Look {
+            shadows,
+            skin,
+            skin_color,
+            floor,
         })
     }
 }

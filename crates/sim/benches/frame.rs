@@ -28,7 +28,7 @@ fn main() {
     let options = SimOptions::default();
     // Every muscle at 0.3: all forces computed and applied in every physics step.
     let mut timeline = Timeline::new(model.muscles.len());
-    for m in 0..model.muscles.len() {
+    for m in model.muscle_ids() {
         timeline.set_direct(m, Track::new(vec![(0.0, 0.3)]));
     }
     let mut sim = HandSim::new(&model, &meshes, &params, &options, timeline).expect("sim");

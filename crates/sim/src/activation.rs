@@ -1,5 +1,7 @@
 //! Excitation to activation: equal (the thesis), or first-order dynamics.
 
+use hand_model::MuscleId;
+
 /// Every muscle's activation, and how it follows excitation.
 #[derive(Clone, Debug)]
 pub struct ActivationState {
@@ -44,8 +46,8 @@ impl ActivationState {
     }
 
     /// Sets muscle `i`'s activation.
-    pub fn set(&mut self, i: usize, a: f32) {
-        self.activation[i] = a.clamp(0.0, 1.0);
+    pub fn set(&mut self, i: MuscleId, a: f32) {
+        self.activation[i.index()] = a.clamp(0.0, 1.0);
     }
 
     /// Whether activation follows excitation with a lag.
@@ -56,19 +58,19 @@ impl ActivationState {
     /// The excitation in [0, 1] that brings muscle `i`'s activation as close to `target` as
     /// one step of `dt` can: the first-order response inverted, clamped (the target itself
     /// without dynamics).
-    pub fn excitation_towards(&self, i: usize, target: f32, dt: f32) -> f32 {
+    pub fn excitation_towards(&self, i: MuscleId, target: f32, dt: f32) -> f32 {
         if !self.dynamics {
             return target.clamp(0.0, 1.0);
         }
-        let a = self.activation[i];
+        let a = self.activation[i.index()];
         let tau = if target > a { self.rise } else { self.fall };
         let decay = (-dt / tau).exp();
         ((target - a * decay) / (1.0 - decay)).clamp(0.0, 1.0)
     }
 
     /// The activation of muscle `i`.
-    pub fn activation(&self, i: usize) -> f32 {
-        self.activation[i]
+    pub fn activation(&self, i: MuscleId) -> f32 {
+        self.activation[i.index()]
     }
 }
 
@@ -80,12 +82,12 @@ mod tests {
     fn rises_fast_and_falls_slowly() {
         let mut s = ActivationState::new(1, true, 0.01, 0.04);
         s.advance(&[1.0], 0.01);
-        assert!((s.activation(0) - (1.0 - (-1.0f32).exp())).abs() < 1e-5);
+        assert!((s.activation(MuscleId::new(0)) - (1.0 - (-1.0f32).exp())).abs() < 1e-5);
         s.advance(&[1.0], 0.1);
         s.advance(&[0.0], 0.04);
-        assert!((s.activation(0) - (-1.0f32).exp()).abs() < 1e-3);
+        assert!((s.activation(MuscleId::new(0)) - (-1.0f32).exp()).abs() < 1e-3);
         let mut off = ActivationState::new(1, false, 0.01, 0.04);
         off.advance(&[0.7], 0.001);
-        assert_eq!(off.activation(0), 0.7);
+        assert_eq!(off.activation(MuscleId::new(0)), 0.7);
     }
 }

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use glam::{IVec3, Vec3};
 use hand_model::mesh::bounds;
-use hand_model::{Mesh, Model};
+use hand_model::{BodyId, Mesh, Model};
 use rapier3d::prelude::*;
 
 /// The most points a convex hull is built from. A denser cloud (a scanned mesh of millions
@@ -52,14 +52,14 @@ pub fn thin_for_hull(cloud: &[Vec3]) -> Vec<Vec3> {
 /// The point clouds whose convex hulls make up `body`'s collision shape, in rest-pose model
 /// coordinates: one per bone, or for a body of several bones (the palm) one around all of them
 /// and the muscle control points riding on it (before [`thin_for_hull`]).
-pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: usize) -> Vec<Vec<Vec3>> {
+pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: BodyId) -> Vec<Vec<Vec3>> {
     let bones = &model.bodies[body].bones;
     if bones.len() == 1 {
-        return vec![meshes[bones[0]].positions.clone()];
+        return vec![meshes[bones[0].index()].positions.clone()];
     }
     let mut cloud: Vec<Vec3> = bones
         .iter()
-        .flat_map(|&b| meshes[b].positions.iter().copied())
+        .flat_map(|&b| meshes[b.index()].positions.iter().copied())
         .collect();
     cloud.extend(
         model
@@ -82,21 +82,21 @@ pub fn add_colliders(
     colliders: &mut ColliderSet,
     bodies: &mut RigidBodySet,
 ) {
-    for (body, b) in model.bodies.iter().enumerate() {
-        if b.parent.is_none() {
+    for body in model.body_ids() {
+        if model.bodies[body].parent.is_none() {
             continue;
         }
         for cloud in collision_shape_points(model, meshes, body) {
             let local: Vec<Vec3> = thin_for_hull(&cloud)
                 .iter()
-                .map(|p| *p - origin - centres[body])
+                .map(|p| *p - origin - centres[body.index()])
                 .collect();
             let Some(builder) = ColliderBuilder::convex_hull(&local) else {
                 continue;
             };
             // Mass comes from the meshes already; the collider adds shape only.
             let collider = builder.density(0.0).friction(0.3).build();
-            colliders.insert_with_parent(collider, handles[body], bodies);
+            colliders.insert_with_parent(collider, handles[body.index()], bodies);
         }
     }
 }

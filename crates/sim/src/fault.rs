@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use hand_model::{BodyId, JointId, MuscleId};
+
 /// How far past its range a joint may stay (degrees) for up to [`RANGE_DWELL_S`]. rapier's
 /// joint limits are constraints solved once per step, and the muscle forces enter each step
 /// explicitly, so a step of full activation against a stop overshoots it for a step or two
@@ -19,23 +21,23 @@ pub const RANGE_DWELL_S: f64 = 0.05;
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum Fault {
-    /// A body's position or velocity is not finite (index into `Model::bodies`).
+    /// A body's position or velocity is not finite.
     Body {
         /// The body.
-        body: usize,
+        body: BodyId,
     },
     /// A joint stayed more than [`RANGE_TOLERANCE_DEG`] outside its range for longer than
-    /// [`RANGE_DWELL_S`] (index in `Model::joints` order).
+    /// [`RANGE_DWELL_S`].
     Joint {
         /// The joint.
-        joint: usize,
+        joint: JointId,
         /// Its angle (degrees).
         angle_deg: f32,
     },
     /// A muscle's length, lengthening rate or tension is not finite.
     Muscle {
-        /// The muscle (index into `Model::muscles`).
-        muscle: usize,
+        /// The muscle.
+        muscle: MuscleId,
         /// Which quantity.
         quantity: &'static str,
     },
@@ -60,7 +62,7 @@ impl Fault {
                 model.bodies[body].name
             ),
             Fault::Joint { joint, angle_deg } => {
-                let (_, j) = model.joints().nth(joint).expect("joint index");
+                let j = model.joint_at(joint);
                 let [lo, hi] = j.range_deg;
                 format!(
                     "joint `{}` is at {angle_deg:.1} degrees, more than {RANGE_TOLERANCE_DEG} degrees outside its range [{lo}, {hi}] for over {} ms",

@@ -3,7 +3,7 @@
 use glam::{Quat, Vec3};
 use hand_model::mass::{BodyMass, body_masses};
 use hand_model::pose::RigidTransform;
-use hand_model::{Mesh, Model, Muscle, SplinePath};
+use hand_model::{BodyId, JointId, Mesh, Model, Muscle, MuscleId, SplinePath};
 use rapier3d::prelude::*;
 
 use crate::activation::ActivationState;
@@ -50,7 +50,7 @@ struct MuscleDrive {
     hill: HillParams,
     path: SplinePath,
     /// The model body of each control point (`None` on the fixed forearm).
-    bodies: Vec<Option<usize>>,
+    bodies: Vec<Option<BodyId>>,
     /// Each control point in its body's local frame (sim frame for the forearm).
     local: Vec<Vec3>,
     /// Length, activation and tension at the current pose.
@@ -270,7 +270,7 @@ impl HandSim {
                 .excitations_at(step_end as f32, &mut self.excitation);
             if let Some(t) = &self.tracking {
                 for (&m, &u) in t.controlled().iter().zip(&t.excitation) {
-                    self.excitation[m] = u;
+                    self.excitation[m.index()] = u;
                 }
             }
             self.activation.advance(&self.excitation, dt);
@@ -311,8 +311,8 @@ impl HandSim {
             .paths
             .iter()
             .zip(self.muscles.iter().map(|m| &m.state))
-            .enumerate()
-            .find_map(|(i, (path, state))| {
+            .zip(MuscleId::all(self.muscles.len()))
+            .find_map(|((path, state), i)| {
                 let quantity = if !path.length.is_finite() {
                     "length"
                 } else if !path.rate.is_finite() {
@@ -331,22 +331,25 @@ impl HandSim {
 
     /// The first body whose position or velocity is not finite.
     fn body_fault(&self) -> Option<Fault> {
-        self.handles.iter().enumerate().find_map(|(i, &h)| {
-            let rb = &self.world.bodies[h];
-            let pose = rb.position();
-            let finite = pose.translation.is_finite()
-                && pose.rotation.is_finite()
-                && rb.linvel().is_finite()
-                && rb.angvel().is_finite();
-            (!finite).then_some(Fault::Body { body: i })
-        })
+        self.handles
+            .iter()
+            .zip(BodyId::all(self.handles.len()))
+            .find_map(|(&h, i)| {
+                let rb = &self.world.bodies[h];
+                let pose = rb.position();
+                let finite = pose.translation.is_finite()
+                    && pose.rotation.is_finite()
+                    && rb.linvel().is_finite()
+                    && rb.angvel().is_finite();
+                (!finite).then_some(Fault::Body { body: i })
+            })
     }
 
     /// The first joint that has been more than the tolerance outside its range for longer
     /// than the dwell, at time `now`.
     fn joint_fault(&mut self, now: f64) -> Option<Fault> {
         use crate::fault::{RANGE_DWELL_S, RANGE_TOLERANCE_DEG};
-        for (i, hinge) in self.hinges.iter_mut().enumerate() {
+        for (i, hinge) in JointId::all(self.hinges.len()).zip(&mut self.hinges) {
             let angle = hinge.angle.to_degrees();
             let [lo, hi] = hinge.readout.range_deg;
             let excess = (lo - angle).max(angle - hi);
@@ -372,7 +375,7 @@ impl HandSim {
     fn measure_muscles(&mut self) {
         let bodies = &self.world.bodies;
         let handles = &self.handles;
-        let rb_of = |b: &Option<usize>| b.map(|b| &bodies[handles[b]]);
+        let rb_of = |b: &Option<BodyId>| b.map(|b| &bodies[handles[b.index()]]);
         for (m, g) in self.muscles.iter().zip(&mut self.scratch.paths) {
             g.points.clear();
             for (body, local) in m.bodies.iter().zip(&m.local) {
@@ -395,7 +398,9 @@ impl HandSim {
 
     /// Every muscle's tension from its measured path and current activation.
     fn pull_muscles(&mut self) {
-        for (i, (m, g)) in self.muscles.iter_mut().zip(&self.scratch.paths).enumerate() {
+        for (i, (m, g)) in
+            MuscleId::all(self.muscles.len()).zip(self.muscles.iter_mut().zip(&self.scratch.paths))
+        {
             let a = self.activation.activation(i);
             m.state = MuscleState {
                 length: g.length,
@@ -421,9 +426,9 @@ impl HandSim {
             // the insertion, so each body it crosses feels its share.
             for (body, (p, grad)) in m.bodies.iter().zip(g.points.iter().zip(&g.grad)) {
                 let Some(b) = *body else { continue };
-                let rb = &self.world.bodies[self.handles[b]];
+                let rb = &self.world.bodies[self.handles[b.index()]];
                 let force = -t * NEWTON * *grad;
-                let w = &mut scratch.wrench[b];
+                let w = &mut scratch.wrench[b.index()];
                 w.0 += force;
                 w.1 += (*p - rb.center_of_mass()).cross(force);
             }
@@ -512,7 +517,8 @@ fn derive_hinges(model: &Model, readouts: Vec<HingeReadout>, masses: &[BodyMass]
         .into_iter()
         .zip(model.joints())
         .map(|(readout, (_, joint))| {
-            let moves: Vec<bool> = (0..model.bodies.len())
+            let moves: Vec<bool> = model
+                .body_ids()
                 .map(|c| model.is_ancestor(readout.body, c))
                 .collect();
             let inertia: f32 = masses
@@ -560,7 +566,7 @@ impl MuscleDrive {
                 if fixed {
                     (None, sim)
                 } else {
-                    (Some(p.body), sim - centres[p.body])
+                    (Some(p.body), sim - centres[p.body.index()])
                 }
             })
             .unzip();

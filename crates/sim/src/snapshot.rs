@@ -1,6 +1,7 @@
 //! What the simulation hands to the renderer and to telemetry for one frame.
 
 use hand_model::pose::RigidTransform;
+use hand_model::{BodyId, JointId, MuscleId};
 
 /// One muscle's state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -25,4 +26,21 @@ pub struct PoseSnapshot {
     pub joint_angles: Vec<f32>,
     /// Each muscle's state, in model order.
     pub muscles: Vec<MuscleState>,
+}
+
+impl PoseSnapshot {
+    /// A body's motion from the rest pose.
+    pub fn body(&self, body: BodyId) -> RigidTransform {
+        self.bodies[body.index()]
+    }
+
+    /// A joint's angle (radians).
+    pub fn angle(&self, joint: JointId) -> f32 {
+        self.joint_angles[joint.index()]
+    }
+
+    /// A muscle's state.
+    pub fn muscle(&self, muscle: MuscleId) -> &MuscleState {
+        &self.muscles[muscle.index()]
+    }
 }

@@ -1,5 +1,7 @@
 //! Activation timelines: piecewise-linear keyframe tracks per muscle.
 
+use hand_model::MuscleId;
+
 /// One keyframe track: `(time s, value)` pairs in increasing time, linearly interpolated and
 /// held constant before the first and after the last key.
 #[derive(Clone, Debug, PartialEq)]
@@ -70,8 +72,8 @@ impl Timeline {
     }
 
     /// Whether the timeline sets `muscle`'s excitation (directly or through a group).
-    pub fn drives(&self, muscle: usize) -> bool {
-        !matches!(self.drives[muscle], Drive::Off)
+    pub fn drives(&self, muscle: MuscleId) -> bool {
+        !matches!(self.drives[muscle.index()], Drive::Off)
     }
 
     /// Whether it drives no muscle at all.
@@ -80,13 +82,13 @@ impl Timeline {
     }
 
     /// Drives `muscle` directly with `track`, replacing anything set through groups.
-    pub fn set_direct(&mut self, muscle: usize, track: Track) {
-        self.drives[muscle] = Drive::Direct(track);
+    pub fn set_direct(&mut self, muscle: MuscleId, track: Track) {
+        self.drives[muscle.index()] = Drive::Direct(track);
     }
 
     /// Adds a group's `track` to `muscle`, unless the muscle is driven directly.
-    pub fn add_group(&mut self, muscle: usize, track: Track) {
-        match &mut self.drives[muscle] {
+    pub fn add_group(&mut self, muscle: MuscleId, track: Track) {
+        match &mut self.drives[muscle.index()] {
             Drive::Direct(_) => {}
             Drive::Groups(tracks) => tracks.push(track),
             off @ Drive::Off => *off = Drive::Groups(vec![track]),
@@ -122,11 +124,11 @@ mod tests {
     #[test]
     fn direct_overrides_groups_and_groups_combine_by_max() {
         let mut tl = Timeline::new(2);
-        tl.add_group(0, Track::new(vec![(0.0, 0.3)]));
-        tl.set_direct(0, Track::new(vec![(0.0, 0.9)]));
-        tl.add_group(0, Track::new(vec![(0.0, 0.1)]));
-        tl.add_group(1, Track::new(vec![(0.0, 0.2)]));
-        tl.add_group(1, Track::new(vec![(0.0, 0.6)]));
+        tl.add_group(MuscleId::new(0), Track::new(vec![(0.0, 0.3)]));
+        tl.set_direct(MuscleId::new(0), Track::new(vec![(0.0, 0.9)]));
+        tl.add_group(MuscleId::new(0), Track::new(vec![(0.0, 0.1)]));
+        tl.add_group(MuscleId::new(1), Track::new(vec![(0.0, 0.2)]));
+        tl.add_group(MuscleId::new(1), Track::new(vec![(0.0, 0.6)]));
         let mut out = [0.0; 2];
         tl.excitations_at(0.0, &mut out);
         assert_eq!(out, [0.9, 0.6]);

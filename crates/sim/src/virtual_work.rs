@@ -23,12 +23,12 @@ pub fn muscle_joint_torques(
     model
         .joints()
         .zip(joint_axes(model, angles))
-        .map(|((r, _), (pivot, axis))| {
+        .map(|((_, joint), (pivot, axis))| {
             muscle
                 .points
                 .iter()
                 .zip(points.iter().zip(&grad))
-                .filter(|(cp, _)| model.is_ancestor(r.body, cp.body))
+                .filter(|(cp, _)| model.is_ancestor(joint.body, cp.body))
                 .map(|(_, (p, g))| (-tension * *g).dot(axis.cross(*p - pivot)))
                 .sum()
         })

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use hand_model::mass::BodyMass;
-use hand_model::{Mesh, Model};
+use hand_model::{BodyId, Mesh, Model};
 use rapier3d::prelude::*;
 
 use crate::params::SimParams;
@@ -44,7 +44,7 @@ pub struct HingeReadout {
     /// Its range of motion (degrees from rest).
     pub range_deg: [f32; 2],
     /// The model body whose joint it is (the wrist's two hinges both belong to the palm).
-    pub body: usize,
+    pub body: BodyId,
     /// The pivot in the child's frame.
     pub anchor: Vec3,
     /// Passive stiffness in use now (rapier units, kg mm^2 / s^2 per rad); 0 when locked.
@@ -135,7 +135,8 @@ impl World {
         let mut hinges: Vec<HingeReadout> = Vec::new();
         for (i, body) in model.bodies.iter().enumerate() {
             let Some(parent) = body.parent else { continue };
-            let (mut parent_handle, mut parent_centre) = (handles[parent], centres[parent]);
+            let (mut parent_handle, mut parent_centre) =
+                (handles[parent.index()], centres[parent.index()]);
             for (k, joint) in body.joints.iter().enumerate() {
                 let pivot = joint.position - origin;
                 let (child_handle, child_centre) = if k + 1 == body.joints.len() {
@@ -192,7 +193,7 @@ impl World {
                     child: child_handle,
                     axis: joint.axis,
                     range_deg: joint.range_deg,
-                    body: i,
+                    body: joint.body,
                     anchor: a2,
                     stiffness,
                     flexion_stiffness: stiffness,

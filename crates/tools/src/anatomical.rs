@@ -301,7 +301,7 @@ pub fn control_point_depths(model: &Model, meshes: &[Mesh]) -> Vec<(String, usiz
         .iter()
         .flat_map(|m| {
             m.points.iter().enumerate().map(move |(k, p)| {
-                let depth = meshes[p.bone].depth_of(p.rest);
+                let depth = meshes[p.bone.index()].depth_of(p.rest);
                 (m.id.clone(), k, model.bones[p.bone].name.clone(), depth)
             })
         })

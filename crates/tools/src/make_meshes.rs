@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use hand_model::frame::HandFrame;
-use hand_model::{Mesh, Model};
+use hand_model::{BoneId, Mesh, Model};
 
 use crate::anatomical::{Registration, register};
 use crate::meshgen::capsule;
@@ -24,6 +24,7 @@ pub fn bone_meshes(
     let frame = HandFrame::of(model)?;
     let targets = bone_targets(model).map_err(|e| anyhow!(e))?;
     let capsules = targets.iter().enumerate().map(|(i, t)| {
+        let i = BoneId::new(i);
         (
             capsule(model, i, t, &frame).mesh(),
             "a generated capsule".to_owned(),

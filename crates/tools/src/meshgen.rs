@@ -11,7 +11,7 @@
 use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::ring_strip_indices;
-use hand_model::{Mesh, Model};
+use hand_model::{BoneId, Mesh, Model};
 
 use crate::skeleton::{BoneRole, BoneTarget, Segment};
 
@@ -83,7 +83,7 @@ impl BoneShape {
 }
 
 /// The capsule shape of one bone from its target.
-pub fn capsule(model: &Model, bone: usize, target: &BoneTarget, frame: &HandFrame) -> BoneShape {
+pub fn capsule(model: &Model, bone: BoneId, target: &BoneTarget, frame: &HandFrame) -> BoneShape {
     match target.role {
         BoneRole::Phalanx { segment, .. } => {
             let mut shape = long_bone(model, bone, target.start, target.end, frame.dorsal);
@@ -110,7 +110,7 @@ pub fn capsule(model: &Model, bone: usize, target: &BoneTarget, frame: &HandFram
 }
 
 /// Median distance from the segment `a`-`b` of the control points riding on `bone`, or `None`.
-fn tendon_clearance(model: &Model, bone: usize, a: Vec3, b: Vec3) -> Option<f32> {
+fn tendon_clearance(model: &Model, bone: BoneId, a: Vec3, b: Vec3) -> Option<f32> {
     let dir = (b - a).normalize();
     let len = (b - a).length();
     let mut d: Vec<f32> = model
@@ -130,7 +130,7 @@ fn tendon_clearance(model: &Model, bone: usize, a: Vec3, b: Vec3) -> Option<f32>
 }
 
 /// A long bone from `a` to `b` whose thickness follows its tendons.
-fn long_bone(model: &Model, bone: usize, a: Vec3, b: Vec3, dorsal: Vec3) -> BoneShape {
+fn long_bone(model: &Model, bone: BoneId, a: Vec3, b: Vec3, dorsal: Vec3) -> BoneShape {
     let dir = (b - a).normalize();
     let (start, end) = (a + dir * JOINT_GAP, b - dir * JOINT_GAP);
     let length = (end - start).length();

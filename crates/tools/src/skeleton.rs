@@ -2,8 +2,8 @@
 //! capsule generator and the anatomical registration build a bone mesh between.
 
 use glam::Vec3;
-use hand_model::Model;
 use hand_model::frame::HandFrame;
+use hand_model::{BodyId, Model};
 
 use crate::anatomy::{DISTAL_FRACTION, THUMB_DISTAL_FRACTION};
 
@@ -95,7 +95,7 @@ pub fn bone_targets(model: &Model) -> Result<Vec<BoneTarget>, String> {
         mcp(digit).map(|m| frame.centre + (m - frame.centre) * metacarpal_base_fraction(digit))
     };
     // Table B.1 gives the fixed forearm's bones the elbow as their pivot.
-    let root = model.bodies.iter().position(|b| b.parent.is_none());
+    let root = model.body_ids().find(|&b| model.bodies[b].parent.is_none());
     let elbow = model
         .bones
         .iter()
@@ -151,8 +151,8 @@ pub fn bone_targets(model: &Model) -> Result<Vec<BoneTarget>, String> {
 }
 
 /// A phalanx from its own pivot to its child's, or to the fingertip estimate.
-fn phalanx(model: &Model, body: usize, digit: usize) -> Result<BoneTarget, String> {
-    let pivot = |b: usize| {
+fn phalanx(model: &Model, body: BodyId, digit: usize) -> Result<BoneTarget, String> {
+    let pivot = |b: BodyId| {
         model.bodies[b]
             .joints
             .first()
@@ -160,7 +160,9 @@ fn phalanx(model: &Model, body: usize, digit: usize) -> Result<BoneTarget, Strin
             .ok_or(format!("body {} has no joint", model.bodies[b].name))
     };
     let start = pivot(body)?;
-    let child = model.bodies.iter().position(|b| b.parent == Some(body));
+    let child = model
+        .body_ids()
+        .find(|&b| model.bodies[b].parent == Some(body));
     let parent = model.bodies[body]
         .parent
         .ok_or("a phalanx without parent")?;

@@ -161,7 +161,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
     let mut parts = vec![vec![f32::INFINITY; grid.len()]; 2 + DIGITS.len()];
 
     for ((bone, mesh), target) in model.bones.iter().zip(meshes).zip(&targets) {
-        let part = part_of_body[bone.body];
+        let part = part_of_body[bone.body.index()];
         let tissue = tissue(target.role);
         let body = &model.bodies[bone.body];
         // Dorsal is long x hinge axis for a phalanx (its axis is dorsal x long).
@@ -187,7 +187,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
                 .iter()
                 .min_by(|a, b| a.rest.distance(p).total_cmp(&b.rest.distance(p)))
                 .expect("a muscle has control points");
-            part_of_body[nearest.body]
+            part_of_body[nearest.body.index()]
         };
         let segments: Vec<(usize, Part)> = (0..samples.len().saturating_sub(1))
             .map(|k| (k, part_of((samples[k] + samples[k + 1]) / 2.0)))
@@ -259,7 +259,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
 fn body_parts(model: &Model, targets: &[crate::skeleton::BoneTarget]) -> Vec<Part> {
     let mut parts = vec![Part::Palm; model.bodies.len()];
     for (bone, target) in model.bones.iter().zip(targets) {
-        parts[bone.body] = match target.role {
+        parts[bone.body.index()] = match target.role {
             BoneRole::Phalanx { digit, .. } => Part::Digit(digit),
             BoneRole::Radius | BoneRole::Ulna => Part::Forearm,
             _ => Part::Palm,

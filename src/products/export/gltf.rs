@@ -83,7 +83,7 @@ pub fn write(path: &Path, model: &Model, meshes: &[Mesh], recording: &Recording)
     for (body, pivot) in model.bodies.iter().zip(&skeleton.pivots) {
         let mut merged = Mesh::default();
         for &bone in &body.bones {
-            let mesh = &meshes[bone];
+            let mesh = &meshes[bone.index()];
             let base = merged.positions.len() as u32;
             merged
                 .positions

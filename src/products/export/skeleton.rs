@@ -1,8 +1,8 @@
 //! The skeleton both exports write: a joint per rigid body at its pivot.
 
 use glam::{Quat, Vec3};
-use hand_model::Model;
 use hand_model::pose::RigidTransform;
+use hand_model::{BodyId, Model};
 
 /// The model's bodies as a skeleton of joints: each body's pivot (its first joint's centre;
 /// the origin for the fixed root) and parent.
@@ -24,7 +24,11 @@ impl Skeleton {
                 .iter()
                 .map(|b| b.joints.first().map_or(Vec3::ZERO, |j| j.position))
                 .collect(),
-            parents: model.bodies.iter().map(|b| b.parent).collect(),
+            parents: model
+                .bodies
+                .iter()
+                .map(|b| b.parent.map(BodyId::index))
+                .collect(),
             names: model.bodies.iter().map(|b| b.name.clone()).collect(),
         }
     }

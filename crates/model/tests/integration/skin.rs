@@ -190,7 +190,7 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
         let winding = Winding::new(&deformed);
         let (mut inside, mut total) = (0usize, 0usize);
         for (bone, mesh) in model.bones.iter().zip(&bones) {
-            let t = bodies[bone.body];
+            let t = bodies[bone.body.index()];
             for p in &mesh.positions {
                 total += 1;
                 inside += winding.contains(t.apply(*p)) as usize;

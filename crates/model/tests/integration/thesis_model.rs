@@ -112,7 +112,7 @@ fn meshes_are_closed_and_give_plausible_masses() {
         assert!(mesh.solid_properties().volume > 0.0, "{}", bone.name);
     }
     let masses = body_masses(&model, &meshes);
-    let mass = |name: &str| masses[model.bodies.iter().position(|b| b.name == name).unwrap()].mass;
+    let mass = |name: &str| masses[model.body(name).unwrap().index()].mass;
     // Grams: a distal phalanx weighs about 0.5-2 g, the whole palm skeleton tens of grams.
     assert!(
         (0.0003..0.005).contains(&mass("index.distal")),

@@ -3,6 +3,7 @@
 //! activations it chooses are written back before the muscles pull.
 
 use glam::{Quat, Vec3};
+use hand_model::{JointId, MuscleId};
 
 use super::HandSim;
 use crate::control::{BoxQp, ControlParams};
@@ -15,9 +16,9 @@ pub(super) struct Tracking {
     targets: PoseTargets,
     params: ControlParams,
     /// The muscles the controller drives (the timeline drives the others).
-    controlled: Vec<usize>,
+    controlled: Vec<MuscleId>,
     /// The hinges with a target that are free to move.
-    tracked: Vec<usize>,
+    tracked: Vec<JointId>,
     /// The activation chosen for each controlled muscle in the current step.
     pub(super) command: Vec<f32>,
     /// The excitation that moves each controlled muscle's activation towards its command
@@ -31,7 +32,7 @@ pub(super) struct Tracking {
 
 impl Tracking {
     /// The muscles the controller drives, in model order.
-    pub(super) fn controlled(&self) -> &[usize] {
+    pub(super) fn controlled(&self) -> &[MuscleId] {
         &self.controlled
     }
 }
@@ -51,11 +52,13 @@ impl HandSim {
                 ),
             ));
         }
-        let controlled: Vec<usize> = (0..self.muscles.len())
+        let controlled: Vec<MuscleId> = MuscleId::all(self.muscles.len())
             .filter(|&m| !self.timeline.drives(m))
             .collect();
-        let tracked = (0..self.hinges.len())
-            .filter(|&h| targets.joints[h].is_some() && !self.hinges[h].readout.locked)
+        let tracked = JointId::all(self.hinges.len())
+            .filter(|&h| {
+                targets.joints[h.index()].is_some() && !self.hinges[h.index()].readout.locked
+            })
             .collect();
         let count = controlled.len();
         self.tracking = Some(Tracking {
@@ -106,15 +109,15 @@ impl HandSim {
         t.b.clear();
         let w = t.params.frequency;
         for &h in &t.tracked {
-            let hinge = &self.hinges[h].readout;
+            let hinge = &self.hinges[h.index()].readout;
             let parent = &self.world.bodies[hinge.parent];
             let child = &self.world.bodies[hinge.child];
             let rotation: Quat = parent.position().rotation;
             let axis = rotation * hinge.axis;
             let pivot = child.position().transform_point(hinge.anchor);
-            let q = self.hinges[h].angle;
+            let q = self.hinges[h.index()].angle;
             let rate = (child.angvel() - parent.angvel()).dot(axis);
-            let target = t.targets.joints[h]
+            let target = t.targets.joints[h.index()]
                 .as_ref()
                 .expect("tracked hinges have targets")
                 .at(now);
@@ -124,7 +127,7 @@ impl HandSim {
                 + w * w * (target.angle - q);
             let (k, d) = (hinge.stiffness, hinge.damping);
             let gravity = self.gravity_torque(h, pivot, axis);
-            let inertia = self.hinges[h].inertia;
+            let inertia = self.hinges[h.index()].inertia;
             // The torque that gives this acceleration over one backward-Euler step of the
             // joint's implicit spring and damper (rapier units), then in N mm.
             let torque =
@@ -136,16 +139,16 @@ impl HandSim {
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
             let mut k_controlled = 0;
-            for (m, drive) in self.muscles.iter().enumerate() {
+            for (m, drive) in MuscleId::all(self.muscles.len()).zip(&self.muscles) {
                 let arm = self.moment_arm(m, h, pivot, axis);
-                let path = &self.scratch.paths[m];
+                let path = &self.scratch.paths[m.index()];
                 if t.controlled.get(k_controlled) == Some(&m) {
                     let capacity = drive.hill.tension(1.0, path.length, path.rate);
                     fixed += arm * capacity.passive;
                     t.a[row_start + k_controlled] = arm * capacity.active / scale;
                     k_controlled += 1;
                 } else {
-                    fixed += arm * self.muscles[m].state.tension;
+                    fixed += arm * drive.state.tension;
                 }
             }
             t.b.push((torque - fixed) / scale);
@@ -169,27 +172,27 @@ impl HandSim {
     }
 
     /// Muscle `m`'s moment arm about hinge `h` at the measured pose (mm, `-dL/dq`).
-    fn moment_arm(&self, m: usize, h: usize, pivot: Vec3, axis: Vec3) -> f32 {
-        let path = &self.scratch.paths[m];
-        let moves = &self.hinges[h].moves;
-        -self.muscles[m]
+    fn moment_arm(&self, m: MuscleId, h: JointId, pivot: Vec3, axis: Vec3) -> f32 {
+        let path = &self.scratch.paths[m.index()];
+        let moves = &self.hinges[h.index()].moves;
+        -self.muscles[m.index()]
             .bodies
             .iter()
             .zip(path.points.iter().zip(&path.grad))
-            .filter(|(body, _)| body.is_some_and(|b| moves[b]))
+            .filter(|(body, _)| body.is_some_and(|b| moves[b.index()]))
             .map(|(_, (p, g))| g.dot(axis.cross(*p - pivot)))
             .sum::<f32>()
     }
 
     /// Gravity's torque about hinge `h` on everything the hinge moves (rapier units).
-    fn gravity_torque(&self, h: usize, pivot: Vec3, axis: Vec3) -> f32 {
+    fn gravity_torque(&self, h: JointId, pivot: Vec3, axis: Vec3) -> f32 {
         let g = self.world.gravity();
         if g == Vec3::ZERO {
             return 0.0;
         }
         self.handles
             .iter()
-            .zip(&self.hinges[h].moves)
+            .zip(&self.hinges[h.index()].moves)
             .filter(|(_, moved)| **moved)
             .map(|(&handle, _)| {
                 let rb = &self.world.bodies[handle];

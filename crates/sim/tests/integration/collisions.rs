@@ -1,6 +1,7 @@
 //! With collisions on, a fist's fingertips stop at the palm instead of passing through it.
 
 use crate::common::*;
+use hand_model::{Bone, Mesh};
 use hand_sim::{HandSim, SimOptions, SimParams};
 use rapier3d::parry::query::PointQuery;
 use rapier3d::parry::shape::ConvexPolyhedron;
@@ -26,17 +27,16 @@ fn deepest_fingertip_penetration(collisions: bool) -> f32 {
         ..Default::default()
     };
     let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options, timeline).unwrap();
-    let palm = model.bodies.iter().position(|b| b.name == "palm").unwrap();
+    let palm = model.body("palm").unwrap();
     let hulls: Vec<ConvexPolyhedron> = hand_sim::collision_shape_points(model, meshes, palm)
         .into_iter()
         .filter_map(|points| ConvexPolyhedron::from_convex_hull(&points))
         .collect();
-    let distal: Vec<usize> = model
+    let distal: Vec<(&Bone, &Mesh)> = model
         .bones
         .iter()
-        .enumerate()
-        .filter(|(_, b)| b.part.contains("Distal"))
-        .map(|(i, _)| i)
+        .zip(meshes)
+        .filter(|(b, _)| b.part.contains("Distal"))
         .collect();
     let mut deepest = 0.0f32;
     for _ in 0..36 {
@@ -44,10 +44,10 @@ fn deepest_fingertip_penetration(collisions: bool) -> f32 {
         let snap = sim.snapshot();
         // Work in the palm's rest frame: move each fingertip vertex by its body's motion, then
         // back by the palm's.
-        let palm_motion = snap.bodies[palm];
-        for &bone in &distal {
-            let motion = snap.bodies[model.bones[bone].body];
-            for v in &meshes[bone].positions {
+        let palm_motion = snap.body(palm);
+        for (bone, mesh) in &distal {
+            let motion = snap.body(bone.body);
+            for v in &mesh.positions {
                 let world = motion.apply(*v);
                 let local = palm_motion.rotation.inverse() * (world - palm_motion.translation);
                 for hull in &hulls {

@@ -1,13 +1,14 @@
 //! The hand's forward dynamics, tested by their effects: angles, lengths, forces.
 
 use crate::common::*;
+use hand_model::MuscleId;
 use hand_model::pose::muscle_length;
 use hand_sim::virtual_work::muscle_joint_torques;
 
 const WRIST: [&str; 2] = ["wrist.flexion", "wrist.abduction"];
 const DIGITS: [&str; 5] = ["thumb", "index", "middle", "ring", "little"];
 
-fn group_muscles(name: &str) -> Vec<usize> {
+fn group_muscles(name: &str) -> Vec<MuscleId> {
     hand().0.group(name).unwrap().muscles.clone()
 }
 
@@ -60,14 +61,14 @@ fn each_digit_flexes_and_extends_with_the_right_length_pattern() {
             let antagonist = format!("{digit}.{}", if flex { "extensors" } else { "flexors" });
             for m in group_muscles(&group) {
                 assert!(
-                    last.muscles[m].length < first.muscles[m].length,
+                    last.muscle(m).length < first.muscle(m).length,
                     "{group}: {} did not shorten",
                     model.muscles[m].id
                 );
             }
             for m in group_muscles(&antagonist) {
                 assert!(
-                    last.muscles[m].length > first.muscles[m].length,
+                    last.muscle(m).length > first.muscle(m).length,
                     "{group}: {} did not lengthen",
                     model.muscles[m].id
                 );
@@ -247,13 +248,13 @@ fn activation_dynamics_lag_excitation() {
         tl.clone(),
     )
     .unwrap();
-    assert_eq!(sim.snapshot().muscles[m].activation, 0.0, "starts at u(0)");
+    assert_eq!(sim.snapshot().muscle(m).activation, 0.0, "starts at u(0)");
     sim.step_frame().unwrap();
-    let a1 = sim.snapshot().muscles[m].activation;
+    let a1 = sim.snapshot().muscle(m).activation;
     // One frame (41.7 ms) at a 10 ms rise time: 1 - e^-4.17.
     assert!(a1 > 0.95 && a1 < 0.995, "{a1}");
     sim.step_frame().unwrap();
-    let a2 = sim.snapshot().muscles[m].activation;
+    let a2 = sim.snapshot().muscle(m).activation;
     assert!(
         (a2 - a1 * (-frame / 0.040).exp()).abs() < 0.02,
         "falls with 40 ms: {a2}"
@@ -288,7 +289,7 @@ fn model_file_hill_parameters_override_the_defaults() {
         sim.step_frame().unwrap();
     }
     let s = sim.snapshot();
-    assert_eq!(s.muscles[m].tension, 0.0);
+    assert_eq!(s.muscle(m).tension, 0.0);
     assert!(
         s.joint_angles[joint(&model, "index.mcp")]
             .to_degrees()

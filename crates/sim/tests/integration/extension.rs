@@ -69,7 +69,7 @@ fn extension_ratios() -> Vec<(String, f32)> {
             .unwrap();
         for (id, rest, extended) in muscles {
             let m = model.muscle(id).unwrap();
-            let simulated = last.muscles[m].length - model.muscles[m].rest_length;
+            let simulated = last.muscle(m).length - model.muscles[m].rest_length;
             out.push((id.to_string(), simulated / (extended - rest)));
         }
     }

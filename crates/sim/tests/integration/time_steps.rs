@@ -101,20 +101,16 @@ fn snapshots_report_activation_at_the_frame_time() {
         tl,
     )
     .unwrap();
-    assert_eq!(
-        sim.snapshot().muscles[m].activation,
-        1.0,
-        "frame 0 at t = 0"
-    );
+    assert_eq!(sim.snapshot().muscle(m).activation, 1.0, "frame 0 at t = 0");
     for _ in 0..24 {
         sim.step_frame().unwrap();
     }
     let s = sim.snapshot();
     assert!((f64::from(s.time) - 1.0).abs() < 1e-6);
     assert!(
-        (s.muscles[m].activation - 0.5).abs() < 1e-5,
+        (s.muscle(m).activation - 0.5).abs() < 1e-5,
         "{}",
-        s.muscles[m].activation
+        s.muscle(m).activation
     );
 }
 

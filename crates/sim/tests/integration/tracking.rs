@@ -130,7 +130,7 @@ fn a_fist_and_one_finger_leave_the_free_wrist_where_it_is_keyed() {
                     .unwrap()
                     .muscles
                     .iter()
-                    .map(|&m| last.muscles[m].activation)
+                    .map(|&m| last.muscle(m).activation)
                     .sum()
             };
             assert!(
@@ -150,7 +150,7 @@ fn muscles_the_timeline_drives_are_left_to_it() {
     let m = model.muscle("mla005k").unwrap();
     let fist = library().get("fist").unwrap().unwrap().angles_deg.clone();
     for s in run(move_to(&fist, 0.5), tl, 1.0) {
-        assert_eq!(s.muscles[m].activation, 0.3);
+        assert_eq!(s.muscle(m).activation, 0.3);
     }
 }
 
