@@ -2,9 +2,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::output::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 use clap::{Args, Parser, Subcommand};
 use hand_model::diagnostic::quote;
+use hand_output::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 
 /// Simulates a muscle-driven human hand and renders it, headless, to PNG frames.
 #[derive(Debug, Parser)]

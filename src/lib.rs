@@ -1,42 +1,15 @@
-//! `hand-render`: a thin command line over the `hand-model`, `hand-sim` and `hand-render-gpu`
-//! libraries. It parses arguments, dispatches, and turns errors into exit codes. The scene
-//! format is public ([`scene`]) so that fuzzers and property tests can drive its parser.
+//! `hand-render`: the command line over the workspace's libraries (`hand-scene` reads scenes,
+//! `hand-sim` simulates, `hand-render-gpu` draws, `hand-output` writes). It parses arguments,
+//! dispatches commands, runs the pipeline from a scene to its files, and turns errors into
+//! exit codes.
 
 mod cli;
 mod commands;
 mod model_source;
-mod output;
 mod pipeline;
-mod products;
-
-// The scene language lives in `hand-scene`; its modules are re-exported where they were.
-pub use hand_scene::{scene, scene_poses, scene_render};
 
 use std::io::Write;
 use std::process::ExitCode;
-
-/// The readers of the files a run meets besides scenes, for the fuzzers (the scene parser is
-/// [`scene::Scene::parse`], the captured-track reader [`scene_poses::captured_track`]).
-pub mod fuzzing {
-    use std::path::Path;
-
-    /// Reads `bytes` as a `manifest.json` and checks it against a clip's identity, as a
-    /// resumed render does: a manifest or an error, never a panic.
-    pub fn manifest(bytes: &[u8]) -> anyhow::Result<()> {
-        let path = Path::new("manifest.json");
-        let manifest = crate::output::manifest::Manifest::parse(path, bytes)?;
-        manifest
-            .identity
-            .check_same_clip(&manifest.identity.clone(), Path::new("."))?;
-        let mut other = manifest.identity.clone();
-        other.program.push('x');
-        other.scene_sha256.push('x');
-        manifest
-            .identity
-            .check_same_clip(&other, Path::new("."))
-            .map(drop)
-    }
-}
 
 use clap::Parser;
 

@@ -14,6 +14,6 @@ fn model() -> &'static hand_model::Model {
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let _ = hand_render::scene_poses::captured_track(Path::new("fuzz.csv"), text, model());
+        let _ = hand_scene::scene_poses::captured_track(Path::new("fuzz.csv"), text, model());
     }
 });

@@ -5,5 +5,5 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = hand_render::fuzzing::manifest(data);
+    let _ = hand_output::manifest::read_and_check(data);
 });

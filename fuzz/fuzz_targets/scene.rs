@@ -13,6 +13,6 @@ fn model() -> &'static hand_model::Model {
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let _ = hand_render::scene::Scene::parse(Path::new("fuzz.yaml"), text, model());
+        let _ = hand_scene::Scene::parse(Path::new("fuzz.yaml"), text, model());
     }
 });

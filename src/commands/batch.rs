@@ -144,7 +144,7 @@ pub fn run(
         ),
     };
     if let Some(dir) = out {
-        crate::output::file::check_frames_dir(dir)?;
+        hand_output::file::check_frames_dir(dir)?;
     }
     let jobs = args
         .jobs

@@ -8,10 +8,10 @@ use anyhow::{Context, Result};
 use hand_model::Model;
 use hand_render_gpu::{BackendChoice, Background, SkinMode};
 
-use crate::output::manifest::sha256_hex;
 use crate::pipeline::execute::{Outcome, execute};
 use crate::pipeline::outputs::Outputs;
-use crate::scene::Scene;
+use hand_output::manifest::sha256_hex;
+use hand_scene::Scene;
 
 /// The benchmark's scene: the demo clip (2 s, 49 frames, a fist and a camera swing).
 const BENCH_SCENE: &str = include_str!("../../scenes/demo.yaml");

@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use crate::output::file::OutputFile;
-use crate::output::frame_writer::encode_png;
+use hand_output::file::OutputFile;
+use hand_output::frame_writer::encode_png;
 
 /// FLIP's viewing condition: a 0.7 m distance from a 0.7 m wide 3840-pixel monitor, the
 /// metric's default (about 67 pixels per degree).
@@ -111,13 +111,13 @@ fn pairs(reference: &Path, test: &Path) -> Result<Plan> {
 /// Fails before any comparison when `--diff` names an image being compared (the heat map
 /// would replace it) or standard output (where the report goes), or cannot be written.
 fn check_diff_path(path: &Path, pairs: &[(PathBuf, PathBuf)]) -> Result<()> {
-    if crate::output::file::destination(path)? == crate::output::file::Destination::Descriptor(1) {
+    if hand_output::file::destination(path)? == hand_output::file::Destination::Descriptor(1) {
         bail!(
             "--diff {}: the report goes to standard output; give the heat map a file name",
             path.display()
         );
     }
-    crate::output::file::check_destination("--diff", path)?;
+    hand_output::file::check_destination("--diff", path)?;
     let inputs: Vec<(String, PathBuf)> = pairs
         .iter()
         .flat_map(|(r, t)| {
@@ -162,8 +162,8 @@ pub fn run(
     }
     for (r, t) in &pairs {
         let result = flip(
-            &crate::output::png_file::read(r)?,
-            &crate::output::png_file::read(t)?,
+            &hand_output::png_file::read(r)?,
+            &hand_output::png_file::read(t)?,
         )
         .with_context(|| format!("comparing {} with {}", r.display(), t.display()))?;
         let pass = limits.pass(&result);

@@ -9,8 +9,8 @@ use anyhow::{Context, Result, anyhow};
 use hand_model::Model;
 
 use crate::pipeline::plan::RunPlan;
-use crate::scene::Scene;
 use hand_model::thesis_tables::{Column, TABLES, ThesisTable};
+use hand_scene::Scene;
 
 /// Per frame: time (s), joint angles (radians), muscle lengths (mm).
 type Frames = Vec<(f32, Vec<f32>, Vec<f32>)>;

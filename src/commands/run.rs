@@ -5,10 +5,10 @@ use anyhow::{Result, bail};
 
 use crate::cli::RunArgs;
 use crate::model_source;
-use crate::output::manifest::sha256_hex;
 use crate::pipeline::execute::Outcome;
 use crate::pipeline::scene_job::{SceneJob, run_scene};
 use crate::pipeline::signals::StopRequest;
+use hand_output::manifest::sha256_hex;
 
 /// Runs the scene, or the batch of scenes, the arguments name; returns the exit code.
 pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
@@ -16,7 +16,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
         bail!("no scene given: run `hand-render SCENE.yaml -o DIR`, or see `hand-render --help`");
     }
     if args.mp4 {
-        crate::products::previews::check_ffmpeg()?;
+        hand_output::previews::check_ffmpeg()?;
     }
     if (args.plots || args.contact_sheet || args.preview.is_some() || args.mp4)
         && (args.output.is_none() || args.no_render && !args.plots)
@@ -33,7 +33,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
     }
     for (flag, path) in args.file_outputs() {
         if let Some(path) = path {
-            crate::output::file::check_destination(flag, path)?;
+            hand_output::file::check_destination(flag, path)?;
         }
     }
     let scene_path = &args.scenes[0];
@@ -43,7 +43,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
         (None, false) => bail!("say where the frames go with -o DIR, or pass --no-render"),
     };
     if let Some(dir) = frames_dir {
-        crate::output::file::check_frames_dir(dir)?;
+        hand_output::file::check_frames_dir(dir)?;
     }
     let job = SceneJob {
         scene: scene_path,

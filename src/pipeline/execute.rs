@@ -7,17 +7,18 @@ use std::time::Instant;
 use anyhow::Result;
 use hand_sim::SimFault;
 
-use crate::output::frame_list::FrameList;
-use crate::output::frame_pattern::FramePattern;
-use crate::output::telemetry::Telemetry;
 use crate::pipeline::outputs::Outputs;
 use crate::pipeline::plan::RunPlan;
 use crate::pipeline::progress::Progress;
 use crate::pipeline::shortfall::Shortfall;
 use crate::pipeline::signals::{Signal, StopRequest};
 use crate::pipeline::sink::FrameSink;
-use crate::products::export::Recording;
-use crate::scene::Scene;
+use hand_output::export::Recording;
+use hand_output::export::gltf::SkinExport;
+use hand_output::frame_list::FrameList;
+use hand_output::frame_pattern::FramePattern;
+use hand_output::telemetry::Telemetry;
+use hand_scene::Scene;
 
 /// Wall time spent in each stage of a run (s).
 #[derive(Clone, Copy, Debug, Default)]
@@ -221,13 +222,17 @@ impl FrameLoop {
         }
         if let Some(r) = &self.recording {
             if let Some(path) = outputs.exports[0] {
-                crate::products::export::gltf::write(path, model, &plan.meshes, r)?;
+                let skin = plan.skin.as_ref().map(|skin| SkinExport {
+                    skin,
+                    settings: &plan.scene.render.settings,
+                });
+                hand_output::export::gltf::write(path, model, &plan.meshes, skin, r)?;
             }
             if let Some(path) = outputs.exports[1] {
-                crate::products::export::bvh::write(path, model, r)?;
+                hand_output::export::bvh::write(path, model, r)?;
             }
             if let Some(dir) = outputs.plots {
-                crate::products::plots::write(dir, model, r)?;
+                hand_output::plots::write(dir, model, r)?;
             }
         }
         self.timings.total = self.started.elapsed().as_secs_f64();

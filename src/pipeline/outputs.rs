@@ -4,7 +4,7 @@ use std::path::Path;
 
 use hand_render_gpu::BackendChoice;
 
-use crate::output::frame_pattern::FramePattern;
+use hand_output::frame_pattern::FramePattern;
 
 /// Where a run's results go.
 pub struct Outputs<'a> {

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 
-use crate::output::file::{Destination, PARTIAL_SUFFIX, destination};
-use crate::output::frame_pattern::FramePattern;
+use hand_output::file::{Destination, PARTIAL_SUFFIX, destination};
+use hand_output::frame_pattern::FramePattern;
 
 /// A file's identity: the device it is on and its inode there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -87,13 +87,12 @@ impl FramesDir<'_> {
         };
         let name = name.strip_suffix(PARTIAL_SUFFIX).unwrap_or(name);
         let in_frames_dir = FileId::of(self.dir) == Some(*dir)
-            && (name == crate::output::manifest::MANIFEST_NAME
-                || crate::products::previews::PREVIEW_NAMES.contains(&name)
+            && (name == hand_output::manifest::MANIFEST_NAME
+                || hand_output::previews::PREVIEW_NAMES.contains(&name)
                 || self.pattern.matches(name));
-        let plots = self.dir.join(crate::products::plots::PLOTS_DIR);
+        let plots = self.dir.join(hand_output::plots::PLOTS_DIR);
         in_frames_dir
-            || FileId::of(&plots) == Some(*dir)
-                && crate::products::plots::PLOT_NAMES.contains(&name)
+            || FileId::of(&plots) == Some(*dir) && hand_output::plots::PLOT_NAMES.contains(&name)
     }
 }
 
@@ -132,7 +131,7 @@ pub fn check(
                  previews and plots): give a path outside it, or another name",
                 path.display(),
                 frames.dir.display(),
-                crate::output::manifest::MANIFEST_NAME
+                hand_output::manifest::MANIFEST_NAME
             );
         }
     }

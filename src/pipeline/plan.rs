@@ -6,12 +6,12 @@ use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
 use hand_model::{BodyId, Mesh, Model, Skin};
-use hand_render_gpu::{Framing, SkinMode};
+use hand_render_gpu::{Framing, HandBox, SkinMode};
 use hand_sim::{ControlParams, HandSim, SimParams};
 
 use crate::pipeline::signals::StopRequest;
-use crate::scene::Scene;
-use crate::scene_render::FramingChoice;
+use hand_scene::Scene;
+use hand_scene::scene_render::FramingChoice;
 
 /// Room around the rest-pose bounding box for the fingers and wrist to move (mm each side),
 /// for `framing: arm`.
@@ -19,7 +19,7 @@ const FRAMING_MARGIN: f32 = 40.0;
 
 /// Room around the clip's hand box, as a fraction of its size along each axis, each side,
 /// for `framing: hand`: enough that no fingertip touches the frame's edge.
-const HAND_MARGIN: f32 = 0.015;
+pub const HAND_MARGIN: f32 = 0.015;
 
 /// A run that has passed every check that needs no adapter.
 pub struct RunPlan<'a> {
@@ -64,26 +64,34 @@ impl<'a> RunPlan<'a> {
     /// The box the preset cameras frame. `arm`: the rest pose's bounds of the whole model
     /// plus room to move (`rest_bounds`). `hand`: a box along the hand's axes around every
     /// pose the clip takes (the scene simulated once ahead, so the camera does not pump),
-    /// the forearm left to the frame's edge.
+    /// the forearm left to the frame's edge. `follow`: the same box, and with it the hand's
+    /// box in each frame, which the camera follows.
     pub fn framing(
         &self,
         choice: FramingChoice,
         rest_bounds: (Vec3, Vec3),
         stop: Option<&StopRequest>,
-    ) -> Result<Framing> {
+    ) -> Result<ClipFraming> {
         let (min, max) = rest_bounds;
-        Ok(match choice {
-            FramingChoice::Arm => Framing::model_box(min, max, FRAMING_MARGIN, self.hand),
-            FramingChoice::Hand => {
-                Framing::hand_box(self.clip_hand_points(stop)?, HAND_MARGIN, self.hand)
-            }
+        if choice == FramingChoice::Arm {
+            return Ok(ClipFraming {
+                framing: Framing::model_box(min, max, FRAMING_MARGIN, self.hand),
+                per_frame: None,
+            });
+        }
+        let boxes = self.clip_hand_boxes(stop)?;
+        let wrist = HandBox::around([self.hand.centre], &self.hand);
+        let clip = boxes.iter().fold(wrist, |all, b| all.union(b));
+        Ok(ClipFraming {
+            framing: Framing::from_hand_box(clip, HAND_MARGIN, self.hand),
+            per_frame: (choice == FramingChoice::Follow).then_some(boxes),
         })
     }
 
-    /// The corners of every hand bone's rest box, moved with its body, in every frame of
-    /// the clip, and the wrist centre: the hand's whole envelope over the clip. A fault
-    /// ends the pass early (the run itself reports it).
-    fn clip_hand_points(&self, stop: Option<&StopRequest>) -> Result<Vec<Vec3>> {
+    /// The box around every hand bone's rest box, moved with its body, and the wrist centre,
+    /// in every frame of the clip: the hand's envelope frame by frame. A fault ends the pass
+    /// early (the run itself reports it).
+    fn clip_hand_boxes(&self, stop: Option<&StopRequest>) -> Result<Vec<HandBox>> {
         let model = self.model;
         let boxes: Vec<(BodyId, [Vec3; 8])> = model
             .bones
@@ -103,7 +111,7 @@ impl<'a> RunPlan<'a> {
             })
             .collect();
         let mut sim = build_sim(self.scene, model, &self.meshes)?;
-        let mut points = vec![self.hand.centre];
+        let mut frames = Vec::with_capacity(self.frames);
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
@@ -113,12 +121,25 @@ impl<'a> RunPlan<'a> {
                 break;
             }
             let bodies = sim.snapshot().bodies;
-            for (body, corners) in &boxes {
-                points.extend(corners.iter().map(|c| bodies[body.index()].apply(*c)));
-            }
+            let points = boxes
+                .iter()
+                .flat_map(|(body, corners)| corners.iter().map(|c| bodies[body.index()].apply(*c)));
+            frames.push(HandBox::around(
+                points.chain([self.hand.centre]),
+                &self.hand,
+            ));
         }
-        Ok(points)
+        Ok(frames)
     }
+}
+
+/// What a clip's preset cameras frame, and for `framing: follow` the hand's box in each frame
+/// simulated ahead.
+pub struct ClipFraming {
+    /// The box the preset cameras frame.
+    pub framing: Framing,
+    /// The hand's box in each frame (for `follow`; a fault may end it early).
+    pub per_frame: Option<Vec<HandBox>>,
 }
 
 /// The simulator of `scene`: at rest, driven by its timeline, tracking its poses if any.

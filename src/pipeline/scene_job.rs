@@ -7,12 +7,12 @@ use anyhow::{Result, bail};
 use hand_model::diagnostic::read_text;
 
 use crate::cli::RunArgs;
-use crate::output::manifest::{Manifest, sha256_hex};
 use crate::pipeline::execute::{Outcome, execute};
 use crate::pipeline::outputs::Outputs;
 use crate::pipeline::overwrite_guard::FramesDir;
 use crate::pipeline::signals::StopRequest;
-use crate::scene::Scene;
+use hand_output::manifest::{Manifest, sha256_hex};
+use hand_scene::Scene;
 
 /// One scene to run and where its results go.
 pub struct SceneJob<'a> {
@@ -113,16 +113,16 @@ fn previews(args: &RunArgs, dir: &Path, fps: f64, clip_frames: usize) -> Result<
     }
     let manifest = Manifest::read(dir)?
         .ok_or_else(|| anyhow::anyhow!("{} has no manifest.json", dir.display()))?;
-    let frames: crate::products::previews::FrameFiles = manifest
+    let frames: hand_output::previews::FrameFiles = manifest
         .frames
         .iter()
         .map(|(i, e)| (*i, dir.join(&e.file)))
         .collect();
     if args.contact_sheet {
-        crate::products::previews::contact_sheet(dir, &frames, fps)?;
+        hand_output::previews::contact_sheet(dir, &frames, fps)?;
     }
     if args.preview.is_some() {
-        crate::products::previews::gif(dir, &frames, fps)?;
+        hand_output::previews::gif(dir, &frames, fps)?;
     }
     if args.mp4 {
         if frames.len() != clip_frames {
@@ -132,7 +132,7 @@ fn previews(args: &RunArgs, dir: &Path, fps: f64, clip_frames: usize) -> Result<
                 frames.len()
             );
         }
-        crate::products::previews::mp4(dir, &args.pattern.printf(), fps)?;
+        hand_output::previews::mp4(dir, &args.pattern.printf(), fps)?;
     }
     Ok(())
 }

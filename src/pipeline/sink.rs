@@ -7,28 +7,29 @@ use anyhow::{Context, Result, bail};
 use hand_model::InputError;
 use hand_model::diagnostic::InputErrorKind;
 use hand_render_gpu::colormap::TENDON_PALE;
-use hand_render_gpu::{CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
+use hand_render_gpu::follow::follow;
+use hand_render_gpu::{Camera, CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
 use hand_sim::PoseSnapshot;
 
-use crate::output::file::remove_stale_partials;
-use crate::output::frame_pattern::FramePattern;
-use crate::output::frame_writer::FrameWriter;
-use crate::output::manifest::{ClipIdentity, FrameEntry, Manifest, sha256_hex};
 use crate::pipeline::outputs::Outputs;
 use crate::pipeline::painter::MusclePainter;
-use crate::pipeline::plan::RunPlan;
+use crate::pipeline::plan::{HAND_MARGIN, RunPlan};
 use crate::pipeline::printer::say;
 use crate::pipeline::signals::StopRequest;
-use crate::scene_render::FramingChoice;
+use hand_output::file::remove_stale_partials;
+use hand_output::frame_pattern::FramePattern;
+use hand_output::frame_writer::FrameWriter;
+use hand_output::manifest::{ClipIdentity, FrameEntry, Manifest, sha256_hex};
 use hand_scene::muscle_color::MuscleColor;
+use hand_scene::scene_render::FramingChoice;
 
 /// The renderer, the camera track and the PNG writer of one run, and its manifest.
 pub struct FrameSink {
     renderer: Renderer,
     painter: MusclePainter,
-    legend: Option<crate::products::legend::Legend>,
+    legend: Option<hand_output::legend::Legend>,
     size: (u32, u32),
-    cameras: CameraTrack,
+    cameras: Shot,
     writer: FrameWriter,
     /// The frame the renderer is drawing: its index and file.
     drawing: Option<(usize, PathBuf)>,
@@ -48,6 +49,14 @@ pub struct FrameSink {
     skipped: usize,
     /// How many were on disk but damaged or changed, and so drawn again.
     damaged: usize,
+}
+
+/// Where the camera is in each frame.
+enum Shot {
+    /// A track of keyframes (presets over the clip's hand box, or explicit cameras).
+    Track(CameraTrack),
+    /// `framing: follow`: one camera per frame.
+    Follow(Vec<Camera>),
 }
 
 impl FrameSink {
@@ -72,7 +81,7 @@ impl FrameSink {
             resolution: [s.width, s.height],
             msaa: s.msaa,
             fps: scene.options.fps,
-            pattern: outputs.pattern.printf(),
+            pattern: outputs.pattern.as_written().to_owned(),
         };
         // Frames already there belong to this clip, or a partial render must not mix them in.
         let partial = outputs.frames.is_some() || outputs.skip_existing;
@@ -88,7 +97,7 @@ impl FrameSink {
                 "{} holds frames but no {} to show they are this clip's: render without \
                  --skip-existing to replace them",
                 dir.display(),
-                crate::output::manifest::MANIFEST_NAME
+                hand_output::manifest::MANIFEST_NAME
             );
         }
         let entries = match existing {
@@ -114,7 +123,7 @@ impl FrameSink {
             outputs,
             &format!("adapter: {} ({})", identity.adapter, identity.backend),
         );
-        if choice == FramingChoice::Hand {
+        if choice != FramingChoice::Arm {
             say(
                 outputs,
                 &format!(
@@ -123,7 +132,18 @@ impl FrameSink {
                 ),
             );
         }
-        let framing = plan.framing(choice, geometry.rest_bounds(), stop)?;
+        let clip = plan.framing(choice, geometry.rest_bounds(), stop)?;
+        let track = scene.render.camera_track(&clip.framing);
+        let cameras = match clip.per_frame {
+            Some(boxes) => Shot::Follow(follow(
+                &track,
+                &boxes,
+                HAND_MARGIN,
+                scene.options.fps as f32,
+                s.width as f32 / s.height as f32,
+            )),
+            None => Shot::Track(track),
+        };
         // Only the adapter knows its limits: a frame too large for it is the scene's
         // `resolution` error.
         let renderer =
@@ -150,10 +170,10 @@ impl FrameSink {
             painter: MusclePainter::new(plan.model, scene.render.muscle_color)?,
             legend: outputs
                 .legend
-                .then(|| crate::products::legend::Legend::new(scene.render.muscle_color, s.width))
+                .then(|| hand_output::legend::Legend::new(scene.render.muscle_color, s.width))
                 .transpose()?,
             size: (s.width, s.height),
-            cameras: scene.render.camera_track(&framing),
+            cameras,
             writer: FrameWriter::new(s.width, s.height),
             drawing: None,
             dir: dir.to_path_buf(),
@@ -182,7 +202,11 @@ impl FrameSink {
             }
             self.damaged += 1;
         }
-        let camera = self.cameras.at(snapshot.time);
+        let camera = match &self.cameras {
+            Shot::Track(track) => track.at(snapshot.time),
+            // A fault in the pass ahead may have ended it before this frame.
+            Shot::Follow(cameras) => cameras[frame.min(cameras.len().saturating_sub(1))],
+        };
         let colors = self.painter.colors(snapshot);
         let drawn = self
             .renderer

@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use crate::util::{Scratch, hand_render_ok};
-use glam::{EulerRot, Quat};
+use glam::{EulerRot, Mat4, Quat, Vec3};
 use hand_model::pose::{RigidTransform, body_transforms};
+use hand_output::export::ExportFrame;
 
 const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.5, 1.0]]\n  \
                      thumb.flexors: [[0.0, 0.0], [0.5, 0.8]]\n  wrist.flexors: [[0.0, 0.0], [0.5, 0.6]]\n";
@@ -33,12 +34,14 @@ fn telemetry_poses(model: &hand_model::Model, csv: &Path) -> Vec<Vec<RigidTransf
         .collect()
 }
 
-/// Body `b`'s rotation relative to its parent.
+/// Body `b`'s rotation relative to its parent, in the export frame.
 fn local(model: &hand_model::Model, bodies: &[RigidTransform], b: usize) -> Quat {
-    match model.bodies[b].parent {
+    let frame = ExportFrame::of(model).unwrap();
+    let rotation = match model.bodies[b].parent {
         None => bodies[b].rotation,
         Some(p) => bodies[p.index()].rotation.inverse() * bodies[b].rotation,
-    }
+    };
+    frame.rotation(rotation)
 }
 
 fn degrees_between(a: Quat, b: Quat) -> f32 {
@@ -170,4 +173,157 @@ fn bvh_reproduces_the_poses() {
             assert!(off < 0.1, "{name} frame {frame}: {off} degrees");
         }
     }
+}
+
+/// Every node's global transform (m) at `frame` of the glTF's animation.
+fn node_globals(doc: &gltf::Document, buffers: &[gltf::buffer::Data], frame: usize) -> Vec<Mat4> {
+    let nodes: Vec<gltf::Node> = doc.nodes().collect();
+    let mut locals: Vec<(Quat, Vec3)> = nodes
+        .iter()
+        .map(|n| {
+            let (t, r, _) = n.transform().decomposed();
+            (Quat::from_array(r), Vec3::from(t))
+        })
+        .collect();
+    for channel in doc.animations().next().unwrap().channels() {
+        let reader = channel.reader(|b| Some(&buffers[b.index()]));
+        let node = channel.target().node().index();
+        match reader.read_outputs().unwrap() {
+            gltf::animation::util::ReadOutputs::Rotations(r) => {
+                locals[node].0 = Quat::from_array(r.into_f32().nth(frame).unwrap());
+            }
+            gltf::animation::util::ReadOutputs::Translations(t) => {
+                locals[node].1 = Vec3::from(t.into_iter().nth(frame).unwrap());
+            }
+            _ => {}
+        }
+    }
+    let mut globals = vec![Mat4::IDENTITY; nodes.len()];
+    let mut stack: Vec<(usize, Mat4)> = doc
+        .default_scene()
+        .unwrap()
+        .nodes()
+        .map(|n| (n.index(), Mat4::IDENTITY))
+        .collect();
+    while let Some((i, parent)) = stack.pop() {
+        let (r, t) = locals[i];
+        globals[i] = parent * Mat4::from_rotation_translation(r, t);
+        stack.extend(nodes[i].children().map(|c| (c.index(), globals[i])));
+    }
+    globals
+}
+
+#[test]
+fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
+    let dir = Scratch::new("export-frame");
+    let scene = dir.file(
+        "fist.yaml",
+        "duration: 0.8\nfps: 12\nskin: translucent\nposes:\n  - {t: 0.0, pose: rest}\n  - {t: 0.8, pose: fist}\n",
+    );
+    let (glb, bvh) = (dir.path("fist.glb"), dir.path("fist.bvh"));
+    hand_render_ok(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("-q"),
+        Path::new("--gltf"),
+        &glb,
+        Path::new("--bvh"),
+        &bvh,
+    ]);
+    let model = hand_model::default_model().unwrap();
+    let meshes = hand_model::load_meshes(&model).unwrap();
+    let skin = hand_model::load_skin(&model, &meshes).unwrap().unwrap();
+    let (doc, buffers, _) = gltf::import(&glb).unwrap();
+
+    // At rest the wrist sits at the origin, the fingers point up (+Y), the palm faces +Z.
+    let rest = node_globals(&doc, &buffers, 0);
+    let node = |name: &str| doc.nodes().position(|n| n.name() == Some(name)).unwrap();
+    let at = |globals: &[Mat4], name: &str| globals[node(name)].transform_point3(Vec3::ZERO);
+    assert!(at(&rest, "palm").length() < 1e-6, "{}", at(&rest, "palm"));
+    let knuckle = at(&rest, "middle.proximal");
+    assert!(
+        knuckle.y > 0.05 && knuckle.x.abs() < 0.005 && knuckle.z.abs() < 0.01,
+        "{knuckle}"
+    );
+    let last = node_globals(&doc, &buffers, 9);
+    let tip = at(&last, "index.distal");
+    assert!(
+        tip.z > at(&rest, "index.distal").z + 0.02,
+        "the fist curls to the palm: {tip}"
+    );
+
+    // The skin: a mesh skinned to the body nodes, its vertices the renderer's.
+    let skin_node = doc.nodes().find(|n| n.skin().is_some()).unwrap();
+    let gltf_skin = skin_node.skin().unwrap();
+    assert_eq!(gltf_skin.joints().count(), model.bodies.len());
+    let primitive = skin_node.mesh().unwrap().primitives().next().unwrap();
+    let reader = primitive.reader(|b| Some(&buffers[b.index()]));
+    let positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
+    assert_eq!(positions.len(), skin.mesh.positions.len());
+    let joints: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
+    let weights: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
+    let inverse_binds: Vec<Mat4> = gltf_skin
+        .reader(|b| Some(&buffers[b.index()]))
+        .read_inverse_bind_matrices()
+        .unwrap()
+        .map(|m| Mat4::from_cols_array_2d(&m))
+        .collect();
+    let joint_nodes: Vec<usize> = gltf_skin.joints().map(|j| j.index()).collect();
+    // Linear blend skinning of the file's skin at the fist frame against the renderer's dual
+    // quaternions, in the export frame.
+    let frame = ExportFrame::of(&model).unwrap();
+    let csv = dir.path("fist.csv");
+    hand_render_ok(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("-q"),
+        Path::new("--telemetry"),
+        &csv,
+    ]);
+    let poses = telemetry_poses(&model, &csv);
+    let rendered = skin.deform(&poses[9]);
+    let mut off: Vec<f32> = positions
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let blended: Vec3 = (0..4)
+                .map(|k| {
+                    let j = joint_nodes[joints[i][k] as usize];
+                    let m = last[j] * inverse_binds[joints[i][k] as usize];
+                    weights[i][k] * m.transform_point3(*v)
+                })
+                .sum();
+            let drawn = frame.point(rendered.positions[i]) * 0.001;
+            blended.distance(drawn) * 1000.0
+        })
+        .collect();
+    off.sort_by(f32::total_cmp);
+    let (median, p99, worst) = (
+        off[off.len() / 2],
+        off[off.len() * 99 / 100],
+        off[off.len() - 1],
+    );
+    eprintln!(
+        "linear blending against dual quaternions at the fist: median {median:.3} mm, 99th percentile {p99:.3} mm, worst {worst:.3} mm"
+    );
+    assert!(
+        median < 0.05 && p99 < 2.0 && worst < 6.0,
+        "{median} {p99} {worst}"
+    );
+
+    // The BVH's root sits at the origin and its offsets are metres.
+    let text = std::fs::read_to_string(&bvh).unwrap();
+    let offsets: Vec<Vec3> = text
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("OFFSET "))
+        .map(|o| {
+            let v: Vec<f32> = o.split(' ').map(|x| x.parse().unwrap()).collect();
+            Vec3::new(v[0], v[1], v[2])
+        })
+        .collect();
+    assert_eq!(offsets[0], Vec3::ZERO);
+    assert!(
+        offsets.iter().all(|o| o.length() < 0.3),
+        "metres: {offsets:?}"
+    );
 }

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use hand_render::scene::Scene;
+use hand_scene::Scene;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -230,7 +230,7 @@ proptest! {
     #[test]
     fn captured_tracks_read_or_fail_cleanly(text in captured_track()) {
         let path = Path::new("generated.csv");
-        if let Err(e) = hand_render::scene_poses::captured_track(path, &text, model()) {
+        if let Err(e) = hand_scene::scene_poses::captured_track(path, &text, model()) {
             let message = e.to_string();
             prop_assert!(message.starts_with("generated.csv"), "{message}");
             prop_assert!(message.len() < 1000, "{} bytes: {message}", message.len());
@@ -239,7 +239,7 @@ proptest! {
 
     #[test]
     fn mutated_manifests_read_or_fail_cleanly(text in mutated(MANIFEST)) {
-        if let Err(e) = hand_render::fuzzing::manifest(text.as_bytes()) {
+        if let Err(e) = hand_output::manifest::read_and_check(text.as_bytes()) {
             let message = format!("{e:#}");
             prop_assert!(message.len() < 1000, "{} bytes: {message}", message.len());
             for internal in ["invalid type", "expected struct", "key must be", "expected usize"] {

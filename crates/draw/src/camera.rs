@@ -79,6 +79,57 @@ fn box_corners(centre: Vec3, axes: [Vec3; 3], half: Vec3) -> [Vec3; 8] {
     })
 }
 
+/// A box along the hand's axes: `lo` and `hi` are coordinates along (long, dorsal, radial).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandBox {
+    /// The low corner, along (long, dorsal, radial) (mm).
+    pub lo: Vec3,
+    /// The high corner.
+    pub hi: Vec3,
+    /// The hand's (long, dorsal, radial) directions.
+    axes: [Vec3; 3],
+}
+
+impl HandBox {
+    /// The box around `points` (a unit box at the origin when there are none).
+    pub fn around(points: impl IntoIterator<Item = Vec3>, hand: &HandFrame) -> Self {
+        let axes = [hand.long, hand.dorsal, hand.radial];
+        let (lo, hi) = bounds(
+            points
+                .into_iter()
+                .map(|p| Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p))),
+        );
+        let (lo, hi) = if lo.x > hi.x {
+            (Vec3::ZERO, Vec3::ONE)
+        } else {
+            (lo, hi)
+        };
+        Self { lo, hi, axes }
+    }
+
+    /// The box around both.
+    pub fn union(&self, other: &Self) -> Self {
+        Self {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+            axes: self.axes,
+        }
+    }
+
+    /// The eight corners (model coordinates) of the box grown on every side by `margin`
+    /// times its size along that axis.
+    pub fn corners(&self, margin: f32) -> [Vec3; 8] {
+        let (lo, hi, axes) = (self.lo, self.hi, self.axes);
+        let half = (hi - lo) / 2.0 * (1.0 + 2.0 * margin);
+        let mid = (lo + hi) / 2.0;
+        box_corners(
+            axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z,
+            axes,
+            half,
+        )
+    }
+}
+
 impl Framing {
     /// The model-axes box from `min` to `max`, grown by `margin` (mm) on every side: the
     /// whole arm, for `framing: arm`.
@@ -99,25 +150,13 @@ impl Framing {
     /// every side by `margin` times its size along that axis: for `framing: hand`, a box
     /// that follows the hand rather than the model's axes, so the hand fills the frame.
     pub fn hand_box(points: impl IntoIterator<Item = Vec3>, margin: f32, hand: HandFrame) -> Self {
-        let axes = [hand.long, hand.dorsal, hand.radial];
-        let (lo, hi) = bounds(
-            points
-                .into_iter()
-                .map(|p| Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p))),
-        );
-        let (lo, hi) = if lo.x > hi.x {
-            (Vec3::ZERO, Vec3::ONE)
-        } else {
-            (lo, hi)
-        };
-        let half = (hi - lo) / 2.0 * (1.0 + 2.0 * margin);
-        let mid = (lo + hi) / 2.0;
+        Self::from_hand_box(HandBox::around(points, &hand), margin, hand)
+    }
+
+    /// The framing of `hand_box` grown on every side by `margin` times its size.
+    pub fn from_hand_box(hand_box: HandBox, margin: f32, hand: HandFrame) -> Self {
         Self {
-            corners: box_corners(
-                axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z,
-                axes,
-                half,
-            ),
+            corners: hand_box.corners(margin),
             hand,
             fov_deg: HAND_FOV_DEG,
         }

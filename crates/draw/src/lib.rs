@@ -12,10 +12,11 @@ pub mod camera;
 pub mod colormap;
 pub mod crop;
 pub mod floor;
+pub mod follow;
 pub mod geometry;
 pub mod settings;
 pub mod tube_occlusion;
 
-pub use camera::{Camera, CameraTrack, Framing, Preset};
+pub use camera::{Camera, CameraTrack, Framing, HandBox, Preset};
 pub use geometry::HandGeometry;
 pub use settings::{Background, DEFAULT_SKIN_COLOR, RenderSettings, SKIN_OPACITY, SkinMode};

@@ -18,9 +18,11 @@ mod skin_buffers;
 // What it draws comes from the CPU side, `hand-draw`, re-exported whole.
 pub use gpu::{AdapterSummary, BackendChoice, Gpu, RenderError, list_adapters};
 pub use hand_draw::{
-    Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, HandGeometry, Preset,
+    Background, Camera, CameraTrack, DEFAULT_SKIN_COLOR, Framing, HandBox, HandGeometry, Preset,
     RenderSettings, SKIN_OPACITY, SkinMode,
 };
-pub use hand_draw::{ao, belly, camera, colormap, crop, floor, geometry, settings, tube_occlusion};
+pub use hand_draw::{
+    ao, belly, camera, colormap, crop, floor, follow, geometry, settings, tube_occlusion,
+};
 pub use renderer::Renderer;
 pub use skin_buffers::MAX_SKIN_BODIES;

@@ -96,6 +96,9 @@ pub enum FramingChoice {
     Hand,
     /// The whole model at rest, forearm included.
     Arm,
+    /// A camera that moves with the hand, so that every frame's hand is centred and fills
+    /// the frame (`hand_draw::follow`).
+    Follow,
 }
 
 /// A camera before the model's framing is known.
@@ -135,7 +138,7 @@ macro_rules! with_render_keys {
             background: String,
             /// `camera: ...`
             camera: $crate::scene_render::CameraEntry,
-            /// `framing: hand | arm`
+            /// `framing: hand | follow | arm`
             framing: String,
             /// `muscle_color: activation | force | length | anatomy`
             muscle_color: String,
@@ -221,9 +224,14 @@ impl RenderEntries {
             &self.framing,
             "framing",
             FramingChoice::Hand,
-            &[("hand", FramingChoice::Hand), ("arm", FramingChoice::Arm)],
+            &[
+                ("hand", FramingChoice::Hand),
+                ("follow", FramingChoice::Follow),
+                ("arm", FramingChoice::Arm),
+            ],
             "framing",
-            "`hand` (the hand and wrist, the default) or `arm` (the whole model)",
+            "`hand` (the hand and wrist over the whole clip, the default), `follow` (a camera \
+             that moves with the hand and keeps it filling the frame) or `arm` (the whole model)",
             err,
         )?;
         let muscle_color = keyword(

@@ -1,13 +1,19 @@
-//! The skeleton both exports write: a joint per rigid body at its pivot.
+//! The skeleton both exports write: a joint per rigid body at its pivot, in the export frame.
 
 use glam::{Quat, Vec3};
+use hand_model::frame::MissingJoint;
 use hand_model::pose::RigidTransform;
 use hand_model::{BodyId, Model};
 
-/// The model's bodies as a skeleton of joints: each body's pivot (its first joint's centre;
-/// the origin for the fixed root) and parent.
+use super::ExportFrame;
+
+/// The model's bodies as a skeleton of joints in the [`ExportFrame`]: each body's pivot (its
+/// first joint's centre; the wrist centre, the export frame's origin, for the fixed root) and
+/// parent.
 pub struct Skeleton {
-    /// Pivot per body (mm).
+    /// The frame the pivots and motions are given in.
+    pub frame: ExportFrame,
+    /// Pivot per body (mm, export frame).
     pub pivots: Vec<Vec3>,
     /// Parent per body.
     pub parents: Vec<Option<usize>>,
@@ -16,13 +22,19 @@ pub struct Skeleton {
 }
 
 impl Skeleton {
-    /// The skeleton of `model`.
-    pub fn of(model: &Model) -> Self {
-        Self {
+    /// The skeleton of `model`, or an error naming the joint its export frame needs.
+    pub fn of(model: &Model) -> Result<Self, MissingJoint> {
+        let frame = ExportFrame::of(model)?;
+        Ok(Self {
+            frame,
             pivots: model
                 .bodies
                 .iter()
-                .map(|b| b.joints.first().map_or(Vec3::ZERO, |j| j.position))
+                .map(|b| {
+                    b.joints
+                        .first()
+                        .map_or(Vec3::ZERO, |j| frame.point(j.position))
+                })
                 .collect(),
             parents: model
                 .bodies
@@ -30,7 +42,7 @@ impl Skeleton {
                 .map(|b| b.parent.map(BodyId::index))
                 .collect(),
             names: model.bodies.iter().map(|b| b.name.clone()).collect(),
-        }
+        })
     }
 
     /// Body `b`'s rest offset from its parent's pivot (from the origin for a root), mm.
@@ -39,15 +51,17 @@ impl Skeleton {
     }
 
     /// Body `b`'s transform relative to its parent's, for bodies at `bodies` (motion from
-    /// rest): the rotation, and the translation of its pivot in the parent's frame (mm).
+    /// rest, model coordinates): the rotation, and the translation of its pivot in the
+    /// parent's frame (mm), both in the export frame.
     pub fn local(&self, bodies: &[RigidTransform], b: usize) -> (Quat, Vec3) {
-        let origin = |i: usize| bodies[i].apply(self.pivots[i]);
+        let motion = |i: usize| self.frame.motion(&bodies[i]);
+        let origin = |i: usize| motion(i).apply(self.pivots[i]);
         match self.parents[b] {
-            None => (bodies[b].rotation, origin(b)),
+            None => (motion(b).rotation, origin(b)),
             Some(p) => {
-                let inverse = bodies[p].rotation.inverse();
+                let inverse = motion(p).rotation.inverse();
                 (
-                    (inverse * bodies[b].rotation).normalize(),
+                    (inverse * motion(b).rotation).normalize(),
                     inverse * (origin(b) - origin(p)),
                 )
             }

@@ -7,7 +7,7 @@ use anyhow::Result;
 use hand_model::Model;
 use hand_sim::PoseSnapshot;
 
-use crate::output::file::OutputFile;
+use crate::file::OutputFile;
 
 /// A telemetry CSV being written.
 pub struct Telemetry {

@@ -8,8 +8,8 @@ use anyhow::{Context, Result, anyhow};
 use hand_model::Model;
 use plotters::prelude::*;
 
-use crate::products::export::Recording;
-use crate::products::font::FAMILY;
+use crate::export::Recording;
+use crate::font::FAMILY;
 
 /// A plot's size (pixels).
 const SIZE: (u32, u32) = (1600, 900);
@@ -29,13 +29,13 @@ pub const PLOT_NAMES: [&str; 3] = ["joint_angles.png", "muscle_lengths.png", "ac
 
 /// Writes the three plots of `recording` into `dir/plots/`.
 pub fn write(dir: &Path, model: &Model, recording: &Recording) -> Result<()> {
-    crate::products::font::register()?;
+    crate::font::register()?;
     let out = dir.join(PLOTS_DIR);
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let frames = &recording.frames;
     let mut angles = Vec::new();
     for (j, (_, joint)) in model.joints().enumerate() {
-        let series = |f: &dyn Fn(&crate::products::export::RecordedFrame) -> Option<f32>| {
+        let series = |f: &dyn Fn(&crate::export::RecordedFrame) -> Option<f32>| {
             frames
                 .iter()
                 .filter_map(|r| {
@@ -60,7 +60,7 @@ pub fn write(dir: &Path, model: &Model, recording: &Recording) -> Result<()> {
             });
         }
     }
-    let muscles = |value: &dyn Fn(&crate::products::export::RecordedFrame, usize) -> f32| {
+    let muscles = |value: &dyn Fn(&crate::export::RecordedFrame, usize) -> f32| {
         model
             .muscles
             .iter()
@@ -151,5 +151,5 @@ fn plot(path: &Path, title: &str, y_label: &str, lines: &[Line]) -> Result<()> {
             .map_err(|e| draw(&e))?;
         root.present().map_err(|e| draw(&e))?;
     }
-    crate::output::frame_writer::write_rgb_png(path, &pixels, SIZE.0, SIZE.1)
+    crate::frame_writer::write_rgb_png(path, &pixels, SIZE.0, SIZE.1)
 }

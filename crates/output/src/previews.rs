@@ -9,8 +9,8 @@ use image::imageops::FilterType;
 use image::{Delay, Frame};
 use plotters::prelude::*;
 
-use crate::output::file::OutputFile;
-use crate::products::font::FAMILY;
+use crate::file::OutputFile;
+use crate::font::FAMILY;
 
 /// The contact sheet's file name beside the frames.
 pub const CONTACT_SHEET_NAME: &str = "contact_sheet.png";
@@ -38,13 +38,13 @@ pub type FrameFiles = Vec<(usize, PathBuf)>;
 /// Writes `dir/contact_sheet.png`: every Nth of `frames` (N chosen to keep at most
 /// [`SHEET_MAX_FRAMES`]), each labelled with its frame number and time at `fps`.
 pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
-    crate::products::font::register()?;
+    crate::font::register()?;
     let step = frames.len().div_ceil(SHEET_MAX_FRAMES).max(1);
     let picked: Vec<&(usize, PathBuf)> = frames.iter().step_by(step).collect();
     let Some((_, first)) = picked.first() else {
         bail!("no frames to put on a contact sheet");
     };
-    let probe = crate::output::png_file::read(first)?;
+    let probe = crate::png_file::read(first)?;
     let thumb_h =
         (THUMB_WIDTH as f32 * probe.height() as f32 / probe.width() as f32).round() as u32;
     let columns = SHEET_COLUMNS.min(picked.len()) as u32;
@@ -53,7 +53,7 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
     let mut rgb = vec![0x1eu8; (w * h * 3) as usize];
     for (k, (index, path)) in picked.iter().enumerate() {
         let thumb = image::imageops::resize(
-            &crate::output::png_file::read(path)?,
+            &crate::png_file::read(path)?,
             THUMB_WIDTH,
             thumb_h,
             FilterType::Triangle,
@@ -77,11 +77,12 @@ pub fn contact_sheet(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
         root.present()
             .map_err(|e| anyhow!("labelling the contact sheet: {e}"))?;
     }
-    crate::output::frame_writer::write_rgb_png(&dir.join(CONTACT_SHEET_NAME), &rgb, w, h)
+    crate::frame_writer::write_rgb_png(&dir.join(CONTACT_SHEET_NAME), &rgb, w, h)
 }
 
 /// Writes `dir/preview.gif`: every one of `frames`, scaled to at most [`GIF_MAX_WIDTH`]
-/// wide, looping, each shown for 1/fps (GIF keeps hundredths of a second).
+/// wide, looping, each shown for about 1/fps ([`gif_delays_cs`]: GIF keeps hundredths of a
+/// second, so the delays alternate to keep the clip's duration).
 pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
     let mut file = OutputFile::create_in_output_dir(&dir.join(GIF_NAME))?;
     let writing = file.writing().to_path_buf();
@@ -90,9 +91,10 @@ pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
         encoder
             .set_repeat(image::codecs::gif::Repeat::Infinite)
             .with_context(|| format!("cannot write {}", writing.display()))?;
-        let delay = Delay::from_numer_denom_ms(1000, (fps.round() as u32).max(1));
-        for (_, path) in frames {
-            let mut img = crate::output::png_file::read(path)?;
+        let delays = gif_delays_cs(frames.len(), fps);
+        for ((_, path), centiseconds) in frames.iter().zip(delays) {
+            let delay = Delay::from_numer_denom_ms(centiseconds * 10, 1);
+            let mut img = crate::png_file::read(path)?;
             if img.width() > GIF_MAX_WIDTH {
                 let h = (GIF_MAX_WIDTH as f32 * img.height() as f32 / img.width() as f32).round()
                     as u32;
@@ -104,6 +106,15 @@ pub fn gif(dir: &Path, frames: &FrameFiles, fps: f64) -> Result<()> {
         }
     }
     file.commit()
+}
+
+/// Each of `count` frames' delay at `fps`, in the hundredths of a second GIF keeps: frame `k`
+/// lasts from `k / fps` to `(k + 1) / fps`, both rounded to a centisecond, so the delays
+/// alternate (4 and 5 at 24 fps) and add up to the clip's `count / fps` to a centisecond. A
+/// frame shorter than a centisecond gets none (fps over 100: players show it at the next).
+pub fn gif_delays_cs(count: usize, fps: f64) -> Vec<u32> {
+    let at = |k: usize| (k as f64 * 100.0 / fps).round() as u32;
+    (0..count).map(|k| at(k + 1) - at(k)).collect()
 }
 
 /// Fails, before any work, unless `ffmpeg` runs.
@@ -121,7 +132,7 @@ pub fn check_ffmpeg() -> Result<()> {
 /// be there.
 pub fn mp4(dir: &Path, printf_pattern: &str, fps: f64) -> Result<()> {
     let target = dir.join(MP4_NAME);
-    let partial = crate::output::file::partial_name(&target);
+    let partial = crate::file::partial_name(&target);
     let out = Command::new("ffmpeg")
         .args(["-y", "-loglevel", "error", "-framerate"])
         .arg(format!("{fps}"))
@@ -149,4 +160,27 @@ pub fn mp4(dir: &Path, printf_pattern: &str, fps: f64) -> Result<()> {
         );
     }
     std::fs::rename(&partial, &target).with_context(|| format!("cannot write {}", target.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gif_delays_add_up_to_the_clip_duration() {
+        // 73 frames at 24 fps last 3.04 s; 31 at 30 fps, 1.03 s; 49 at 24, 2.04 s.
+        for (count, fps, total) in [(73, 24.0, 304), (31, 30.0, 103), (49, 24.0, 204)] {
+            let delays = gif_delays_cs(count, fps);
+            assert_eq!(delays.len(), count);
+            assert_eq!(
+                delays.iter().sum::<u32>(),
+                total,
+                "{count} frames at {fps} fps"
+            );
+            let (lo, hi) = ((100.0 / fps).floor() as u32, (100.0 / fps).ceil() as u32);
+            assert!(delays.iter().all(|d| (lo..=hi).contains(d)), "{delays:?}");
+        }
+        assert_eq!(gif_delays_cs(4, 25.0), [4, 4, 4, 4]);
+        assert_eq!(gif_delays_cs(6, 24.0), [4, 4, 5, 4, 4, 4]);
+    }
 }

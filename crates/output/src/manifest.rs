@@ -10,7 +10,8 @@ use hand_model::diagnostic::{OpenRegularError, open_regular, read_capped};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::output::file::OutputFile;
+use crate::file::OutputFile;
+use crate::frame_pattern::FramePattern;
 
 /// The manifest's file name.
 pub const MANIFEST_NAME: &str = "manifest.json";
@@ -37,7 +38,8 @@ pub struct ClipIdentity {
     pub msaa: u32,
     /// Frames per second.
     pub fps: f64,
-    /// The frame file names' pattern (printf form).
+    /// The frame file names' pattern as the run was given it (`frame_####.png` by default;
+    /// `#` and `%0Nd` spellings of one pattern are the same clip).
     pub pattern: String,
 }
 
@@ -176,7 +178,9 @@ impl ClipIdentity {
         );
         field("msaa", self.msaa.to_string(), other.msaa.to_string());
         field("fps", self.fps.to_string(), other.fps.to_string());
-        field("pattern", self.pattern.clone(), other.pattern.clone());
+        if FramePattern::normalised(&self.pattern) != FramePattern::normalised(&other.pattern) {
+            field("pattern", self.pattern.clone(), other.pattern.clone());
+        }
         if differ.is_empty() {
             return Ok(());
         }
@@ -198,6 +202,24 @@ fn short(hash: &str) -> String {
 /// The error for a `manifest.json` at `path` that is not one of ours, saying `why`.
 fn not_ours(path: &Path, why: String) -> anyhow::Error {
     anyhow!("{} is not a hand-render manifest: {why}", path.display())
+}
+
+/// Reads `bytes` as a `manifest.json` and checks it against a clip's identity, its own and
+/// another's, as a resumed render does: what the fuzzers and property tests drive, since a
+/// manifest is read from a user's disk and must give a manifest or an error, never a panic.
+pub fn read_and_check(bytes: &[u8]) -> Result<()> {
+    let path = Path::new(MANIFEST_NAME);
+    let manifest = Manifest::parse(path, bytes)?;
+    manifest
+        .identity
+        .check_same_clip(&manifest.identity.clone(), Path::new("."))?;
+    let mut other = manifest.identity.clone();
+    other.program.push('x');
+    other.scene_sha256.push('x');
+    manifest
+        .identity
+        .check_same_clip(&other, Path::new("."))
+        .map(drop)
 }
 
 #[cfg(test)]
@@ -223,6 +245,20 @@ mod tests {
         assert_eq!(
             sha256_hex(b"abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    #[test]
+    fn two_spellings_of_one_pattern_are_one_clip() {
+        let a = identity();
+        let mut b = a.clone();
+        b.pattern = "frame_####.png".into();
+        assert!(a.check_same_clip(&b, Path::new("out")).is_ok());
+        b.pattern = "frame_###.png".into();
+        let e = a.check_same_clip(&b, Path::new("out")).unwrap_err();
+        assert!(
+            e.to_string().contains("pattern (frame_###.png there"),
+            "{e}"
         );
     }
 

@@ -1,5 +1,8 @@
 //! `--bvh clip.bvh`: the clip's joint motion as a BVH skeleton (Biovision hierarchy), for
-//! tools that want one: a joint per rigid body at its pivot (offsets in mm), three rotation
+//! tools that want one: a joint per rigid body at its pivot, in the
+//! [`ExportFrame`](super::ExportFrame) (the root, the fixed forearm, at the wrist centre,
+//! the origin; +Y along the hand, the palm facing +Z) with offsets and the root's position in
+//! metres (Blender imports them at their size with its default scale of 1); three rotation
 //! channels each (Z, X, Y in degrees, applied in that order), six on the root, one frame per
 //! simulated frame.
 
@@ -11,15 +14,18 @@ use glam::EulerRot;
 use hand_model::Model;
 
 use super::{Recording, Skeleton};
-use crate::output::file::OutputFile;
+use crate::file::OutputFile;
 
 /// A leaf body's end site lies this fraction of its own offset beyond its pivot: the fingertip
 /// estimate the model tools use for a distal phalanx (0.8 of the intermediate phalanx).
 const END_SITE_FRACTION: f32 = 0.8;
 
+/// Metres per millimetre: offsets and positions are written in metres.
+const M_PER_MM: f32 = 0.001;
+
 /// Writes `recording` of `model` to `path` as BVH.
 pub fn write(path: &Path, model: &Model, recording: &Recording) -> Result<()> {
-    let skeleton = Skeleton::of(model);
+    let skeleton = Skeleton::of(model).context("cannot export BVH")?;
     let mut text = String::from("HIERARCHY\n");
     let mut order = Vec::new();
     for root in skeleton.roots() {
@@ -32,12 +38,12 @@ pub fn write(path: &Path, model: &Model, recording: &Recording) -> Result<()> {
         for &b in &order {
             let (rotation, translation) = skeleton.local(&frame.bodies, b);
             if skeleton.parents[b].is_none() {
-                values.extend(translation.to_array());
+                values.extend((translation * M_PER_MM).to_array());
             }
             let (z, x, y) = rotation.to_euler(EulerRot::ZXY);
             values.extend([z, x, y].map(f32::to_degrees));
         }
-        let line: Vec<String> = values.iter().map(|v| format!("{v:.5}")).collect();
+        let line: Vec<String> = values.iter().map(|v| format!("{v:.6}")).collect();
         let _ = writeln!(text, "{}", line.join(" "));
     }
     let mut file = OutputFile::create(path)?;
@@ -56,12 +62,12 @@ fn hierarchy(
 ) {
     let indent = "  ".repeat(depth);
     let name = skeleton.names[b].replace('.', "_");
-    let offset = skeleton.offset(b);
+    let offset = skeleton.offset(b) * M_PER_MM;
     if skeleton.parents[b].is_none() {
         let _ = writeln!(text, "{indent}ROOT {name}\n{indent}{{");
         let _ = writeln!(
             text,
-            "{indent}  OFFSET {:.4} {:.4} {:.4}",
+            "{indent}  OFFSET {:.6} {:.6} {:.6}",
             offset.x, offset.y, offset.z
         );
         let _ = writeln!(
@@ -72,7 +78,7 @@ fn hierarchy(
         let _ = writeln!(text, "{indent}JOINT {name}\n{indent}{{");
         let _ = writeln!(
             text,
-            "{indent}  OFFSET {:.4} {:.4} {:.4}",
+            "{indent}  OFFSET {:.6} {:.6} {:.6}",
             offset.x, offset.y, offset.z
         );
         let _ = writeln!(text, "{indent}  CHANNELS 3 Zrotation Xrotation Yrotation");
@@ -86,7 +92,7 @@ fn hierarchy(
         let end = offset * END_SITE_FRACTION;
         let _ = writeln!(
             text,
-            "{indent}  End Site\n{indent}  {{\n{indent}    OFFSET {:.4} {:.4} {:.4}\n{indent}  }}",
+            "{indent}  End Site\n{indent}  {{\n{indent}    OFFSET {:.6} {:.6} {:.6}\n{indent}  }}",
             end.x, end.y, end.z
         );
     }

@@ -3,15 +3,26 @@
 
 use hand_model::diagnostic::quote;
 
-use crate::output::file::PARTIAL_SUFFIX;
+use crate::file::PARTIAL_SUFFIX;
 
-/// A frame file name: a prefix, the frame number padded to a width, a suffix.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// A frame file name: a prefix, the frame number padded to a width, a suffix. Two patterns
+/// are equal when they name the same files (`f_##.png` and `f_%02d.png` are).
+#[derive(Clone, Debug)]
 pub struct FramePattern {
     prefix: String,
     width: usize,
     suffix: String,
+    /// The pattern as the user wrote it.
+    written: String,
 }
+
+impl PartialEq for FramePattern {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.prefix, self.width, &self.suffix) == (&other.prefix, other.width, &other.suffix)
+    }
+}
+
+impl Eq for FramePattern {}
 
 /// The longest file name most file systems hold (bytes; Linux's `NAME_MAX`).
 const MAX_FILE_NAME_BYTES: usize = 255;
@@ -94,6 +105,7 @@ impl FramePattern {
             prefix: prefix.to_owned(),
             width,
             suffix: suffix.to_owned(),
+            written: text.to_owned(),
         })
     }
 
@@ -117,6 +129,18 @@ impl FramePattern {
     /// The pattern as ffmpeg's image reader writes it (`frame_%04d.png`).
     pub fn printf(&self) -> String {
         format!("{}%0{}d{}", self.prefix, self.width, self.suffix)
+    }
+
+    /// The pattern as the user wrote it (`frame_####.png` by default), which the manifest
+    /// records.
+    pub fn as_written(&self) -> &str {
+        &self.written
+    }
+
+    /// `text` in the printf form when it is a pattern, else as it is: how two manifests'
+    /// patterns are compared.
+    pub fn normalised(text: &str) -> String {
+        Self::parse(text).map_or_else(|_| text.to_owned(), |p| p.printf())
     }
 }
 

@@ -3,11 +3,11 @@
 //! background.
 
 use anyhow::{Result, anyhow};
-use hand_render_gpu::colormap::{diverging, sequential};
-use hand_render_gpu::settings::linear_to_srgb;
+use hand_draw::colormap::{diverging, sequential};
+use hand_draw::settings::linear_to_srgb;
 use plotters::prelude::*;
 
-use crate::products::font::FAMILY;
+use crate::font::FAMILY;
 use hand_scene::muscle_color::{MuscleColor, STRAIN_AT_FULL_COLOUR};
 
 /// The panel's width as a fraction of the frame's, and its bounds (pixels).
@@ -35,7 +35,7 @@ fn to_srgb(c: [f32; 3]) -> [u8; 3] {
 impl Legend {
     /// The legend of `mode` for frames `width` pixels wide.
     pub fn new(mode: MuscleColor, width: u32) -> Result<Self> {
-        crate::products::font::register()?;
+        crate::font::register()?;
         let w = ((width as f32 * WIDTH_FRACTION) as u32).clamp(WIDTH_RANGE.0, WIDTH_RANGE.1);
         let h = (w as f32 * HEIGHT_PER_WIDTH) as u32;
         let (title, low, high, map): (&str, String, String, ColourMap) = match mode {

@@ -8,7 +8,7 @@ use anyhow::{Result, anyhow};
 /// The family name plots and labels ask for.
 pub const FAMILY: &str = "sans-serif";
 
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the typeface (once; later calls return the first outcome).
 pub fn register() -> Result<()> {

@@ -9,8 +9,8 @@ use anyhow::{Context, Result, anyhow};
 use image::ImageEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 
-use crate::output::file::OutputFile;
-use crate::output::manifest::sha256_hex;
+use crate::file::OutputFile;
+use crate::manifest::sha256_hex;
 
 /// One frame to write: RGBA8 rows, top first.
 struct Job {
