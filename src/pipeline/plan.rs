@@ -5,8 +5,10 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
-use hand_model::{BodyId, Mesh, Model, Skin};
-use hand_render_gpu::{Framing, HandBox, SkinMode};
+use hand_model::{BodyId, Bone, Mesh, Model, Skin};
+use hand_render_gpu::camera::HAND_FOV_DEG;
+use hand_render_gpu::follow::{ViewBox, follow};
+use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, SkinMode};
 use hand_sim::{ControlParams, HandSim, SimParams};
 
 use crate::pipeline::signals::StopRequest;
@@ -19,7 +21,12 @@ const FRAMING_MARGIN: f32 = 40.0;
 
 /// Room around the clip's hand box, as a fraction of its size along each axis, each side,
 /// for `framing: hand`: enough that no fingertip touches the frame's edge.
-pub const HAND_MARGIN: f32 = 0.015;
+const HAND_MARGIN: f32 = 0.015;
+
+/// Room around each frame's hand, as a fraction of its size in the picture, each side, for
+/// `framing: follow`: a tenth, so a hand centred in the frame fills about 83 % of its width
+/// or height, and a finger moving out of step with the smoothed camera stays in.
+const FOLLOW_MARGIN: f32 = 0.1;
 
 /// A run that has passed every check that needs no adapter.
 pub struct RunPlan<'a> {
@@ -61,43 +68,65 @@ impl<'a> RunPlan<'a> {
         })
     }
 
-    /// The box the preset cameras frame. `arm`: the rest pose's bounds of the whole model
-    /// plus room to move (`rest_bounds`). `hand`: a box along the hand's axes around every
-    /// pose the clip takes (the scene simulated once ahead, so the camera does not pump),
-    /// the forearm left to the frame's edge. `follow`: the same box, and with it the hand's
-    /// box in each frame, which the camera follows.
-    pub fn framing(
+    /// Where the camera stands in each frame. `arm`: the preset cameras frame the rest
+    /// pose's bounds of the whole model plus room to move (`rest_bounds`). `hand`: a box
+    /// along the hand's axes around every pose the clip takes (the scene simulated once
+    /// ahead, so the camera does not pump), the forearm left to the frame's edge. `follow`:
+    /// in the same pass, the hand's extent in each frame as the preset camera of its time
+    /// sees it, which the camera follows (`hand_draw::follow`).
+    pub fn shot(
         &self,
         choice: FramingChoice,
         rest_bounds: (Vec3, Vec3),
         stop: Option<&StopRequest>,
-    ) -> Result<ClipFraming> {
+    ) -> Result<Shot> {
+        let render = &self.scene.render;
         let (min, max) = rest_bounds;
+        let arm = Framing::model_box(min, max, FRAMING_MARGIN, self.hand);
         if choice == FramingChoice::Arm {
-            return Ok(ClipFraming {
-                framing: Framing::model_box(min, max, FRAMING_MARGIN, self.hand),
-                per_frame: None,
-            });
+            return Ok(Shot::Track(render.camera_track(&arm)));
         }
-        let boxes = self.clip_hand_boxes(stop)?;
+        // The preset cameras' directions, which do not depend on what they frame, at the
+        // hand's field of view.
+        let aim = (choice == FramingChoice::Follow).then(|| {
+            render.camera_track(&Framing {
+                fov_deg: HAND_FOV_DEG,
+                ..arm
+            })
+        });
+        let pass = self.clip_pass(aim.as_ref(), stop)?;
         let wrist = HandBox::around([self.hand.centre], &self.hand);
-        let clip = boxes.iter().fold(wrist, |all, b| all.union(b));
-        Ok(ClipFraming {
-            framing: Framing::from_hand_box(clip, HAND_MARGIN, self.hand),
-            per_frame: (choice == FramingChoice::Follow).then_some(boxes),
+        let clip = pass.hand.iter().fold(wrist, |all, b| all.union(b));
+        let track = render.camera_track(&Framing::from_hand_box(clip, HAND_MARGIN, self.hand));
+        Ok(match aim {
+            None => Shot::Track(track),
+            Some(aim) => {
+                let s = &render.settings;
+                Shot::Follow(follow(
+                    &aim,
+                    &pass.views,
+                    FOLLOW_MARGIN,
+                    self.scene.options.fps as f32,
+                    s.width as f32 / s.height as f32,
+                ))
+            }
         })
     }
 
-    /// The box around every hand bone's rest box, moved with its body, and the wrist centre,
-    /// in every frame of the clip: the hand's envelope frame by frame. A fault ends the pass
-    /// early (the run itself reports it).
-    fn clip_hand_boxes(&self, stop: Option<&StopRequest>) -> Result<Vec<HandBox>> {
+    /// Simulates the clip once ahead: every frame's box (along the hand's axes) around every
+    /// hand bone's rest box moved with its body and the wrist centre, and with `aim`, the
+    /// extent of the bones' outline points and the wrist centre in the axes of `aim`'s camera
+    /// at that frame's time. A fault ends the pass early (the run itself reports it).
+    fn clip_pass(&self, aim: Option<&CameraTrack>, stop: Option<&StopRequest>) -> Result<ClipPass> {
         let model = self.model;
-        let boxes: Vec<(BodyId, [Vec3; 8])> = model
+        let moving: Vec<(&Bone, &Mesh)> = model
             .bones
             .iter()
             .zip(&self.meshes)
             .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
+            .collect();
+        let boxes: Vec<(BodyId, [Vec3; 8])> = moving
+            .iter()
             .map(|(bone, mesh)| {
                 let (lo, hi) = bounds(mesh.positions.iter().copied());
                 let corners = std::array::from_fn(|i| {
@@ -110,8 +139,19 @@ impl<'a> RunPlan<'a> {
                 (bone.body, corners)
             })
             .collect();
+        let outlines: Vec<(BodyId, Vec<Vec3>)> = match aim {
+            Some(_) => moving
+                .iter()
+                .map(|(bone, mesh)| (bone.body, outline_points(mesh)))
+                .collect(),
+            None => Vec::new(),
+        };
         let mut sim = build_sim(self.scene, model, &self.meshes)?;
-        let mut frames = Vec::with_capacity(self.frames);
+        let mut pass = ClipPass {
+            hand: Vec::with_capacity(self.frames),
+            views: Vec::new(),
+        };
+        let fps = self.scene.options.fps as f32;
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
@@ -121,25 +161,81 @@ impl<'a> RunPlan<'a> {
                 break;
             }
             let bodies = sim.snapshot().bodies;
-            let points = boxes
-                .iter()
-                .flat_map(|(body, corners)| corners.iter().map(|c| bodies[body.index()].apply(*c)));
-            frames.push(HandBox::around(
-                points.chain([self.hand.centre]),
+            let moved = |body: BodyId, points: &[Vec3]| {
+                let motion = bodies[body.index()];
+                points
+                    .iter()
+                    .map(move |p| motion.apply(*p))
+                    .collect::<Vec<_>>()
+            };
+            let corners = boxes.iter().flat_map(|(b, c)| moved(*b, c));
+            pass.hand.push(HandBox::around(
+                corners.chain([self.hand.centre]),
                 &self.hand,
             ));
+            if let Some(aim) = aim {
+                let outline = outlines.iter().flat_map(|(b, p)| moved(*b, p));
+                let camera = aim.at(frame as f32 / fps);
+                pass.views.push(
+                    ViewBox::around(outline.chain([self.hand.centre]), &camera)
+                        .expect("the wrist centre at least"),
+                );
+            }
         }
-        Ok(frames)
+        Ok(pass)
     }
 }
 
-/// What a clip's preset cameras frame, and for `framing: follow` the hand's box in each frame
-/// simulated ahead.
-pub struct ClipFraming {
-    /// The box the preset cameras frame.
-    pub framing: Framing,
-    /// The hand's box in each frame (for `follow`; a fault may end it early).
-    pub per_frame: Option<Vec<HandBox>>,
+/// What the pass ahead over the clip measured, frame by frame.
+struct ClipPass {
+    /// The hand's box along its own axes.
+    hand: Vec<HandBox>,
+    /// The hand's extent in the axes of the preset camera of the frame's time (`follow`).
+    views: Vec<ViewBox>,
+}
+
+/// Where the camera stands in each frame.
+pub enum Shot {
+    /// A track of keyframes (presets framing a fixed box, or explicit cameras).
+    Track(CameraTrack),
+    /// `framing: follow`: one camera per frame simulated ahead.
+    Follow(Vec<Camera>),
+}
+
+impl Shot {
+    /// The camera of `frame`, at `time`.
+    pub fn camera(&self, frame: usize, time: f32) -> Camera {
+        match self {
+            Shot::Track(track) => track.at(time),
+            // A fault in the pass ahead may have ended it before this frame.
+            Shot::Follow(cameras) => cameras[frame.min(cameras.len().saturating_sub(1))],
+        }
+    }
+}
+
+/// A bone mesh's outline, for fitting a camera to it: its vertices farthest along the three
+/// axes and the four diagonals each way (14 points; its convex hull's extremes along those
+/// directions).
+fn outline_points(mesh: &Mesh) -> Vec<Vec3> {
+    let directions = [
+        Vec3::X,
+        Vec3::Y,
+        Vec3::Z,
+        Vec3::new(1.0, 1.0, 1.0),
+        Vec3::new(1.0, 1.0, -1.0),
+        Vec3::new(1.0, -1.0, 1.0),
+        Vec3::new(-1.0, 1.0, 1.0),
+    ];
+    directions
+        .iter()
+        .flat_map(|&d| [d, -d])
+        .filter_map(|d| {
+            mesh.positions
+                .iter()
+                .copied()
+                .max_by(|a, b| a.dot(d).total_cmp(&b.dot(d)))
+        })
+        .collect()
 }
 
 /// The simulator of `scene`: at rest, driven by its timeline, tracking its poses if any.

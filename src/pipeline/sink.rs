@@ -7,13 +7,12 @@ use anyhow::{Context, Result, bail};
 use hand_model::InputError;
 use hand_model::diagnostic::InputErrorKind;
 use hand_render_gpu::colormap::TENDON_PALE;
-use hand_render_gpu::follow::follow;
-use hand_render_gpu::{Camera, CameraTrack, Gpu, HandGeometry, RenderError, Renderer};
+use hand_render_gpu::{Gpu, HandGeometry, RenderError, Renderer};
 use hand_sim::PoseSnapshot;
 
 use crate::pipeline::outputs::Outputs;
 use crate::pipeline::painter::MusclePainter;
-use crate::pipeline::plan::{HAND_MARGIN, RunPlan};
+use crate::pipeline::plan::{RunPlan, Shot};
 use crate::pipeline::printer::say;
 use crate::pipeline::signals::StopRequest;
 use hand_output::file::remove_stale_partials;
@@ -49,14 +48,6 @@ pub struct FrameSink {
     skipped: usize,
     /// How many were on disk but damaged or changed, and so drawn again.
     damaged: usize,
-}
-
-/// Where the camera is in each frame.
-enum Shot {
-    /// A track of keyframes (presets over the clip's hand box, or explicit cameras).
-    Track(CameraTrack),
-    /// `framing: follow`: one camera per frame.
-    Follow(Vec<Camera>),
 }
 
 impl FrameSink {
@@ -132,18 +123,7 @@ impl FrameSink {
                 ),
             );
         }
-        let clip = plan.framing(choice, geometry.rest_bounds(), stop)?;
-        let track = scene.render.camera_track(&clip.framing);
-        let cameras = match clip.per_frame {
-            Some(boxes) => Shot::Follow(follow(
-                &track,
-                &boxes,
-                HAND_MARGIN,
-                scene.options.fps as f32,
-                s.width as f32 / s.height as f32,
-            )),
-            None => Shot::Track(track),
-        };
+        let cameras = plan.shot(choice, geometry.rest_bounds(), stop)?;
         // Only the adapter knows its limits: a frame too large for it is the scene's
         // `resolution` error.
         let renderer =
@@ -202,11 +182,7 @@ impl FrameSink {
             }
             self.damaged += 1;
         }
-        let camera = match &self.cameras {
-            Shot::Track(track) => track.at(snapshot.time),
-            // A fault in the pass ahead may have ended it before this frame.
-            Shot::Follow(cameras) => cameras[frame.min(cameras.len().saturating_sub(1))],
-        };
+        let camera = self.cameras.camera(frame, snapshot.time);
         let colors = self.painter.colors(snapshot);
         let drawn = self
             .renderer

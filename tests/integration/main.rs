@@ -6,6 +6,7 @@ mod cli;
 mod compare;
 mod export;
 mod farm;
+mod framing;
 mod golden;
 mod parser_properties;
 mod poses;

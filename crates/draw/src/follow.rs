@@ -6,7 +6,7 @@
 
 use glam::Vec3;
 
-use crate::camera::{Camera, CameraTrack, HandBox};
+use crate::camera::{Camera, CameraTrack};
 
 /// How long the target's motion is smoothed over (s, the Gaussian's standard deviation): a
 /// fifth of a second, shorter than a gesture's stroke (a wave's half period is about 0.4 s),
@@ -22,27 +22,70 @@ pub const ZOOM_RATE_PER_S: f32 = 1.0;
 /// deviation): takes the corners off the rate limit's starts and stops.
 pub const ZOOM_SMOOTHING_S: f32 = 0.15;
 
+/// Where the hand lies in one frame, in the axes of that frame's preset camera: coordinates
+/// along its right, up and backwards (towards the eye) directions (mm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewBox {
+    /// The low corner.
+    pub lo: Vec3,
+    /// The high corner.
+    pub hi: Vec3,
+}
+
+/// A camera's right, up and backwards (from the target towards the eye) directions.
+pub fn view_axes(camera: &Camera) -> [Vec3; 3] {
+    let towards = (camera.eye - camera.target).normalize();
+    [towards.cross(camera.up), camera.up, towards]
+}
+
+impl ViewBox {
+    /// The box around `points` in the axes of `camera` (`None` without points).
+    pub fn around(points: impl IntoIterator<Item = Vec3>, camera: &Camera) -> Option<Self> {
+        let axes = view_axes(camera);
+        let mut points = points
+            .into_iter()
+            .map(|p| Vec3::new(axes[0].dot(p), axes[1].dot(p), axes[2].dot(p)));
+        let first = points.next()?;
+        let (lo, hi) = points.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        Some(Self { lo, hi })
+    }
+}
+
 /// The cameras of a clip whose frame `k` is at time `k / fps` and whose hand lies in
-/// `boxes[k]` (grown by `margin`, as [`HandBox::corners`]), for an image of `aspect`; each
-/// frame looks along `base`'s camera at its time.
+/// `boxes[k]` (in the axes of `base`'s camera at that time, grown on every side by `margin`
+/// times its size), for an image of `aspect`; each frame looks along `base`'s camera.
 pub fn follow(
     base: &CameraTrack,
-    boxes: &[HandBox],
+    boxes: &[ViewBox],
     margin: f32,
     fps: f32,
     aspect: f32,
 ) -> Vec<Camera> {
     let shots: Vec<Camera> = (0..boxes.len()).map(|k| base.at(k as f32 / fps)).collect();
-    let corners: Vec<[Vec3; 8]> = boxes.iter().map(|b| b.corners(margin)).collect();
-    let centres: Vec<Vec3> = corners
+    let grown: Vec<ViewBox> = boxes
         .iter()
-        .map(|c| c.iter().copied().sum::<Vec3>() / 8.0)
+        .map(|b| {
+            let pad = (b.hi - b.lo) * margin;
+            ViewBox {
+                lo: b.lo - pad,
+                hi: b.hi + pad,
+            }
+        })
+        .collect();
+    let centres: Vec<Vec3> = shots
+        .iter()
+        .zip(&grown)
+        .map(|(shot, b)| {
+            let axes = view_axes(shot);
+            let c = (b.lo + b.hi) / 2.0;
+            axes[0] * c.x + axes[1] * c.y + axes[2] * c.z
+        })
         .collect();
     let targets = gaussian(&centres, TARGET_SMOOTHING_S * fps);
     // The log of each frame's distance need, so that the zoom's limits are relative.
     let need: Vec<f32> = (0..boxes.len())
         .map(|k| {
-            fit_distance(&shots[k], targets[k], &corners[k], aspect)
+            fit_distance(&shots[k], targets[k], &grown[k], aspect)
                 .max(1.0)
                 .ln()
         })
@@ -54,7 +97,7 @@ pub fn follow(
         .zip(&targets)
         .zip(smoothed.iter().zip(&need))
         .map(|((shot, &target), (&zoom, &need))| {
-            let towards = (shot.eye - shot.target).normalize();
+            let towards = view_axes(shot)[2];
             Camera {
                 eye: target + towards * zoom.max(need).exp(),
                 target,
@@ -64,21 +107,19 @@ pub fn follow(
         .collect()
 }
 
-/// The least distance from `target` along `camera`'s line of sight at which every one of
-/// `corners` is in the picture.
-fn fit_distance(camera: &Camera, target: Vec3, corners: &[Vec3; 8], aspect: f32) -> f32 {
-    let towards = (camera.eye - camera.target).normalize();
-    let up = camera.up;
-    let right = towards.cross(up);
+/// The least distance from `target` along `camera`'s line of sight at which all of `view`
+/// (in the camera's axes) is in the picture.
+fn fit_distance(camera: &Camera, target: Vec3, view: &ViewBox, aspect: f32) -> f32 {
+    let [right, up, towards] = view_axes(camera);
+    let at = Vec3::new(right.dot(target), up.dot(target), towards.dot(target));
     let tan_v = (camera.fov_deg.to_radians() / 2.0).tan();
     let tan_h = tan_v * aspect;
-    corners.iter().fold(0.0f32, |distance, &corner| {
-        let corner = corner - target;
-        let depth = corner.dot(towards);
-        distance
-            .max(depth + corner.dot(right).abs() / tan_h)
-            .max(depth + corner.dot(up).abs() / tan_v)
-    })
+    let (lo, hi) = (view.lo - at, view.hi - at);
+    // The nearest face (largest depth towards the eye) bounds what must fit.
+    let depth = hi.z;
+    let across = lo.x.abs().max(hi.x.abs());
+    let high = lo.y.abs().max(hi.y.abs());
+    (depth + across / tan_h).max(depth + high / tan_v)
 }
 
 /// The least function over `values` that changes by at most `slope` per step: each value
@@ -176,22 +217,24 @@ mod tests {
     #[test]
     fn a_moving_hand_stays_centred_and_in_frame() {
         // A 100 mm box sliding 200 mm along the long axis over two seconds at 24 fps.
-        let boxes: Vec<HandBox> = (0..49)
-            .map(|k| {
-                let x = k as f32 * 200.0 / 48.0;
-                HandBox::around(
-                    [Vec3::new(x, -30.0, -40.0), Vec3::new(x + 100.0, 30.0, 40.0)],
-                    &hand(),
-                )
-            })
+        let points = |k: usize| {
+            let x = k as f32 * 200.0 / 48.0;
+            [Vec3::new(x, -30.0, -40.0), Vec3::new(x + 100.0, 30.0, 40.0)]
+        };
+        let framing = Framing::model_box(
+            Vec3::new(0.0, -30.0, -40.0),
+            Vec3::new(300.0, 30.0, 40.0),
+            0.0,
+            hand(),
+        );
+        let camera = framing.camera(Preset::Dorsal, 16.0 / 9.0);
+        let base = CameraTrack::new(vec![(0.0, camera)]);
+        let boxes: Vec<ViewBox> = (0..49)
+            .map(|k| ViewBox::around(points(k), &camera).unwrap())
             .collect();
-        let union = boxes.iter().fold(boxes[0], |a, b| a.union(b));
-        let framing = Framing::from_hand_box(union, 0.0, hand());
-        // The clip's hand: a box (long, dorsal, radial) = (x, z, y).
-        let base = CameraTrack::new(vec![(0.0, framing.camera(Preset::Dorsal, 16.0 / 9.0))]);
         let cameras = follow(&base, &boxes, 0.0, 24.0, 16.0 / 9.0);
         for (k, camera) in cameras.iter().enumerate() {
-            let centre = (boxes[k].lo + boxes[k].hi) / 2.0;
+            let centre = (points(k)[0] + points(k)[1]) / 2.0;
             // Dorsal: the long axis runs across the image, so the target follows x.
             assert!(
                 (camera.target.x - centre.x).abs() < 1e-2,
