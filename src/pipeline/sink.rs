@@ -1,9 +1,11 @@
 //! Where drawn frames go: the renderer, the camera track, the PNG writer and the clip's
 //! manifest.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use glam::Vec3;
 use hand_model::InputError;
 use hand_model::diagnostic::InputErrorKind;
 use hand_render_gpu::colormap::TENDON_PALE;
@@ -74,73 +76,18 @@ impl FrameSink {
             fps: scene.options.fps,
             pattern: outputs.pattern.as_written().to_owned(),
         };
-        // Frames already there belong to this clip, or a partial render must not mix them in.
-        let partial = outputs.frames.is_some() || outputs.skip_existing;
-        // A full render replaces the clip, so an unreadable manifest is only in the way of a
-        // partial one, which must know what is there.
-        let existing = match Manifest::read(dir) {
-            Ok(m) => m,
-            Err(_) if !partial => None,
-            Err(e) => return Err(e),
-        };
-        if outputs.skip_existing && existing.is_none() && has_frames(dir, &outputs.pattern) {
-            bail!(
-                "{} holds frames but no {} to show they are this clip's: render without \
-                 --skip-existing to replace them",
-                dir.display(),
-                hand_output::manifest::MANIFEST_NAME
-            );
-        }
-        let entries = match existing {
-            Some(m) if partial => {
-                identity.check_same_clip(&m.identity, dir)?;
-                m.frames
-            }
-            Some(m) if m.identity == identity => m.frames,
-            _ => Default::default(),
-        };
+        let entries = frames_already_there(dir, outputs, &identity)?;
         let mut geometry = HandGeometry::new(plan.model, plan.meshes.clone());
         if scene.render.muscle_color == MuscleColor::Anatomy {
             geometry = geometry.with_tendon_color(TENDON_PALE);
         }
-        // Explicit cameras need no framing, and so no pass ahead over the clip.
-        let choice = if scene.render.uses_presets() {
-            scene.render.framing
-        } else {
-            FramingChoice::Arm
-        };
         // The first line names what draws the clip.
         say(
             outputs,
             &format!("adapter: {} ({})", identity.adapter, identity.backend),
         );
-        if choice != FramingChoice::Arm {
-            say(
-                outputs,
-                &format!(
-                    "framing: simulating the {} frames ahead to fit the camera to the hand",
-                    plan.frames
-                ),
-            );
-        }
-        let cameras = plan.shot(choice, geometry.rest_bounds(), stop)?;
-        // Only the adapter knows its limits: a frame too large for it is the scene's
-        // `resolution` error.
-        let renderer =
-            Renderer::new(gpu, geometry, plan.skin.as_ref(), s).map_err(|e| match e {
-                too_large @ RenderError::FrameTooLarge { .. } if outputs.resolution_flag => {
-                    anyhow::anyhow!("--resolution {}x{}: {too_large}", s.width, s.height)
-                }
-                too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
-                    outputs.scene_path,
-                    scene.render.resolution_at,
-                    "resolution",
-                    too_large.to_string(),
-                )
-                .kind(InputErrorKind::Limit)
-                .into(),
-                other => anyhow::Error::from(other),
-            })?;
+        let cameras = shot(plan, outputs, geometry.rest_bounds(), stop)?;
+        let renderer = open_renderer(gpu, geometry, plan, outputs)?;
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the output directory {}", dir.display()))?;
         let pattern = outputs.pattern.clone();
@@ -278,6 +225,93 @@ impl FrameSink {
         }
         .write(&self.dir)
     }
+}
+
+/// The frames of this clip a manifest in `dir` lists. Frames already there belong to this
+/// clip, or a partial render (`--frames`, `--skip-existing`) must not mix them in; a full
+/// render replaces the clip, so an unreadable manifest is only in the way of a partial one,
+/// which must know what is there.
+fn frames_already_there(
+    dir: &Path,
+    outputs: &Outputs,
+    identity: &ClipIdentity,
+) -> Result<BTreeMap<usize, FrameEntry>> {
+    // Frames already there belong to this clip, or a partial render must not mix them in.
+    let partial = outputs.frames.is_some() || outputs.skip_existing;
+    // A full render replaces the clip, so an unreadable manifest is only in the way of a
+    // partial one, which must know what is there.
+    let existing = match Manifest::read(dir) {
+        Ok(m) => m,
+        Err(_) if !partial => None,
+        Err(e) => return Err(e),
+    };
+    if outputs.skip_existing && existing.is_none() && has_frames(dir, &outputs.pattern) {
+        bail!(
+            "{} holds frames but no {} to show they are this clip's: render without \
+                 --skip-existing to replace them",
+            dir.display(),
+            hand_output::manifest::MANIFEST_NAME
+        );
+    }
+    Ok(match existing {
+        Some(m) if partial => {
+            identity.check_same_clip(&m.identity, dir)?;
+            m.frames
+        }
+        Some(m) if m.identity == *identity => m.frames,
+        _ => Default::default(),
+    })
+}
+
+/// Where the camera stands in each frame, saying so when the clip is simulated ahead for it.
+fn shot(
+    plan: &RunPlan,
+    outputs: &Outputs,
+    rest_bounds: (Vec3, Vec3),
+    stop: Option<&StopRequest>,
+) -> Result<Shot> {
+    let scene = plan.scene;
+    // Explicit cameras need no framing, and so no pass ahead over the clip.
+    let choice = if scene.render.uses_presets() {
+        scene.render.framing
+    } else {
+        FramingChoice::Arm
+    };
+    if choice != FramingChoice::Arm {
+        say(
+            outputs,
+            &format!(
+                "framing: simulating the {} frames ahead to fit the camera to the hand",
+                plan.frames
+            ),
+        );
+    }
+    plan.shot(choice, rest_bounds, stop)
+}
+
+/// The renderer of the clip: only the adapter knows its limits, so a frame too large for it is
+/// the `--resolution` flag's error or the scene's `resolution` error.
+fn open_renderer(
+    gpu: Gpu,
+    geometry: HandGeometry,
+    plan: &RunPlan,
+    outputs: &Outputs,
+) -> Result<Renderer> {
+    let s = plan.scene.render.settings;
+    Renderer::new(gpu, geometry, plan.skin.as_ref(), s).map_err(|e| match e {
+        too_large @ RenderError::FrameTooLarge { .. } if outputs.resolution_flag => {
+            anyhow::anyhow!("--resolution {}x{}: {too_large}", s.width, s.height)
+        }
+        too_large @ RenderError::FrameTooLarge { .. } => InputError::new(
+            outputs.scene_path,
+            plan.scene.render.resolution_at,
+            "resolution",
+            too_large.to_string(),
+        )
+        .kind(InputErrorKind::Limit)
+        .into(),
+        other => anyhow::Error::from(other),
+    })
 }
 
 /// Whether `dir` holds any file named by `pattern`.

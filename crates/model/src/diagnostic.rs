@@ -273,12 +273,25 @@ fn explain(
     text: &str,
     pos: SourcePos,
 ) -> (InputErrorKind, String, String) {
+    use serde_saphyr::Error as E;
+    match e {
+        E::AliasError { error, .. } | E::WithSnippet { error, .. } => explain(error, text, pos),
+        _ => explain_value(e, text, pos).unwrap_or_else(|| explain_document(e)),
+    }
+}
+
+/// An error in what a field holds (missing, unknown, of the wrong kind, out of range), as
+/// (kind, field if known, message); `None` for an error in the document as a whole.
+fn explain_value(
+    e: &serde_saphyr::Error,
+    text: &str,
+    pos: SourcePos,
+) -> Option<(InputErrorKind, String, String)> {
     use InputErrorKind as K;
     use serde_saphyr::Error as E;
     let found = || quote(&token_at(text, pos));
     let none = String::new;
-    match e {
-        E::AliasError { error, .. } | E::WithSnippet { error, .. } => explain(error, text, pos),
+    Some(match e {
         E::SerdeMissingField { field, .. } => (
             K::MissingField,
             field.to_string(),
@@ -373,6 +386,17 @@ fn explain(
                 plain_expected(expected)
             ),
         ),
+        _ => return None,
+    })
+}
+
+/// An error in the document as a whole (its syntax, its encoding, its size), as (kind, no
+/// field, message).
+fn explain_document(e: &serde_saphyr::Error) -> (InputErrorKind, String, String) {
+    use InputErrorKind as K;
+    use serde_saphyr::Error as E;
+    let none = String::new;
+    match e {
         E::MultipleDocuments { .. } => (
             K::Syntax,
             none(),
