@@ -43,7 +43,7 @@ fn contact_sheet_gif_and_plots_are_written_and_deterministic() {
     assert_eq!(frames[0].buffer().dimensions(), (160, 90));
     for name in ["joint_angles", "muscle_lengths", "activations"] {
         let plot = image::open(a.join("plots").join(format!("{name}.png"))).unwrap();
-        assert_eq!((plot.width(), plot.height()), (1600, 900), "{name}");
+        assert_eq!((plot.width(), plot.height()), (1800, 1000), "{name}");
         // Not a blank page: many non-white pixels (lines, labels, legend).
         let inked = plot
             .to_rgb8()
