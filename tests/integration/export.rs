@@ -78,7 +78,9 @@ fn gltf_holds_the_hierarchy_and_reproduces_the_poses() {
     let (model, poses) = export(&dir);
     let (doc, buffers, _) = gltf::import(dir.path("clip.glb")).unwrap();
     let nodes: Vec<gltf::Node> = doc.nodes().collect();
-    assert_eq!(nodes.len(), model.bodies.len());
+    // A node per body, and the muscles' skinned mesh.
+    assert_eq!(nodes.len(), model.bodies.len() + 1);
+    assert_eq!(nodes[model.bodies.len()].name(), Some("muscles"));
     for (i, body) in model.bodies.iter().enumerate() {
         assert_eq!(nodes[i].name(), Some(body.name.as_str()));
         let parent = nodes
@@ -90,7 +92,7 @@ fn gltf_holds_the_hierarchy_and_reproduces_the_poses() {
     let scene = doc.default_scene().unwrap();
     assert_eq!(
         scene.nodes().map(|n| n.index()).collect::<Vec<_>>(),
-        vec![0]
+        vec![0, model.bodies.len()]
     );
     let animation = doc.animations().next().unwrap();
     let mut checked = 0;
@@ -253,7 +255,7 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     );
 
     // The skin: a mesh skinned to the body nodes, its vertices the renderer's.
-    let skin_node = doc.nodes().find(|n| n.skin().is_some()).unwrap();
+    let skin_node = doc.nodes().find(|n| n.name() == Some("skin")).unwrap();
     let gltf_skin = skin_node.skin().unwrap();
     assert_eq!(gltf_skin.joints().count(), model.bodies.len());
     let primitive = skin_node.mesh().unwrap().primitives().next().unwrap();
@@ -309,6 +311,55 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     assert!(
         median < 0.05 && p99 < 2.0 && worst < 6.0,
         "{median} {p99} {worst}"
+    );
+
+    // The muscles: each tube ring follows its centreline's bodies; its centre against the
+    // renderer's centreline at the fist, in the export frame.
+    let muscles = doc.nodes().find(|n| n.name() == Some("muscles")).unwrap();
+    let primitive = muscles.mesh().unwrap().primitives().next().unwrap();
+    let reader = primitive.reader(|b| Some(&buffers[b.index()]));
+    let positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
+    let joints: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
+    let weights: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
+    let skinned: Vec<Vec3> = positions
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            (0..4)
+                .map(|k| {
+                    let j = joints[i][k] as usize;
+                    weights[i][k] * (last[joint_nodes[j]] * inverse_binds[j]).transform_point3(*v)
+                })
+                .sum()
+        })
+        .collect();
+    let mut geometry = hand_render_gpu::HandGeometry::new(&model, meshes.clone());
+    let drawn: Vec<Vec3> = geometry
+        .muscle_tubes(&poses[9])
+        .into_iter()
+        .flat_map(|(samples, _)| samples)
+        .collect();
+    assert_eq!(skinned.len(), drawn.len() * 8, "8 vertices a ring");
+    let mut off: Vec<f32> = skinned
+        .chunks(8)
+        .zip(&drawn)
+        .map(|(ring, c)| {
+            let centre = ring.iter().copied().sum::<Vec3>() / 8.0;
+            centre.distance(frame.point(*c) * 0.001) * 1000.0
+        })
+        .collect();
+    off.sort_by(f32::total_cmp);
+    let (median, p95, worst) = (
+        off[off.len() / 2],
+        off[off.len() * 95 / 100],
+        off[off.len() - 1],
+    );
+    eprintln!(
+        "muscle centrelines, skinned against drawn at the fist: median {median:.3} mm, 95th percentile {p95:.3} mm, worst {worst:.3} mm"
+    );
+    assert!(
+        median < 0.5 && p95 < 5.0 && worst < 10.0,
+        "{median} {p95} {worst}"
     );
 
     // The BVH's root sits at the origin and its offsets are metres.

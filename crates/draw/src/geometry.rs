@@ -4,7 +4,7 @@
 use glam::{Quat, Vec3};
 use hand_model::mesh::{bounds, ring_strip_indices};
 use hand_model::pose::{RigidTransform, muscle_points};
-use hand_model::{Mesh, Model};
+use hand_model::{BodyId, Mesh, Model};
 
 use crate::belly::BellyProfile;
 use crate::tube_occlusion::TubeOcclusion;
@@ -193,7 +193,66 @@ impl HandGeometry {
     }
 }
 
+/// One muscle's tube at rest, for export: rings of vertices around its centreline, its
+/// triangles, and for each ring the bodies its centreline point moves with and how much (the
+/// B-spline's weights of the control points on each body, at most four, summing to one).
+pub struct RestTube {
+    /// Vertex positions (mm), ring by ring, insertion first.
+    pub positions: Vec<Vec3>,
+    /// Unit normals.
+    pub normals: Vec<Vec3>,
+    /// Triangles, indexing `positions`.
+    pub indices: Vec<u32>,
+    /// Per ring, `(body, weight)` pairs (weight 0 for unused slots).
+    pub ring_bodies: Vec<[(BodyId, f32); 4]>,
+    /// Vertices per ring.
+    pub sides: usize,
+}
+
 impl HandGeometry {
+    /// Every muscle's tube at rest (model order), as it is drawn at rest.
+    pub fn rest_tubes(&mut self) -> Vec<RestTube> {
+        let rest = vec![RigidTransform::IDENTITY; self.model.bodies.len()];
+        (0..self.model.muscles.len())
+            .map(|i| {
+                self.sample_tube(i, &rest);
+                let colors = vec![[0.0; 3]; self.samples.len()];
+                let mut vertices = Vec::new();
+                sweep_tube(&self.samples, &self.radii, &colors, &mut vertices);
+                let mut indices = Vec::new();
+                ring_strip_indices(0, self.samples.len(), TUBE_SIDES, &mut indices);
+                let muscle = &self.model.muscles[i];
+                let ring_bodies = muscle
+                    .path
+                    .sample_weights(TUBE_STEPS)
+                    .iter()
+                    .map(|weights| {
+                        let mut bodies = [(BodyId::new(0), 0.0); 4];
+                        let mut used = 0;
+                        for &(point, w) in weights {
+                            let body = muscle.points[point as usize].body;
+                            match bodies[..used].iter_mut().find(|(b, _)| *b == body) {
+                                Some(slot) => slot.1 += w,
+                                None => {
+                                    bodies[used] = (body, w);
+                                    used += 1;
+                                }
+                            }
+                        }
+                        bodies
+                    })
+                    .collect();
+                RestTube {
+                    positions: vertices.iter().map(|v| Vec3::from(v.position)).collect(),
+                    normals: vertices.iter().map(|v| Vec3::from(v.normal)).collect(),
+                    indices,
+                    ring_bodies,
+                    sides: TUBE_SIDES,
+                }
+            })
+            .collect()
+    }
+
     /// Every muscle's tube with bodies at `bodies`, model order: the centreline's samples
     /// (insertion first) and the tube's radius at each (mm).
     pub fn muscle_tubes(&mut self, bodies: &[RigidTransform]) -> Vec<(Vec<Vec3>, Vec<f32>)> {

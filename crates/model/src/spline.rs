@@ -151,6 +151,21 @@ impl SplinePath {
         (start.normalize_or_zero(), end.normalize_or_zero())
     }
 
+    /// What [`SplinePath::sample`] blends for each of its points: four control point indices
+    /// and their weights (summing to one), in the same order as its points.
+    pub fn sample_weights(&self, steps: usize) -> Vec<[(u32, f32); 4]> {
+        let steps = steps.max(1);
+        let mut out = Vec::with_capacity(self.intervals.len() * steps + 1);
+        for (i, idx) in self.intervals.iter().enumerate() {
+            let first = if i == 0 { 0 } else { 1 };
+            for k in first..=steps {
+                let w = basis(k as f32 / steps as f32);
+                out.push(std::array::from_fn(|j| (idx[j], w[j])));
+            }
+        }
+        out
+    }
+
     /// Points along the whole curve, `steps` per knot interval, from the first control point to
     /// the last (`interval_count * steps + 1` points), for drawing.
     pub fn sample(&self, points: &[Vec3], steps: usize, out: &mut Vec<Vec3>) {
@@ -172,6 +187,23 @@ impl SplinePath {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sample_weights_blend_to_the_samples() {
+        let path = SplinePath::new(6).unwrap();
+        let points: Vec<Vec3> = (0..6)
+            .map(|i| Vec3::new(i as f32 * 10.0, (i * i) as f32, -(i as f32)))
+            .collect();
+        let mut samples = Vec::new();
+        path.sample(&points, 3, &mut samples);
+        let weights = path.sample_weights(3);
+        assert_eq!(weights.len(), samples.len());
+        for (w, s) in weights.iter().zip(&samples) {
+            let blended: Vec3 = w.iter().map(|&(i, w)| points[i as usize] * w).sum();
+            assert!(blended.distance(*s) < 1e-3, "{blended} {s}");
+            assert!((w.iter().map(|(_, w)| w).sum::<f32>() - 1.0).abs() < 1e-5);
+        }
+    }
 
     fn line(n: usize) -> Vec<Vec3> {
         (0..n)

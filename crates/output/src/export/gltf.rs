@@ -1,8 +1,10 @@
 //! `--gltf clip.glb`: the clip as binary glTF 2.0, in the [`ExportFrame`](super::ExportFrame)
 //! (the wrist at the origin, +Y along the hand, the palm facing +Z) and in metres, as glTF
 //! specifies. One node per rigid body, in the model's hierarchy, each holding its bones'
-//! meshes about its own pivot; when the scene draws a skin, the skin as a mesh skinned to the
-//! body nodes (its four influences per vertex are the renderer's); one animation with a
+//! meshes about its own pivot; the muscles' tubes at rest and, when the scene draws a skin,
+//! the skin, as meshes skinned to the body nodes (the skin's four influences per vertex are
+//! the renderer's; a tube ring follows the bodies its centreline point blends); one animation
+//! with a
 //! rotation channel per node (and a translation channel where a pivot moves in its parent's
 //! frame) sampled at the clip's fps; every muscle's activation per frame in the animation's
 //! `extras`.
@@ -11,6 +13,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use glam::Vec3;
+use hand_draw::geometry::RestTube;
 use hand_draw::settings::srgb_to_linear;
 use hand_draw::{RenderSettings, SKIN_OPACITY, SkinMode};
 use hand_model::{Mesh, Model, Skin};
@@ -124,12 +127,13 @@ pub struct SkinExport<'a> {
     pub settings: &'a RenderSettings,
 }
 
-/// Writes `recording` of `model` (bones `meshes`, and `skin` when the scene draws one) to
-/// `path` as a GLB file.
+/// Writes `recording` of `model` (bones `meshes`, muscles `tubes` at rest, and `skin` when
+/// the scene draws one) to `path` as a GLB file.
 pub fn write(
     path: &Path,
     model: &Model,
     meshes: &[Mesh],
+    tubes: &[RestTube],
     skin: Option<SkinExport>,
     recording: &Recording,
 ) -> Result<()> {
@@ -141,26 +145,41 @@ pub fn write(
         "name": "bone",
         "pbrMetallicRoughness": {"baseColorFactor": BONE_COLOR, "metallicFactor": 0.0, "roughnessFactor": 0.7},
     })];
-    let mut skins = Vec::new();
+    // The skin and the muscles are meshes skinned to the body nodes.
+    let joints = skin_joints(&mut b, &skeleton);
+    let mut skinned = vec![("muscles", muscle_mesh(&mut b, tubes, &skeleton))];
     if let Some(skin) = skin {
-        let (mesh, material, joints) = skinned_skin(&mut b, &skin, &skeleton);
-        gltf_meshes.push(mesh);
+        let (mesh, material) = skin_mesh(&mut b, &skin, &skeleton);
         materials.push(material);
-        skins.push(joints);
+        skinned.push(("skin", mesh));
+    }
+    // The renderer's colour of a relaxed muscle: the default look colours muscles by
+    // activation, which the animation's `extras` carry.
+    let [r, g, bl] = hand_draw::colormap::sequential(0.0);
+    materials.push(json!({
+        "name": "muscle",
+        "pbrMetallicRoughness": {"baseColorFactor": [r, g, bl, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.5},
+    }));
+    for (name, mut mesh) in skinned {
+        // A skin's material is the one before the muscles'.
+        let material = materials.len() - if name == "muscles" { 1 } else { 2 };
+        mesh["primitives"][0]["material"] = json!(material);
+        gltf_meshes.push(mesh);
         // A skinned mesh's node transform is ignored: it sits at the scene's root.
-        nodes.push(json!({"name": "skin", "mesh": gltf_meshes.len() - 1, "skin": 0}));
+        nodes.push(json!({"name": name, "mesh": gltf_meshes.len() - 1, "skin": 0}));
         roots.push(nodes.len() - 1);
     }
     let (samplers, channels) = animation(&mut b, &skeleton, recording);
     let activations: Vec<&Vec<f32>> = recording.frames.iter().map(|f| &f.activations).collect();
     let muscles: Vec<&str> = model.muscles.iter().map(|m| m.id.as_str()).collect();
-    let mut root = json!({
+    let root = json!({
         "asset": {"version": "2.0", "generator": format!("hand-render {}", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
         "scenes": [{"name": "hand", "nodes": roots}],
         "nodes": nodes,
         "meshes": gltf_meshes,
         "materials": materials,
+        "skins": [joints],
         "animations": [{
             "name": "clip",
             "samplers": samplers,
@@ -171,9 +190,6 @@ pub fn write(
         "bufferViews": b.views,
         "accessors": b.accessors,
     });
-    if !skins.is_empty() {
-        root["skins"] = json!(skins);
-    }
     let glb = container(&serde_json::to_vec(&root)?, &b.bin);
     let mut file = OutputFile::create(path)?;
     std::io::Write::write_all(file.writer(), &glb)
@@ -226,37 +242,51 @@ fn body_nodes(
     (gltf_meshes, nodes)
 }
 
-/// The skin as a mesh skinned to the body nodes (joint `k` is body `k`), its material, and
-/// the glTF skin: each vertex's four influences as the renderer binds them, the inverse bind
-/// matrices undoing each node's rest placement (a translation to its pivot: the nodes carry
-/// no rest rotation).
-fn skinned_skin(
+/// The glTF skin every skinned mesh uses: joint `k` is body `k`'s node, and its inverse bind
+/// matrix undoes the node's rest placement (a translation to its pivot: the nodes carry no
+/// rest rotation).
+fn skin_joints(b: &mut Builder, skeleton: &Skeleton) -> Value {
+    let inverse_binds: Vec<f32> = skeleton
+        .pivots
+        .iter()
+        .flat_map(|p| glam::Mat4::from_translation(-*p * M_PER_MM).to_cols_array())
+        .collect();
+    let inverse_binds = b.accessor(
+        bytemuck::cast_slice(&inverse_binds),
+        (FLOAT, "MAT4", skeleton.pivots.len()),
+        None,
+        Use::Other,
+    );
+    json!({
+        "name": "bodies",
+        "joints": (0..skeleton.pivots.len()).collect::<Vec<_>>(),
+        "skeleton": skeleton.roots()[0],
+        "inverseBindMatrices": inverse_binds,
+    })
+}
+
+/// A skinned primitive: positions (model coordinates, mm) and normals moved into the export
+/// frame, and each vertex's four `(body, weight)` influences.
+fn skinned_primitive(
     b: &mut Builder,
-    export: &SkinExport,
     skeleton: &Skeleton,
-) -> (Value, Value, Value) {
+    (positions, normals, indices): (&[Vec3], &[Vec3], &[u32]),
+    influences: &[[(u16, f32); 4]],
+) -> Value {
     let frame = &skeleton.frame;
-    let mesh = &export.skin.mesh;
-    let positions: Vec<Vec3> = mesh
-        .positions
+    let positions: Vec<Vec3> = positions
         .iter()
         .map(|p| frame.point(*p) * M_PER_MM)
         .collect();
-    let normals: Vec<Vec3> = mesh.normals.iter().map(|n| frame.direction(*n)).collect();
-    let mut primitive = b.primitive(&positions, &normals, &mesh.indices);
-    let joints: Vec<u16> = export
-        .skin
-        .influences
+    let normals: Vec<Vec3> = normals.iter().map(|n| frame.direction(*n)).collect();
+    let mut primitive = b.primitive(&positions, &normals, indices);
+    // An unused slot names joint 0, as glTF asks of a zero weight.
+    let joints: Vec<u16> = influences
         .iter()
-        .flat_map(|i| i.bodies.map(|j| j as u16))
+        .flat_map(|i| i.map(|(j, w)| if w == 0.0 { 0 } else { j }))
         .collect();
-    let weights: Vec<f32> = export
-        .skin
-        .influences
-        .iter()
-        .flat_map(|i| i.weights)
-        .collect();
-    let count = export.skin.influences.len();
+    let weights: Vec<f32> = influences.iter().flat_map(|i| i.map(|(_, w)| w)).collect();
+    let count = influences.len();
     primitive["attributes"]["JOINTS_0"] = json!(b.accessor(
         bytemuck::cast_slice(&joints),
         (UNSIGNED_SHORT, "VEC4", count),
@@ -269,17 +299,24 @@ fn skinned_skin(
         None,
         Use::Vertices,
     ));
-    primitive["material"] = json!(1);
-    let inverse_binds: Vec<f32> = skeleton
-        .pivots
+    primitive
+}
+
+/// The skin as a mesh skinned to the body nodes with the renderer's four influences per
+/// vertex, and its material: the scene's skin colour, translucent as the renderer draws it.
+fn skin_mesh(b: &mut Builder, export: &SkinExport, skeleton: &Skeleton) -> (Value, Value) {
+    let mesh = &export.skin.mesh;
+    let influences: Vec<[(u16, f32); 4]> = export
+        .skin
+        .influences
         .iter()
-        .flat_map(|p| glam::Mat4::from_translation(-*p * M_PER_MM).to_cols_array())
+        .map(|i| std::array::from_fn(|k| (i.bodies[k] as u16, i.weights[k])))
         .collect();
-    let inverse_binds = b.accessor(
-        bytemuck::cast_slice(&inverse_binds),
-        (FLOAT, "MAT4", skeleton.pivots.len()),
-        None,
-        Use::Other,
+    let primitive = skinned_primitive(
+        b,
+        skeleton,
+        (&mesh.positions, &mesh.normals, &mesh.indices),
+        &influences,
     );
     let settings = export.settings;
     let [r, g, bl] = settings.skin_color.map(srgb_to_linear);
@@ -292,17 +329,26 @@ fn skinned_skin(
     if translucent {
         material["alphaMode"] = json!("BLEND");
     }
-    let skin = json!({
-        "name": "skin",
-        "joints": (0..skeleton.pivots.len()).collect::<Vec<_>>(),
-        "skeleton": skeleton.roots()[0],
-        "inverseBindMatrices": inverse_binds,
-    });
-    (
-        json!({"name": "skin", "primitives": [primitive]}),
-        material,
-        skin,
-    )
+    (json!({"name": "skin", "primitives": [primitive]}), material)
+}
+
+/// Every muscle's tube at rest as one mesh skinned to the body nodes: each ring follows the
+/// bodies its centreline point blends (the B-spline's weights of their control points).
+fn muscle_mesh(b: &mut Builder, tubes: &[RestTube], skeleton: &Skeleton) -> Value {
+    let (mut positions, mut normals, mut indices, mut influences) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for tube in tubes {
+        let base = positions.len() as u32;
+        positions.extend(&tube.positions);
+        normals.extend(&tube.normals);
+        indices.extend(tube.indices.iter().map(|i| i + base));
+        for ring in &tube.ring_bodies {
+            let influence = ring.map(|(body, w)| (body.index() as u16, w));
+            influences.extend(std::iter::repeat_n(influence, tube.sides));
+        }
+    }
+    let primitive = skinned_primitive(b, skeleton, (&positions, &normals, &indices), &influences);
+    json!({"name": "muscles", "primitives": [primitive]})
 }
 
 /// The animation: shared key times, a rotation (and maybe translation) track per body node.
