@@ -100,6 +100,21 @@ pub struct Renderer {
     vertices: Vec<Vertex>,
 }
 
+/// An unmapped buffer of `size` bytes for `usage`.
+fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
 impl Renderer {
     /// Sets up pipelines, targets and buffers for `geometry` (and `skin`, which
     /// `settings.skin` other than off needs) at `settings`.
@@ -118,18 +133,18 @@ impl Renderer {
                 "../../../shaders/hand.wgsl"
             ))),
         });
-        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniform"),
-            size: std::mem::size_of::<FrameUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bodies_uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("body motions"),
-            size: (2 * MAX_SKIN_BODIES * 16) as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let uniform = buffer(
+            device,
+            "frame uniform",
+            std::mem::size_of::<FrameUniform>() as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
+        let bodies_uniform = buffer(
+            device,
+            "body motions",
+            (2 * MAX_SKIN_BODIES * 16) as u64,
+            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        );
         let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin_shadow_map());
         let constants = shader_constants(&settings);
         let floor_mask = FloorMask::new(
@@ -154,12 +169,12 @@ impl Renderer {
             settings.msaa,
             &constants,
         );
-        let vertex_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("vertices"),
-            size: (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let vertex_buffer = buffer(
+            device,
+            "vertices",
+            (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
+            wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        );
         let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("indices"),
             contents: bytemuck::cast_slice(geometry.indices()),
@@ -167,21 +182,21 @@ impl Renderer {
         });
         let targets = FrameTargets::new(device, settings.width, settings.height, settings.msaa);
         let readbacks = ["readback 0", "readback 1"].map(|label| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: readback_bytes(settings.width, settings.height),
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
+            buffer(
+                device,
+                label,
+                readback_bytes(settings.width, settings.height),
+                wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            )
         });
         let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
         let floor_buffer = settings.floor_shadow().then(|| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("floor tiles"),
-                size: (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
+            buffer(
+                device,
+                "floor tiles",
+                (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
+                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            )
         });
         // Out of memory or invalid: wgpu reports it to the error handler, not here.
         gpu.check()?;
