@@ -215,6 +215,51 @@ fn node_globals(doc: &gltf::Document, buffers: &[gltf::buffer::Data], frame: usi
     globals
 }
 
+/// The skinned mesh of node `name` as Blender or any glTF player would pose it: each vertex
+/// blended over its four joints' `globals` (m) and inverse bind matrices.
+fn skinned_vertices(
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    name: &str,
+    globals: &[Mat4],
+) -> (Vec<Vec3>, Vec<Vec3>) {
+    let node = doc.nodes().find(|n| n.name() == Some(name)).unwrap();
+    let skin = node.skin().unwrap();
+    let inverse_binds: Vec<Mat4> = skin
+        .reader(|b| Some(&buffers[b.index()]))
+        .read_inverse_bind_matrices()
+        .unwrap()
+        .map(|m| Mat4::from_cols_array_2d(&m))
+        .collect();
+    let joint_nodes: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+    let primitive = node.mesh().unwrap().primitives().next().unwrap();
+    let reader = primitive.reader(|b| Some(&buffers[b.index()]));
+    let positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
+    let joints: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
+    let weights: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
+    let posed = positions
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            (0..4)
+                .map(|k| {
+                    let j = joints[i][k] as usize;
+                    weights[i][k]
+                        * (globals[joint_nodes[j]] * inverse_binds[j]).transform_point3(*v)
+                })
+                .sum()
+        })
+        .collect();
+    (positions, posed)
+}
+
+/// The median, the given percentile and the largest of `values`.
+fn spread(mut values: Vec<f32>, percentile: usize) -> (f32, f32, f32) {
+    values.sort_by(f32::total_cmp);
+    let n = values.len();
+    (values[n / 2], values[n * percentile / 100], values[n - 1])
+}
+
 #[test]
 fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     let dir = Scratch::new("export-frame");
@@ -254,25 +299,15 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
         "the fist curls to the palm: {tip}"
     );
 
-    // The skin: a mesh skinned to the body nodes, its vertices the renderer's.
-    let skin_node = doc.nodes().find(|n| n.name() == Some("skin")).unwrap();
-    let gltf_skin = skin_node.skin().unwrap();
-    assert_eq!(gltf_skin.joints().count(), model.bodies.len());
-    let primitive = skin_node.mesh().unwrap().primitives().next().unwrap();
-    let reader = primitive.reader(|b| Some(&buffers[b.index()]));
-    let positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
+    // The skin: a mesh skinned to the body nodes, its vertices the renderer's. Linear blend
+    // skinning of the file's skin at the fist frame against the renderer's dual quaternions,
+    // in the export frame.
+    assert_eq!(
+        doc.skins().next().unwrap().joints().count(),
+        model.bodies.len()
+    );
+    let (positions, posed) = skinned_vertices(&doc, &buffers, "skin", &last);
     assert_eq!(positions.len(), skin.mesh.positions.len());
-    let joints: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
-    let weights: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
-    let inverse_binds: Vec<Mat4> = gltf_skin
-        .reader(|b| Some(&buffers[b.index()]))
-        .read_inverse_bind_matrices()
-        .unwrap()
-        .map(|m| Mat4::from_cols_array_2d(&m))
-        .collect();
-    let joint_nodes: Vec<usize> = gltf_skin.joints().map(|j| j.index()).collect();
-    // Linear blend skinning of the file's skin at the fist frame against the renderer's dual
-    // quaternions, in the export frame.
     let frame = ExportFrame::of(&model).unwrap();
     let csv = dir.path("fist.csv");
     hand_render_ok(&[
@@ -284,27 +319,12 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     ]);
     let poses = telemetry_poses(&model, &csv);
     let rendered = skin.deform(&poses[9]);
-    let mut off: Vec<f32> = positions
+    let off = posed
         .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let blended: Vec3 = (0..4)
-                .map(|k| {
-                    let j = joint_nodes[joints[i][k] as usize];
-                    let m = last[j] * inverse_binds[joints[i][k] as usize];
-                    weights[i][k] * m.transform_point3(*v)
-                })
-                .sum();
-            let drawn = frame.point(rendered.positions[i]) * 0.001;
-            blended.distance(drawn) * 1000.0
-        })
+        .zip(&rendered.positions)
+        .map(|(p, r)| p.distance(frame.point(*r) * 0.001) * 1000.0)
         .collect();
-    off.sort_by(f32::total_cmp);
-    let (median, p99, worst) = (
-        off[off.len() / 2],
-        off[off.len() * 99 / 100],
-        off[off.len() - 1],
-    );
+    let (median, p99, worst) = spread(off, 99);
     eprintln!(
         "linear blending against dual quaternions at the fist: median {median:.3} mm, 99th percentile {p99:.3} mm, worst {worst:.3} mm"
     );
@@ -315,32 +335,15 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
 
     // The muscles: each tube ring follows its centreline's bodies; its centre against the
     // renderer's centreline at the fist, in the export frame.
-    let muscles = doc.nodes().find(|n| n.name() == Some("muscles")).unwrap();
-    let primitive = muscles.mesh().unwrap().primitives().next().unwrap();
-    let reader = primitive.reader(|b| Some(&buffers[b.index()]));
-    let positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
-    let joints: Vec<[u16; 4]> = reader.read_joints(0).unwrap().into_u16().collect();
-    let weights: Vec<[f32; 4]> = reader.read_weights(0).unwrap().into_f32().collect();
-    let skinned: Vec<Vec3> = positions
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            (0..4)
-                .map(|k| {
-                    let j = joints[i][k] as usize;
-                    weights[i][k] * (last[joint_nodes[j]] * inverse_binds[j]).transform_point3(*v)
-                })
-                .sum()
-        })
-        .collect();
+    let (_, posed) = skinned_vertices(&doc, &buffers, "muscles", &last);
     let mut geometry = hand_render_gpu::HandGeometry::new(&model, meshes.clone());
     let drawn: Vec<Vec3> = geometry
         .muscle_tubes(&poses[9])
         .into_iter()
         .flat_map(|(samples, _)| samples)
         .collect();
-    assert_eq!(skinned.len(), drawn.len() * 8, "8 vertices a ring");
-    let mut off: Vec<f32> = skinned
+    assert_eq!(posed.len(), drawn.len() * 8, "8 vertices a ring");
+    let off = posed
         .chunks(8)
         .zip(&drawn)
         .map(|(ring, c)| {
@@ -348,12 +351,7 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
             centre.distance(frame.point(*c) * 0.001) * 1000.0
         })
         .collect();
-    off.sort_by(f32::total_cmp);
-    let (median, p95, worst) = (
-        off[off.len() / 2],
-        off[off.len() * 95 / 100],
-        off[off.len() - 1],
-    );
+    let (median, p95, worst) = spread(off, 95);
     eprintln!(
         "muscle centrelines, skinned against drawn at the fist: median {median:.3} mm, 95th percentile {p95:.3} mm, worst {worst:.3} mm"
     );

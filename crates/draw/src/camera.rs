@@ -263,10 +263,11 @@ impl CameraTrack {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn hand() -> HandFrame {
+    /// A hand along the model axes: long X, dorsal Z, radial Y.
+    pub(crate) fn hand() -> HandFrame {
         HandFrame {
             centre: Vec3::ZERO,
             long: Vec3::X,

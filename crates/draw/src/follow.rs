@@ -178,17 +178,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::camera::tests::hand;
     use crate::camera::{Framing, Preset};
-    use hand_model::frame::HandFrame;
-
-    fn hand() -> HandFrame {
-        HandFrame {
-            centre: Vec3::ZERO,
-            long: Vec3::X,
-            dorsal: Vec3::Z,
-            radial: Vec3::Y,
-        }
-    }
 
     #[test]
     fn the_zoom_changes_at_a_bounded_rate_and_never_cuts_the_hand() {
