@@ -48,8 +48,9 @@ fn degrees_between(a: Quat, b: Quat) -> f32 {
     a.normalize().angle_between(b.normalize()).to_degrees()
 }
 
-fn export(dir: &Scratch) -> (hand_model::Model, Vec<Vec<RigidTransform>>) {
-    let scene = dir.file("clip.yaml", SCENE);
+/// Exports `scene` as `clip.glb` and `clip.bvh` in `dir`, with its telemetry's poses.
+fn export(dir: &Scratch, scene: &str) -> (hand_model::Model, Vec<Vec<RigidTransform>>) {
+    let scene = dir.file("clip.yaml", scene);
     let (csv, glb, bvh) = (
         dir.path("t.csv"),
         dir.path("clip.glb"),
@@ -68,14 +69,14 @@ fn export(dir: &Scratch) -> (hand_model::Model, Vec<Vec<RigidTransform>>) {
     ]);
     let model = hand_model::default_model().unwrap();
     let poses = telemetry_poses(&model, &csv);
-    assert_eq!(poses.len(), 13);
     (model, poses)
 }
 
 #[test]
 fn gltf_holds_the_hierarchy_and_reproduces_the_poses() {
     let dir = Scratch::new("export-gltf");
-    let (model, poses) = export(&dir);
+    let (model, poses) = export(&dir, SCENE);
+    assert_eq!(poses.len(), 13);
     let (doc, buffers, _) = gltf::import(dir.path("clip.glb")).unwrap();
     let nodes: Vec<gltf::Node> = doc.nodes().collect();
     // A node per body, and the muscles' skinned mesh.
@@ -136,7 +137,8 @@ fn gltf_holds_the_hierarchy_and_reproduces_the_poses() {
 #[test]
 fn bvh_reproduces_the_poses() {
     let dir = Scratch::new("export-bvh");
-    let (model, poses) = export(&dir);
+    let (model, poses) = export(&dir, SCENE);
+    assert_eq!(poses.len(), 13);
     let text = std::fs::read_to_string(dir.path("clip.bvh")).unwrap();
     let (hierarchy, motion) = text.split_once("MOTION\n").unwrap();
     // Joint names in channel order.
@@ -263,21 +265,11 @@ fn spread(mut values: Vec<f32>, percentile: usize) -> (f32, f32, f32) {
 #[test]
 fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     let dir = Scratch::new("export-frame");
-    let scene = dir.file(
-        "fist.yaml",
+    let (model, poses) = export(
+        &dir,
         "duration: 0.8\nfps: 12\nskin: translucent\nposes:\n  - {t: 0.0, pose: rest}\n  - {t: 0.8, pose: fist}\n",
     );
-    let (glb, bvh) = (dir.path("fist.glb"), dir.path("fist.bvh"));
-    hand_render_ok(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("-q"),
-        Path::new("--gltf"),
-        &glb,
-        Path::new("--bvh"),
-        &bvh,
-    ]);
-    let model = hand_model::default_model().unwrap();
+    let (glb, bvh) = (dir.path("clip.glb"), dir.path("clip.bvh"));
     let meshes = hand_model::load_meshes(&model).unwrap();
     let skin = hand_model::load_skin(&model, &meshes).unwrap().unwrap();
     let (doc, buffers, _) = gltf::import(&glb).unwrap();
@@ -309,15 +301,6 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
     let (positions, posed) = skinned_vertices(&doc, &buffers, "skin", &last);
     assert_eq!(positions.len(), skin.mesh.positions.len());
     let frame = ExportFrame::of(&model).unwrap();
-    let csv = dir.path("fist.csv");
-    hand_render_ok(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("-q"),
-        Path::new("--telemetry"),
-        &csv,
-    ]);
-    let poses = telemetry_poses(&model, &csv);
     let rendered = skin.deform(&poses[9]);
     let off = posed
         .iter()
