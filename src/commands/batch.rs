@@ -122,15 +122,9 @@ pub fn default_jobs() -> usize {
     (cores / CORES_PER_JOB).clamp(JOBS_RANGE.0, JOBS_RANGE.1)
 }
 
-/// Runs the batch; the exit code is 0 when every scene rendered, 2 when any failed, 130 or
-/// 143 when a signal stopped it.
-pub fn run(
-    args: &RunArgs,
-    model: &Model,
-    model_sha256: &str,
-    stop: &StopRequest,
-) -> Result<std::process::ExitCode> {
-    let scenes = collect(&args.scenes)?;
+/// Where the batch's scenes go (`None` with `--no-render`), checked before any work: a batch
+/// takes no one-file output, and renders into a directory.
+fn output_dir(args: &RunArgs) -> Result<Option<&Path>> {
     if let Some((flag, _)) = args.file_outputs().iter().find(|(_, path)| path.is_some()) {
         bail!(
             "{flag} names one file, and a batch has several scenes: run the scenes one at a time for it"
@@ -146,6 +140,50 @@ pub fn run(
     if let Some(dir) = out {
         hand_output::file::check_frames_dir(dir)?;
     }
+    Ok(out)
+}
+
+/// Runs one scene of the batch into `out/<name>`, and how it ended.
+fn run_one(
+    args: &RunArgs,
+    model: &Model,
+    model_sha256: &str,
+    (name, path): (&str, &Path),
+    out: Option<&Path>,
+    bars: Option<&indicatif::MultiProgress>,
+    stop: &StopRequest,
+) -> SceneEnd {
+    let dir = out.map(|o| o.join(name));
+    let job = SceneJob {
+        scene: path,
+        frames_dir: dir.as_deref(),
+        telemetry: None,
+        label: Some(name),
+        exports: [None, None],
+        plots: dir.as_deref().filter(|_| args.plots),
+        bars,
+    };
+    let t0 = Instant::now();
+    match run_scene(args, model, model_sha256, &job, stop) {
+        Ok((Outcome::Complete(t), _)) => SceneEnd::Done {
+            frames: t.frames,
+            seconds: t0.elapsed().as_secs_f64(),
+        },
+        Ok((Outcome::Interrupted { signal, frames }, _)) => SceneEnd::Stopped { signal, frames },
+        Err(e) => SceneEnd::Failed(format!("{e:#}")),
+    }
+}
+
+/// Runs the batch; the exit code is 0 when every scene rendered, 2 when any failed, 130 or
+/// 143 when a signal stopped it.
+pub fn run(
+    args: &RunArgs,
+    model: &Model,
+    model_sha256: &str,
+    stop: &StopRequest,
+) -> Result<std::process::ExitCode> {
+    let scenes = collect(&args.scenes)?;
+    let out = output_dir(args)?;
     let jobs = args
         .jobs
         .map_or_else(default_jobs, usize::from)
@@ -174,27 +212,8 @@ pub fn run(
                         break;
                     }
                     let (name, path) = &scenes[i];
-                    let dir = out.map(|o| o.join(name));
-                    let job = SceneJob {
-                        scene: path,
-                        frames_dir: dir.as_deref(),
-                        telemetry: None,
-                        label: Some(name),
-                        exports: [None, None],
-                        plots: dir.as_deref().filter(|_| args.plots),
-                        bars: bars.as_ref(),
-                    };
-                    let t0 = Instant::now();
-                    let end = match run_scene(args, model, model_sha256, &job, stop) {
-                        Ok((Outcome::Complete(t), _)) => SceneEnd::Done {
-                            frames: t.frames,
-                            seconds: t0.elapsed().as_secs_f64(),
-                        },
-                        Ok((Outcome::Interrupted { signal, frames }, _)) => {
-                            SceneEnd::Stopped { signal, frames }
-                        }
-                        Err(e) => SceneEnd::Failed(format!("{e:#}")),
-                    };
+                    let scene = (name.as_str(), path.as_path());
+                    let end = run_one(args, model, model_sha256, scene, out, bars.as_ref(), stop);
                     ends.lock().unwrap_or_else(|p| p.into_inner())[i] = end;
                     let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
                     if let Some(bar) = &overall {

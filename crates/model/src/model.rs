@@ -10,7 +10,7 @@ use crate::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use crate::ids::{BodyId, BoneId, JointId, MuscleId};
-use crate::schema::{BodyEntry, HillEntry, JointEntry, ModelFile};
+use crate::schema::{BodyEntry, HillEntry, JointEntry, ModelFile, MuscleEntry};
 use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
 
 /// The largest coordinate a model may use (mm, each axis, either sign): 10 m. The thesis's
@@ -572,28 +572,7 @@ impl Builder<'_> {
                     format!("muscle `{shown}` has {count} control points; a cubic B-spline needs at least {MIN_CONTROL_POINTS}"),
                 ));
             };
-            let mut points = Vec::with_capacity(count);
-            for (k, p) in entry.points.value.iter().enumerate() {
-                let Some(&bone) = bone_index.get(p.bone.value.as_str()) else {
-                    return Err(self.err(
-                        &p.bone,
-                        format!("muscles[{i}].points[{k}].bone"),
-                        format!(
-                            "unknown bone `{}`{}",
-                            quote(&p.bone.value),
-                            suggestion(&p.bone.value, bone_index.keys().copied())
-                        ),
-                    ));
-                };
-                if !within_bounds(Vec3::from(p.at)) {
-                    return Err(self.out_of_bounds(&p.bone, format!("muscles[{i}].points[{k}].at")));
-                }
-                points.push(ControlPoint {
-                    bone,
-                    body: bones[bone.index()].body,
-                    rest: Vec3::from(p.at),
-                });
-            }
+            let points = self.control_points(i, entry, &bone_index, bones)?;
             let hill = entry.hill.unwrap_or_default();
             for (name, value) in [
                 ("k_s", hill.k_s),
@@ -650,6 +629,39 @@ impl Builder<'_> {
             });
         }
         Ok(muscles)
+    }
+
+    /// Muscle `i`'s control points, each on a bone the model has and within bounds.
+    fn control_points(
+        &self,
+        i: usize,
+        entry: &MuscleEntry,
+        bone_index: &HashMap<&str, BoneId>,
+        bones: &[Bone],
+    ) -> Result<Vec<ControlPoint>, InputError> {
+        let mut points = Vec::with_capacity(entry.points.value.len());
+        for (k, p) in entry.points.value.iter().enumerate() {
+            let Some(&bone) = bone_index.get(p.bone.value.as_str()) else {
+                return Err(self.err(
+                    &p.bone,
+                    format!("muscles[{i}].points[{k}].bone"),
+                    format!(
+                        "unknown bone `{}`{}",
+                        quote(&p.bone.value),
+                        suggestion(&p.bone.value, bone_index.keys().copied())
+                    ),
+                ));
+            };
+            if !within_bounds(Vec3::from(p.at)) {
+                return Err(self.out_of_bounds(&p.bone, format!("muscles[{i}].points[{k}].at")));
+            }
+            points.push(ControlPoint {
+                bone,
+                body: bones[bone.index()].body,
+                rest: Vec3::from(p.at),
+            });
+        }
+        Ok(points)
     }
 
     fn groups(&self, raw: &ModelFile, muscles: &[Muscle]) -> Result<Vec<MuscleGroup>, InputError> {

@@ -18,7 +18,7 @@ use wgpu::util::DeviceExt;
 use crate::bindings::{entry, sampler_entry, slot, texture_entry, uniform_entry};
 use crate::camera::Camera;
 use crate::crop::Crop;
-use crate::floor::{FLOOR_SHADOW_DENSITY, MAX_TILES_ALONG, floor_behind};
+use crate::floor::{FLOOR_SHADOW_DENSITY, Floor, MAX_TILES_ALONG, floor_behind};
 use crate::floor_mask::{FLOOR_MASK_SIZE, FloorMask};
 use crate::frame_targets::{COLOR_FORMAT, DEPTH_FORMAT, FrameTargets};
 use crate::geometry::{HandGeometry, Vertex};
@@ -100,6 +100,42 @@ pub struct Renderer {
     vertices: Vec<Vertex>,
 }
 
+/// What a uniform buffer is used for: written each frame, read by the shader.
+const UNIFORM: wgpu::BufferUsages = wgpu::BufferUsages::UNIFORM.union(wgpu::BufferUsages::COPY_DST);
+/// The frame uniform's size (bytes).
+const FRAME_UNIFORM_BYTES: u64 = std::mem::size_of::<FrameUniform>() as u64;
+/// The bodies' motions as dual quaternions, two `vec4`s a body (bytes).
+const BODY_MOTION_BYTES: u64 = (2 * MAX_SKIN_BODIES * 16) as u64;
+
+/// The buffers of what is drawn: every frame's vertices, the fixed triangles, and the floor's
+/// tiles when the look has a floor.
+fn geometry_buffers(
+    device: &wgpu::Device,
+    geometry: &HandGeometry,
+    settings: &RenderSettings,
+) -> (wgpu::Buffer, wgpu::Buffer, Option<wgpu::Buffer>) {
+    let vertices = buffer(
+        device,
+        "vertices",
+        (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
+        wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+    );
+    let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("indices"),
+        contents: bytemuck::cast_slice(geometry.indices()),
+        usage: wgpu::BufferUsages::INDEX,
+    });
+    let floor = settings.floor_shadow().then(|| {
+        buffer(
+            device,
+            "floor tiles",
+            (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
+            wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        )
+    });
+    (vertices, indices, floor)
+}
+
 /// An unmapped buffer of `size` bytes for `usage`.
 fn buffer(
     device: &wgpu::Device,
@@ -133,18 +169,8 @@ impl Renderer {
                 "../../../shaders/hand.wgsl"
             ))),
         });
-        let uniform = buffer(
-            device,
-            "frame uniform",
-            std::mem::size_of::<FrameUniform>() as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        );
-        let bodies_uniform = buffer(
-            device,
-            "body motions",
-            (2 * MAX_SKIN_BODIES * 16) as u64,
-            wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        );
+        let uniform = buffer(device, "frame uniform", FRAME_UNIFORM_BYTES, UNIFORM);
+        let bodies_uniform = buffer(device, "body motions", BODY_MOTION_BYTES, UNIFORM);
         let shadow = ShadowMaps::new(device, DEPTH_FORMAT, settings.skin_shadow_map());
         let constants = shader_constants(&settings);
         let floor_mask = FloorMask::new(
@@ -169,35 +195,19 @@ impl Renderer {
             settings.msaa,
             &constants,
         );
-        let vertex_buffer = buffer(
-            device,
-            "vertices",
-            (geometry.vertex_count() * std::mem::size_of::<Vertex>()) as u64,
-            wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-        );
-        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("indices"),
-            contents: bytemuck::cast_slice(geometry.indices()),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let (vertex_buffer, index_buffer, floor_buffer) =
+            geometry_buffers(device, &geometry, &settings);
         let targets = FrameTargets::new(device, settings.width, settings.height, settings.msaa);
         let readbacks = ["readback 0", "readback 1"].map(|label| {
+            let bytes = readback_bytes(settings.width, settings.height);
             buffer(
                 device,
                 label,
-                readback_bytes(settings.width, settings.height),
+                bytes,
                 wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             )
         });
         let skin_buffers = skin.map(|s| SkinBuffers::new(device, s));
-        let floor_buffer = settings.floor_shadow().then(|| {
-            buffer(
-                device,
-                "floor tiles",
-                (MAX_TILES_ALONG * MAX_TILES_ALONG * 6 * 12) as u64,
-                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            )
-        });
         // Out of memory or invalid: wgpu reports it to the error handler, not here.
         gpu.check()?;
         let rest_points = match skin {
@@ -363,6 +373,50 @@ impl Renderer {
         camera: &Camera,
     ) -> Result<Option<Vec<u8>>, RenderError> {
         let s = self.settings;
+        let floor = self.upload(bodies, colors, camera);
+        let crop = self.place(bodies, camera, floor.as_ref());
+        let mut encoder = self
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        if s.shadows {
+            self.shadow_passes(&mut encoder);
+        }
+        let floor_vertices = floor.map_or(0, |f| f.triangles.len() as u32);
+        if floor_vertices > 0 {
+            self.floor_mask.draw(&mut encoder);
+        }
+        self.main_pass(&mut encoder, floor_vertices);
+        let readback = self.in_flight.as_ref().map_or(0, |f| 1 - f.readback);
+        let padded_row = padded_row_bytes(crop.width) as u32;
+        self.copy_to_readback(&mut encoder, readback, &crop);
+        let submission = self.gpu.queue.submit([encoder.finish()]);
+        let (sender, mapped) = std::sync::mpsc::channel();
+        self.readbacks[readback]
+            .slice(..u64::from(padded_row) * u64::from(crop.height))
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = sender.send(r);
+            });
+        let earlier = self.finish();
+        self.in_flight = Some(InFlight {
+            submission,
+            readback,
+            crop,
+            mapped,
+        });
+        earlier
+    }
+
+    /// Writes this frame's vertices, the bodies' motions (for the skin) and the floor behind
+    /// the hand (when drawn) to their buffers; returns the floor.
+    fn upload(
+        &mut self,
+        bodies: &[RigidTransform],
+        colors: &[[f32; 3]],
+        camera: &Camera,
+    ) -> Option<Floor> {
         self.geometry.fill(bodies, colors, &mut self.vertices);
         let queue = &self.gpu.queue;
         queue.write_buffer(&self.vertex_buffer, 0, bytemuck::cast_slice(&self.vertices));
@@ -388,6 +442,13 @@ impl Renderer {
                 queue.write_buffer(buffer, 0, bytemuck::cast_slice(&corners));
             }
         }
+        floor
+    }
+
+    /// The crop of the frame that this frame's anatomy, skin and floor cover (its targets
+    /// resized to it), and the frame's uniform for `camera` written.
+    fn place(&mut self, bodies: &[RigidTransform], camera: &Camera, floor: Option<&Floor>) -> Crop {
+        let s = self.settings;
         let view_proj = camera.view_projection(s.width as f32 / s.height as f32);
         let crop = Crop::around(
             self.vertices
@@ -406,7 +467,7 @@ impl Renderer {
         if (crop.width, crop.height) != (self.targets.width, self.targets.height) {
             self.targets = FrameTargets::new(&self.gpu.device, crop.width, crop.height, s.msaa);
         }
-        queue.write_buffer(
+        self.gpu.queue.write_buffer(
             &self.uniform,
             0,
             bytemuck::bytes_of(&frame_uniform(
@@ -414,26 +475,14 @@ impl Renderer {
                 crop.clip_from_frame(s.width, s.height) * view_proj,
                 &s,
                 s.shadows.then_some(self.light_bounds),
-                floor.as_ref().map(|f| f.normal),
+                floor.map(|f| f.normal),
             )),
         );
+        crop
+    }
 
-        let mut encoder = self
-            .gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("frame"),
-            });
-        if s.shadows {
-            self.shadow_passes(&mut encoder);
-        }
-        let floor_vertices = floor.map_or(0, |f| f.triangles.len() as u32);
-        if floor_vertices > 0 {
-            self.floor_mask.draw(&mut encoder);
-        }
-        self.main_pass(&mut encoder, floor_vertices);
-        let readback = self.in_flight.as_ref().map_or(0, |f| 1 - f.readback);
-        let padded_row = padded_row_bytes(crop.width) as u32;
+    /// Copies the resolved frame (the `crop`'s size) into readback buffer `readback`.
+    fn copy_to_readback(&self, encoder: &mut wgpu::CommandEncoder, readback: usize, crop: &Crop) {
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &self.targets.resolved,
@@ -445,7 +494,7 @@ impl Renderer {
                 buffer: &self.readbacks[readback],
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
-                    bytes_per_row: Some(padded_row),
+                    bytes_per_row: Some(padded_row_bytes(crop.width) as u32),
                     rows_per_image: Some(crop.height),
                 },
             },
@@ -455,21 +504,6 @@ impl Renderer {
                 depth_or_array_layers: 1,
             },
         );
-        let submission = self.gpu.queue.submit([encoder.finish()]);
-        let (sender, mapped) = std::sync::mpsc::channel();
-        self.readbacks[readback]
-            .slice(..u64::from(padded_row) * u64::from(crop.height))
-            .map_async(wgpu::MapMode::Read, move |r| {
-                let _ = sender.send(r);
-            });
-        let earlier = self.finish();
-        self.in_flight = Some(InFlight {
-            submission,
-            readback,
-            crop,
-            mapped,
-        });
-        earlier
     }
 
     /// Waits for the frame in flight, if any, and returns it as tightly packed RGBA8 rows, top

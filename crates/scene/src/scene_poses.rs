@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use hand_model::Model;
 use hand_model::diagnostic::{InputError, InputErrorKind, SourcePos, quote, read_text, suggestion};
-use hand_model::poses::{JointAngles, PoseLibrary, check_joint_angle, pose_from_map};
+use hand_model::poses::{JointAngles, NamedPose, PoseLibrary, check_joint_angle, pose_from_map};
 use hand_sim::{PoseTargets, TargetTrack};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
@@ -124,6 +124,37 @@ pub fn captured_path(file: &Path, name: &str) -> PathBuf {
     file.parent().unwrap_or(Path::new(".")).join(name)
 }
 
+/// The library's pose `name` that keyframe `field` asks for, or an error at the name.
+fn named_pose<'a>(
+    file: &Path,
+    field: &str,
+    name: &Spanned<PoseName>,
+    library: &'a PoseLibrary,
+) -> Result<&'a NamedPose, InputError> {
+    let pose = library.get(&name.value.0).ok_or_else(|| {
+        InputError::new(
+            file,
+            SourcePos::of(name),
+            format!("{field}.pose"),
+            format!(
+                "unknown pose `{}`{}; `hand-render poses` lists them",
+                quote(&name.value.0),
+                suggestion(&name.value.0, library.names())
+            ),
+        )
+        .kind(InputErrorKind::UnknownName)
+    })?;
+    pose.map_err(|why| {
+        InputError::new(
+            file,
+            SourcePos::of(name),
+            format!("{field}.pose"),
+            format!("pose `{}` does not fit this model: {why}", name.value.0),
+        )
+        .kind(InputErrorKind::Invalid)
+    })
+}
+
 /// Minimum-jerk tracks through the keyframes: each key's targets are its `pose` (else the
 /// previous key's targets; before the first, rest) with its `joints` on top.
 fn keyframed(
@@ -168,29 +199,7 @@ fn keyframed(
         }
         previous = Some(t);
         if let Some(name) = &key.pose {
-            let pose = library.get(&name.value.0).ok_or_else(|| {
-                InputError::new(
-                    file,
-                    SourcePos::of(name),
-                    format!("{field}.pose"),
-                    format!(
-                        "unknown pose `{}`{}; `hand-render poses` lists them",
-                        quote(&name.value.0),
-                        suggestion(&name.value.0, library.names())
-                    ),
-                )
-                .kind(InputErrorKind::UnknownName)
-            })?;
-            let pose = pose.map_err(|why| {
-                InputError::new(
-                    file,
-                    SourcePos::of(name),
-                    format!("{field}.pose"),
-                    format!("pose `{}` does not fit this model: {why}", name.value.0),
-                )
-                .kind(InputErrorKind::Invalid)
-            })?;
-            current.clone_from(&pose.angles_deg);
+            current.clone_from(&named_pose(file, &field, name, library)?.angles_deg);
         }
         let mut joints: Vec<_> = key.joints.iter().flatten().collect();
         joints.sort_by_key(|(j, _)| (j.referenced.line(), j.referenced.column()));

@@ -59,6 +59,30 @@ pub struct HingeReadout {
     pub locked: bool,
 }
 
+/// A joint's passive stiffness on its flexion and its extension side (rapier units): the
+/// model file's, which holds on both sides, else the thesis hand's defaults.
+fn passive_stiffness(
+    joint: &hand_model::Joint,
+    params: &SimParams,
+) -> Result<(f32, f32), SimError> {
+    let side = |table: &crate::params::JointTable| {
+        joint
+            .stiffness
+            .or_else(|| table.for_joint(&joint.name))
+            .map(|k| k * NEWTON)
+            .ok_or_else(|| {
+                SimError::new(
+                    SimErrorKind::MissingParameter,
+                    format!(
+                        "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
+                        joint.name
+                    ),
+                )
+            })
+    };
+    Ok((side(&params.stiffness)?, side(&params.extension_stiffness)?))
+}
+
 impl World {
     /// An empty world stepping `dt` seconds at a time under `gravity` (mm/s^2).
     pub fn new(dt: f32, gravity: Vec3) -> Self {
@@ -146,7 +170,11 @@ impl World {
                 };
                 let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
                 let is_locked = locked.contains(&joint.name);
-                let (mut stiffness, mut extension) = (0.0, 0.0);
+                let (stiffness, extension) = if is_locked {
+                    (0.0, 0.0)
+                } else {
+                    passive_stiffness(joint, params)?
+                };
                 let data: GenericJoint = if is_locked {
                     FixedJointBuilder::new()
                         .local_anchor1(a1)
@@ -154,29 +182,10 @@ impl World {
                         .contacts_enabled(false)
                         .into()
                 } else {
-                    let [lo, hi] = joint.range_deg.map(f32::to_radians);
-                    // A model file's stiffness holds on both sides.
-                    let side = |table: &crate::params::JointTable| {
-                        joint
-                            .stiffness
-                            .or_else(|| table.for_joint(&joint.name))
-                            .map(|k| k * NEWTON)
-                            .ok_or_else(|| {
-                                SimError::new(
-                                    SimErrorKind::MissingParameter,
-                                    format!(
-                                        "joint `{}` has no passive stiffness: give it `stiffness: <N mm/rad>` in the model file; only the thesis hand's joints have defaults",
-                                        joint.name
-                                    ),
-                                )
-                            })
-                    };
-                    stiffness = side(&params.stiffness)?;
-                    extension = side(&params.extension_stiffness)?;
                     RevoluteJointBuilder::new(joint.axis)
                         .local_anchor1(a1)
                         .local_anchor2(a2)
-                        .limits([lo, hi])
+                        .limits(joint.range_deg.map(f32::to_radians))
                         .contacts_enabled(false)
                         .into()
                 };
