@@ -287,9 +287,13 @@ fn explain_value(
     text: &str,
     pos: SourcePos,
 ) -> Option<(InputErrorKind, String, String)> {
+    explain_key(e).or_else(|| explain_scalar(e, text, pos))
+}
+
+/// A key missing, unknown or given twice, or a value that is none of the names allowed.
+fn explain_key(e: &serde_saphyr::Error) -> Option<(InputErrorKind, String, String)> {
     use InputErrorKind as K;
     use serde_saphyr::Error as E;
-    let found = || quote(&token_at(text, pos));
     let none = String::new;
     Some(match e {
         E::SerdeMissingField { field, .. } => (
@@ -328,6 +332,21 @@ fn explain_value(
                 None => "a key is given twice: each key may appear once".into(),
             },
         ),
+        _ => return None,
+    })
+}
+
+/// A value of the wrong kind or size, out of range, or not a number.
+fn explain_scalar(
+    e: &serde_saphyr::Error,
+    text: &str,
+    pos: SourcePos,
+) -> Option<(InputErrorKind, String, String)> {
+    use InputErrorKind as K;
+    use serde_saphyr::Error as E;
+    let found = || quote(&token_at(text, pos));
+    let none = String::new;
+    Some(match e {
         E::InvalidScalar { ty, .. } => match too_large(&token_at(text, pos), ty) {
             Some(limit) => (
                 K::OutOfRange,
