@@ -179,7 +179,20 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
         let (region, field) = bone_field(&grid, mesh, band, thickness);
         blend_into(&grid, &mut parts, part, &region, &field);
     }
-    for (muscle, (samples, radii)) in model.muscles.iter().zip(&tubes) {
+    add_muscle_fields(&grid, &mut parts, model, &tubes, &part_of_body);
+    skin_surface(&grid, parts, reach)
+}
+
+/// Blends every muscle's tube into `parts`, each segment into the part of the body its
+/// nearest control point rides on.
+fn add_muscle_fields(
+    grid: &Grid,
+    parts: &mut [Vec<f32>],
+    model: &Model,
+    tubes: &[(Vec<Vec3>, Vec<f32>)],
+    part_of_body: &[Part],
+) {
+    for (muscle, (samples, radii)) in model.muscles.iter().zip(tubes) {
         // Each segment belongs to the part of the body its nearest control point rides on.
         let part_of = |p: Vec3| {
             let nearest = muscle
@@ -208,11 +221,15 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
                 .filter(|(_, p)| *p == part)
                 .map(|(k, _)| *k)
                 .collect();
-            let (region, field) = tube_field(&grid, samples, radii, &mine, cover, part.blend());
-            blend_into(&grid, &mut parts, part, &region, &field);
+            let (region, field) = tube_field(grid, samples, radii, &mine, cover, part.blend());
+            blend_into(grid, parts, part, &region, &field);
         }
     }
+}
 
+/// The skin around the parts' fields: the hand's digits blended into the palm, the palm into
+/// the forearm, polygonised, smoothed and decimated to a closed surface.
+fn skin_surface(grid: &Grid, parts: Vec<Vec<f32>>, reach: f32) -> Result<Skin> {
     // The hand: each digit blended into the palm, digits against one another hard.
     let mut field: Vec<f32> = (0..grid.len())
         .map(|i| {
@@ -224,7 +241,7 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
         })
         .collect();
     drop(parts);
-    let mut inside = enclosed(&grid, &field);
+    let mut inside = enclosed(grid, &field);
     let shape = grid.shape();
     fill_ambiguous_faces(&shape, &mut inside);
     for (f, inside) in field.iter_mut().zip(&inside) {
