@@ -21,7 +21,8 @@ pub struct Cli {
 /// Options shared by every command that needs the hand model.
 #[derive(Debug, Args, Clone, Default)]
 pub struct ModelArgs {
-    /// A model file to use instead of the built-in thesis hand.
+    /// A model file to use instead of the built-in thesis hand, or `thesis` for the built-in
+    /// one (a file of that name is `./thesis`).
     #[arg(long, value_name = "FILE", global = true)]
     pub model: Option<PathBuf>,
 }

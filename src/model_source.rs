@@ -6,6 +6,15 @@ use hand_model::diagnostic::read_text;
 
 use crate::cli::ModelArgs;
 
+/// The built-in model's name on the command line: `--model thesis` is the thesis's 16-degree
+/// hand (today's default too); a path to a file of that name is written `./thesis`.
+pub const THESIS: &str = "thesis";
+
+/// The file `--model` names, if it names one rather than a built-in model.
+pub fn file(args: &ModelArgs) -> Option<&std::path::Path> {
+    args.model.as_deref().filter(|p| p.as_os_str() != THESIS)
+}
+
 /// The model from `--model FILE`, or the built-in thesis hand.
 pub fn load(args: &ModelArgs) -> Result<Model> {
     Ok(load_with_text(args)?.0)
@@ -14,7 +23,7 @@ pub fn load(args: &ModelArgs) -> Result<Model> {
 /// The model and the text it was read from (read once: a run hashes it for its manifest).
 pub fn load_with_text(args: &ModelArgs) -> Result<(Model, String)> {
     let text = text(args)?;
-    let model = match &args.model {
+    let model = match file(args) {
         Some(path) => Model::from_yaml(path, &text)?,
         None => hand_model::default_model()?,
     };
@@ -23,7 +32,7 @@ pub fn load_with_text(args: &ModelArgs) -> Result<(Model, String)> {
 
 /// The text of the model file from `--model FILE`, or of the built-in one.
 pub fn text(args: &ModelArgs) -> Result<String> {
-    Ok(match &args.model {
+    Ok(match file(args) {
         Some(path) => read_text(path, "model file")?,
         None => hand_model::default_model_yaml().to_string(),
     })

@@ -84,8 +84,8 @@ fn check_outputs_spare_inputs(
     scene: &Scene,
 ) -> Result<()> {
     let mut inputs = vec![("the scene file".to_string(), job.scene.to_path_buf())];
-    if let Some(path) = &args.model.model {
-        inputs.push(("the model file".to_string(), path.clone()));
+    if let Some(path) = crate::model_source::file(&args.model) {
+        inputs.push(("the model file".to_string(), path.to_path_buf()));
     }
     inputs.extend(hand_model::mesh_files(model));
     if let Some(path) = &scene.poses_from {

@@ -10,6 +10,25 @@ fn hand_render(args: &[&str]) -> std::process::Output {
 }
 
 #[test]
+fn model_thesis_names_the_built_in_hand_and_a_path_still_names_a_file() {
+    let plain = hand_render(&["model", "--yaml"]);
+    let thesis = hand_render(&["model", "--yaml", "--model", "thesis"]);
+    assert!(
+        thesis.status.success(),
+        "{}",
+        String::from_utf8_lossy(&thesis.stderr)
+    );
+    assert_eq!(thesis.stdout, plain.stdout);
+    let out = hand_render(&["model", "--model", "./thesis"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("./thesis"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn muscles_json_lists_every_muscle_with_exactly_the_documented_keys() {
     let out = hand_render(&["muscles", "--json"]);
     assert!(

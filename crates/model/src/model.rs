@@ -23,6 +23,11 @@ pub const MAX_COORDINATE_MM: f32 = 10_000.0;
 /// muscle whose control points coincide.
 pub const MIN_MUSCLE_LENGTH_MM: f32 = 1.0;
 
+/// The least angle between a body's two hinge axes (degrees): closer than this, the two move
+/// the body about nearly one line (the wrist's are 90 degrees apart, MyoHand's thumb CMC axes
+/// 99).
+pub const MIN_AXIS_ANGLE_DEG: f32 = 5.0;
+
 /// Whether every component of `p` is finite and within [`MAX_COORDINATE_MM`].
 pub fn within_bounds(p: Vec3) -> bool {
     p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_MM
@@ -399,7 +404,11 @@ impl Builder<'_> {
                         format!("duplicate joint name `{}`", j.name.value),
                     ));
                 }
-                built.push(self.joint(j, BodyId::new(i), &field)?);
+                let joint = self.joint(j, BodyId::new(i), &field)?;
+                if let Some(first) = built.first() {
+                    self.check_apart(first, &joint, j, &field)?;
+                }
+                built.push(joint);
             }
             bodies.push(Body {
                 name: name.to_string(),
@@ -461,6 +470,39 @@ impl Builder<'_> {
                 }
             },
         })
+    }
+
+    /// The second axis of a two-axis joint (`second`, written as `entry` at `field`) must not
+    /// be within [`MIN_AXIS_ANGLE_DEG`] of the first's line: two nearly parallel hinges in
+    /// series move the body about one axis twice and leave it no second degree of freedom.
+    fn check_apart(
+        &self,
+        first: &Joint,
+        second: &Joint,
+        entry: &JointEntry,
+        field: &str,
+    ) -> Result<(), InputError> {
+        let angle = first
+            .axis
+            .dot(second.axis)
+            .abs()
+            .min(1.0)
+            .acos()
+            .to_degrees();
+        if angle >= MIN_AXIS_ANGLE_DEG {
+            return Ok(());
+        }
+        Err(self
+            .err(
+                &entry.axis,
+                format!("{field}.axis"),
+                format!(
+                    "joint `{}`'s axis is {angle:.1} degrees from `{}`'s, the body's other axis: \
+                     a body's two axes must be at least {MIN_AXIS_ANGLE_DEG} degrees apart",
+                    second.name, first.name
+                ),
+            )
+            .kind(InputErrorKind::OutOfRange))
     }
 
     /// One hinge of body `body`, checked; `field` names it in errors.

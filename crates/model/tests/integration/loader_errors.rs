@@ -20,6 +20,24 @@ fn line_of(text: &str, needle: &str) -> u64 {
 }
 
 #[test]
+fn a_body_s_two_axes_must_not_be_parallel() {
+    // The wrist's abduction axis turned to 3 degrees from its flexion axis.
+    let text = edited(
+        "axis: [0.022609, 0.057270, -0.998103]",
+        "axis: [0.033757, 0.997745, 0.110000]",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[1].joints[1].axis", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "0.110000"));
+    assert!(
+        e.message
+            .contains("`wrist.abduction`'s axis is 3.0 degrees from `wrist.flexion`'s")
+            && e.message.contains("at least 5 degrees apart"),
+        "{e}"
+    );
+}
+
+#[test]
 fn unknown_bone() {
     let text = edited("{bone: lsul027, at: [866.56", "{bone: lsul099, at: [866.56");
     let e = load(&text);
