@@ -359,3 +359,33 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
         "metres: {offsets:?}"
     );
 }
+
+#[test]
+fn a_model_without_muscles_exports_bones_alone() {
+    let dir = Scratch::new("export-no-muscles");
+    let text = hand_model::default_model_yaml();
+    let cut = text.find("\nmuscles:\n").unwrap();
+    let model = dir.file(
+        "bones.yaml",
+        &format!("{}\nmuscles: []\ngroups: []\n", &text[..cut]),
+    );
+    let scene = dir.file("clip.yaml", "duration: 0.5\nfps: 12\n");
+    let glb = dir.path("clip.glb");
+    hand_render_ok(&[
+        &scene,
+        Path::new("--model"),
+        &model,
+        Path::new("--no-render"),
+        Path::new("-q"),
+        Path::new("--gltf"),
+        &glb,
+    ]);
+    let (doc, _, _) = gltf::import(&glb).unwrap();
+    let names: Vec<&str> = doc.nodes().filter_map(|n| n.name()).collect();
+    assert!(!names.contains(&"muscles"), "{names:?}");
+    assert_eq!(doc.skins().count(), 0, "no skinned mesh, no glTF skin");
+    assert!(
+        doc.accessors().all(|a| a.count() > 0),
+        "glTF allows no empty accessor"
+    );
+}

@@ -145,25 +145,32 @@ pub fn write(
         "name": "bone",
         "pbrMetallicRoughness": {"baseColorFactor": BONE_COLOR, "metallicFactor": 0.0, "roughnessFactor": 0.7},
     })];
-    // The skin and the muscles are meshes skinned to the body nodes.
-    let joints = skin_joints(&mut b, &skeleton);
-    let mut skinned = vec![("muscles", muscle_mesh(&mut b, tubes, &skeleton))];
+    // Each skinned mesh with its material. A model without muscles has no muscle mesh
+    // (glTF allows no empty accessor).
+    let mut skinned = Vec::new();
+    if !tubes.is_empty() {
+        // The renderer's colour of a relaxed muscle: the default look colours muscles by
+        // activation, which the animation's `extras` carry.
+        let [r, g, bl] = hand_draw::colormap::sequential(0.0);
+        let material = json!({
+            "name": "muscle",
+            "pbrMetallicRoughness": {"baseColorFactor": [r, g, bl, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.5},
+        });
+        skinned.push(("muscles", muscle_mesh(&mut b, tubes, &skeleton), material));
+    }
     if let Some(skin) = skin {
         let (mesh, material) = skin_mesh(&mut b, &skin, &skeleton);
-        materials.push(material);
-        skinned.push(("skin", mesh));
+        skinned.push(("skin", mesh, material));
     }
-    // The renderer's colour of a relaxed muscle: the default look colours muscles by
-    // activation, which the animation's `extras` carry.
-    let [r, g, bl] = hand_draw::colormap::sequential(0.0);
-    materials.push(json!({
-        "name": "muscle",
-        "pbrMetallicRoughness": {"baseColorFactor": [r, g, bl, 1.0], "metallicFactor": 0.0, "roughnessFactor": 0.5},
-    }));
-    for (name, mut mesh) in skinned {
-        // A skin's material is the one before the muscles'.
-        let material = materials.len() - if name == "muscles" { 1 } else { 2 };
-        mesh["primitives"][0]["material"] = json!(material);
+    // The skin and the muscles are meshes skinned to the body nodes.
+    let skins: Vec<Value> = if skinned.is_empty() {
+        Vec::new()
+    } else {
+        vec![skin_joints(&mut b, &skeleton)]
+    };
+    for (name, mut mesh, material) in skinned {
+        materials.push(material);
+        mesh["primitives"][0]["material"] = json!(materials.len() - 1);
         gltf_meshes.push(mesh);
         // A skinned mesh's node transform is ignored: it sits at the scene's root.
         nodes.push(json!({"name": name, "mesh": gltf_meshes.len() - 1, "skin": 0}));
@@ -172,14 +179,13 @@ pub fn write(
     let (samplers, channels) = animation(&mut b, &skeleton, recording);
     let activations: Vec<&Vec<f32>> = recording.frames.iter().map(|f| &f.activations).collect();
     let muscles: Vec<&str> = model.muscles.iter().map(|m| m.id.as_str()).collect();
-    let root = json!({
+    let mut root = json!({
         "asset": {"version": "2.0", "generator": format!("hand-render {}", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
         "scenes": [{"name": "hand", "nodes": roots}],
         "nodes": nodes,
         "meshes": gltf_meshes,
         "materials": materials,
-        "skins": [joints],
         "animations": [{
             "name": "clip",
             "samplers": samplers,
@@ -190,6 +196,9 @@ pub fn write(
         "bufferViews": b.views,
         "accessors": b.accessors,
     });
+    if !skins.is_empty() {
+        root["skins"] = json!(skins);
+    }
     let glb = container(&serde_json::to_vec(&root)?, &b.bin);
     let mut file = OutputFile::create(path)?;
     std::io::Write::write_all(file.writer(), &glb)
