@@ -5,7 +5,8 @@ use anyhow::{Context, Result};
 use glam::Vec3;
 use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
-use hand_model::{BodyId, Bone, Mesh, Model, Skin};
+use hand_model::pose::RigidTransform;
+use hand_model::{BodyId, Mesh, Model, Skin};
 use hand_render_gpu::camera::HAND_FOV_DEG;
 use hand_render_gpu::follow::{ViewBox, follow};
 use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, SkinMode};
@@ -72,7 +73,7 @@ impl<'a> RunPlan<'a> {
     /// pose's bounds of the whole model plus room to move (`rest_bounds`). `hand`: a box
     /// along the hand's axes around every pose the clip takes (the scene simulated once
     /// ahead, so the camera does not pump), the forearm left to the frame's edge. `follow`:
-    /// in the same pass, the hand's extent in each frame as the preset camera of its time
+    /// in such a pass, the hand's extent in each frame as the preset camera of its time
     /// sees it, which the camera follows (`hand_draw::follow`).
     pub fn shot(
         &self,
@@ -86,72 +87,62 @@ impl<'a> RunPlan<'a> {
         if choice == FramingChoice::Arm {
             return Ok(Shot::Track(render.camera_track(&arm)));
         }
-        // The preset cameras' directions, which do not depend on what they frame, at the
-        // hand's field of view.
-        let aim = (choice == FramingChoice::Follow).then(|| {
-            render.camera_track(&Framing {
-                fov_deg: HAND_FOV_DEG,
-                ..arm
-            })
+        let centre = self.hand.centre;
+        if choice == FramingChoice::Hand {
+            let corners = self.moving_points(box_corners);
+            let mut clip = HandBox::around([centre], &self.hand);
+            self.simulate_ahead(stop, |_, bodies| {
+                let frame = HandBox::around(moved(bodies, &corners).chain([centre]), &self.hand);
+                clip = clip.union(&frame);
+            })?;
+            let framing = Framing::from_hand_box(clip, HAND_MARGIN, self.hand);
+            return Ok(Shot::Track(render.camera_track(&framing)));
+        }
+        // `follow`: the preset cameras' directions, which do not depend on what they frame,
+        // at the hand's field of view.
+        let aim = render.camera_track(&Framing {
+            fov_deg: HAND_FOV_DEG,
+            ..arm
         });
-        let pass = self.clip_pass(aim.as_ref(), stop)?;
-        let wrist = HandBox::around([self.hand.centre], &self.hand);
-        let clip = pass.hand.iter().fold(wrist, |all, b| all.union(b));
-        let track = render.camera_track(&Framing::from_hand_box(clip, HAND_MARGIN, self.hand));
-        Ok(match aim {
-            None => Shot::Track(track),
-            Some(aim) => {
-                let s = &render.settings;
-                Shot::Follow(follow(
-                    &aim,
-                    &pass.views,
-                    FOLLOW_MARGIN,
-                    self.scene.options.fps as f32,
-                    s.width as f32 / s.height as f32,
-                ))
-            }
-        })
+        let outlines = self.moving_points(outline_points);
+        let fps = self.scene.options.fps as f32;
+        let mut views = Vec::with_capacity(self.frames);
+        self.simulate_ahead(stop, |frame, bodies| {
+            let camera = aim.at(frame as f32 / fps);
+            let view = ViewBox::around(moved(bodies, &outlines).chain([centre]), &camera);
+            views.push(view.expect("the wrist centre at least"));
+        })?;
+        let s = &render.settings;
+        let aspect = s.width as f32 / s.height as f32;
+        Ok(Shot::Follow(follow(
+            &aim,
+            &views,
+            FOLLOW_MARGIN,
+            fps,
+            aspect,
+        )))
     }
 
-    /// Simulates the clip once ahead: every frame's box (along the hand's axes) around every
-    /// hand bone's rest box moved with its body and the wrist centre, and with `aim`, the
-    /// extent of the bones' outline points and the wrist centre in the axes of `aim`'s camera
-    /// at that frame's time. A fault ends the pass early (the run itself reports it).
-    fn clip_pass(&self, aim: Option<&CameraTrack>, stop: Option<&StopRequest>) -> Result<ClipPass> {
+    /// `points` of every bone that moves (not on the fixed root), with its body.
+    fn moving_points(&self, points: fn(&Mesh) -> Vec<Vec3>) -> Vec<(BodyId, Vec<Vec3>)> {
         let model = self.model;
-        let moving: Vec<(&Bone, &Mesh)> = model
+        model
             .bones
             .iter()
             .zip(&self.meshes)
             .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
-            .collect();
-        let boxes: Vec<(BodyId, [Vec3; 8])> = moving
-            .iter()
-            .map(|(bone, mesh)| {
-                let (lo, hi) = bounds(mesh.positions.iter().copied());
-                let corners = std::array::from_fn(|i| {
-                    Vec3::new(
-                        if i & 1 == 0 { lo.x } else { hi.x },
-                        if i & 2 == 0 { lo.y } else { hi.y },
-                        if i & 4 == 0 { lo.z } else { hi.z },
-                    )
-                });
-                (bone.body, corners)
-            })
-            .collect();
-        let outlines: Vec<(BodyId, Vec<Vec3>)> = match aim {
-            Some(_) => moving
-                .iter()
-                .map(|(bone, mesh)| (bone.body, outline_points(mesh)))
-                .collect(),
-            None => Vec::new(),
-        };
-        let mut sim = build_sim(self.scene, model, &self.meshes)?;
-        let mut pass = ClipPass {
-            hand: Vec::with_capacity(self.frames),
-            views: Vec::new(),
-        };
-        let fps = self.scene.options.fps as f32;
+            .map(|(bone, mesh)| (bone.body, points(mesh)))
+            .collect()
+    }
+
+    /// Simulates the clip once ahead, handing `each` every frame's index and body motions. A
+    /// fault ends the pass early (the run itself reports it), as a signal does.
+    fn simulate_ahead(
+        &self,
+        stop: Option<&StopRequest>,
+        mut each: impl FnMut(usize, &[RigidTransform]),
+    ) -> Result<()> {
+        let mut sim = build_sim(self.scene, self.model, &self.meshes)?;
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
@@ -160,38 +151,35 @@ impl<'a> RunPlan<'a> {
             if frame > 0 && sim.step_frame().is_err() {
                 break;
             }
-            let bodies = sim.snapshot().bodies;
-            let moved = |body: BodyId, points: &[Vec3]| {
-                let motion = bodies[body.index()];
-                points
-                    .iter()
-                    .map(move |p| motion.apply(*p))
-                    .collect::<Vec<_>>()
-            };
-            let corners = boxes.iter().flat_map(|(b, c)| moved(*b, c));
-            pass.hand.push(HandBox::around(
-                corners.chain([self.hand.centre]),
-                &self.hand,
-            ));
-            if let Some(aim) = aim {
-                let outline = outlines.iter().flat_map(|(b, p)| moved(*b, p));
-                let camera = aim.at(frame as f32 / fps);
-                pass.views.push(
-                    ViewBox::around(outline.chain([self.hand.centre]), &camera)
-                        .expect("the wrist centre at least"),
-                );
-            }
+            each(frame, &sim.snapshot().bodies);
         }
-        Ok(pass)
+        Ok(())
     }
 }
 
-/// What the pass ahead over the clip measured, frame by frame.
-struct ClipPass {
-    /// The hand's box along its own axes.
-    hand: Vec<HandBox>,
-    /// The hand's extent in the axes of the preset camera of the frame's time (`follow`).
-    views: Vec<ViewBox>,
+/// `points` (each with the body it rides on) moved with the bodies at `bodies`.
+fn moved<'a>(
+    bodies: &'a [RigidTransform],
+    points: &'a [(BodyId, Vec<Vec3>)],
+) -> impl Iterator<Item = Vec3> + 'a {
+    points.iter().flat_map(move |(body, points)| {
+        let motion = bodies[body.index()];
+        points.iter().map(move |p| motion.apply(*p))
+    })
+}
+
+/// The eight corners of a mesh's bounding box (model axes).
+fn box_corners(mesh: &Mesh) -> Vec<Vec3> {
+    let (lo, hi) = bounds(mesh.positions.iter().copied());
+    (0..8)
+        .map(|i| {
+            Vec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect()
 }
 
 /// Where the camera stands in each frame.

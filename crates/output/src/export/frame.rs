@@ -46,9 +46,8 @@ impl ExportFrame {
     /// A body's motion from rest (model coordinates), as the same motion in export
     /// coordinates: `point(motion.apply(p)) == export_motion.apply(point(p))`.
     pub fn motion(&self, motion: &RigidTransform) -> RigidTransform {
-        let rotation = (self.rotation * motion.rotation * self.rotation.inverse()).normalize();
         RigidTransform {
-            rotation,
+            rotation: self.rotation(motion.rotation),
             translation: self.point(motion.apply(self.wrist)),
         }
     }

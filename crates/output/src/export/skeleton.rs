@@ -54,15 +54,17 @@ impl Skeleton {
     /// rest, model coordinates): the rotation, and the translation of its pivot in the
     /// parent's frame (mm), both in the export frame.
     pub fn local(&self, bodies: &[RigidTransform], b: usize) -> (Quat, Vec3) {
-        let motion = |i: usize| self.frame.motion(&bodies[i]);
-        let origin = |i: usize| motion(i).apply(self.pivots[i]);
+        let moved = |i: usize| self.frame.motion(&bodies[i]);
+        let motion = moved(b);
+        let origin = motion.apply(self.pivots[b]);
         match self.parents[b] {
-            None => (motion(b).rotation, origin(b)),
+            None => (motion.rotation, origin),
             Some(p) => {
-                let inverse = motion(p).rotation.inverse();
+                let parent = moved(p);
+                let inverse = parent.rotation.inverse();
                 (
-                    (inverse * motion(b).rotation).normalize(),
-                    inverse * (origin(b) - origin(p)),
+                    (inverse * motion.rotation).normalize(),
+                    inverse * (origin - parent.apply(self.pivots[p])),
                 )
             }
         }
