@@ -11,13 +11,19 @@ use crate::skin::Skin;
 
 include!(concat!(env!("OUT_DIR"), "/embedded_meshes.rs"));
 
-/// The default model file (`assets/hand/model.yaml`).
+/// The default model file (`assets/hand/model.yaml`): the 25-degree hand.
 const DEFAULT_MODEL_YAML: &str = include_str!("../../../assets/hand/model.yaml");
+
+/// The thesis's 16-degree hand (`assets/hand/thesis.yaml`).
+const THESIS_MODEL_YAML: &str = include_str!("../../../assets/hand/thesis.yaml");
 
 /// The name the embedded default model goes by in messages.
 pub const DEFAULT_MODEL_LABEL: &str = "<built-in model assets/hand/model.yaml>";
 
-/// The thesis hand model that ships with the program.
+/// The name the embedded thesis model goes by in messages.
+pub const THESIS_MODEL_LABEL: &str = "<built-in model assets/hand/thesis.yaml>";
+
+/// The default hand model that ships with the program: 25 degrees of freedom, 47 muscles.
 pub fn default_model() -> Result<Model, InputError> {
     Model::from_yaml(Path::new(DEFAULT_MODEL_LABEL), DEFAULT_MODEL_YAML)
 }
@@ -25,6 +31,16 @@ pub fn default_model() -> Result<Model, InputError> {
 /// The text of the default model file, for users who want a copy to edit.
 pub fn default_model_yaml() -> &'static str {
     DEFAULT_MODEL_YAML
+}
+
+/// The thesis's own hand model: 16 hinges, 25 muscles, as Appendices B and C give them.
+pub fn thesis_model() -> Result<Model, InputError> {
+    Model::from_yaml(Path::new(THESIS_MODEL_LABEL), THESIS_MODEL_YAML)
+}
+
+/// The text of the thesis model file.
+pub fn thesis_model_yaml() -> &'static str {
+    THESIS_MODEL_YAML
 }
 
 /// Loads the model's skin and binds it to the bodies of `bones` (the model's bone meshes,

@@ -78,6 +78,10 @@ pub struct Body {
     pub parent: Option<BodyId>,
     /// The hinges from the parent to this body, applied parent-side first (two for the wrist).
     pub joints: Vec<Joint>,
+    /// The mass of the light link between its two hinges (kg), where the model file sets it.
+    pub link_mass: Option<f32>,
+    /// The fingertip pulp it carries (rest pose, mm), for a distal phalanx that names one.
+    pub tip: Option<Vec3>,
     /// Its bones.
     pub bones: Vec<BoneId>,
 }
@@ -410,10 +414,19 @@ impl Builder<'_> {
                 }
                 built.push(joint);
             }
+            let link_mass = self.link_mass(entry, built.len(), i)?;
+            let tip = match &entry.tip {
+                Some(t) if !within_bounds(Vec3::from_array(t.value)) => {
+                    return Err(self.out_of_bounds(t, format!("bodies[{i}].tip")));
+                }
+                t => t.as_ref().map(|t| Vec3::from_array(t.value)),
+            };
             bodies.push(Body {
                 name: name.to_string(),
                 parent,
                 joints: built,
+                link_mass,
+                tip,
                 bones: Vec::new(),
             });
         }
@@ -426,6 +439,29 @@ impl Builder<'_> {
             ));
         }
         Ok(bodies)
+    }
+
+    /// The link mass of body `i` (`entry`, with `joints` hinges): positive, and only on a
+    /// body with two hinges, which is the only kind with a link.
+    fn link_mass(
+        &self,
+        entry: &BodyEntry,
+        joints: usize,
+        i: usize,
+    ) -> Result<Option<f32>, InputError> {
+        let field = format!("bodies[{i}].link_mass");
+        let mass = self.positive(&entry.link_mass, field.clone(), "link mass in kg")?;
+        match (&entry.link_mass, joints) {
+            (Some(at), n) if n != 2 => Err(self.err(
+                at,
+                field,
+                format!(
+                    "body `{}` has {n} joint(s); only a body with two hinges has a link between them to give a mass",
+                    entry.name.value
+                ),
+            )),
+            _ => Ok(mass),
+        }
     }
 
     /// The parent of body `i` (`entry`), given the bodies listed before it (`index`): none for

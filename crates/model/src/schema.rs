@@ -58,6 +58,14 @@ pub struct BodyEntry {
     /// The hinge axes connecting it to its parent, applied in order (one or two).
     #[serde(default)]
     pub joints: Option<Spanned<Vec<JointEntry>>>,
+    /// Mass of the light link between a body's two hinges (kg); the simulator's default
+    /// (1 g) when absent. Only a body with two joints has a link.
+    #[serde(default)]
+    pub link_mass: Option<Spanned<f32>>,
+    /// A distal phalanx's fingertip: the pulp, in rest-pose coordinates (mm), which telemetry
+    /// follows as `tip.<digit>.x/y/z`.
+    #[serde(default)]
+    pub tip: Option<Spanned<[f32; 3]>>,
 }
 
 /// One hinge axis.

@@ -1,5 +1,10 @@
 //! Optional bone-on-bone contact: convex hulls that collide with every body they are not
-//! jointed to (multibody joints switch contact off between the bodies they connect).
+//! jointed to (multibody joints switch contact off between the bodies they connect) and do not
+//! already touch at rest. Bodies whose hulls overlap in the rest pose are neighbours across a
+//! joint capsule or a ligament (the radius and the carpus across the wrist's link, the thumb's
+//! metacarpal and the palm across the CMC's link, adjacent metacarpals): they never collide,
+//! or they would push apart from the first step. Every moving body gets a collision group of
+//! its own for this; beyond 32 moving bodies the rest share the last one.
 //!
 //! A phalanx is the convex hull of its bone mesh. The palm is one hull around its 14 bones and
 //! the tendons that ride on it, since the flexor tendons and the soft tissue around them, not
@@ -82,21 +87,70 @@ pub fn add_colliders(
     colliders: &mut ColliderSet,
     bodies: &mut RigidBodySet,
 ) {
-    for body in model.body_ids() {
-        if model.bodies[body].parent.is_none() {
-            continue;
-        }
-        for cloud in collision_shape_points(model, meshes, body) {
-            let local: Vec<Vec3> = thin_for_hull(&cloud)
+    // Each moving body's hulls, in rest-pose model coordinates.
+    let hulls: Vec<(BodyId, Vec<SharedShape>)> = model
+        .body_ids()
+        .filter(|&b| model.bodies[b].parent.is_some())
+        .map(|body| {
+            let shapes = collision_shape_points(model, meshes, body)
                 .iter()
-                .map(|p| *p - origin - centres[body.index()])
+                .filter_map(|cloud| SharedShape::convex_hull(&thin_for_hull(cloud)))
                 .collect();
+            (body, shapes)
+        })
+        .collect();
+    let groups = rest_contact_groups(&hulls);
+    for ((body, shapes), groups) in hulls.iter().zip(groups) {
+        let offset = origin + centres[body.index()];
+        for shape in shapes {
+            let Some(hull) = shape.as_convex_polyhedron() else {
+                continue;
+            };
+            let local: Vec<Vec3> = hull.points().iter().map(|p| *p - offset).collect();
             let Some(builder) = ColliderBuilder::convex_hull(&local) else {
                 continue;
             };
             // Mass comes from the meshes already; the collider adds shape only.
-            let collider = builder.density(0.0).friction(0.3).build();
+            let collider = builder
+                .density(0.0)
+                .friction(0.3)
+                .collision_groups(groups)
+                .build();
             colliders.insert_with_parent(collider, handles[body.index()], bodies);
         }
     }
+}
+
+/// One collision group per body of `hulls` (the 32nd and later share the last), each
+/// filtering out the bodies whose hulls already touch its own at rest.
+fn rest_contact_groups(hulls: &[(BodyId, Vec<SharedShape>)]) -> Vec<InteractionGroups> {
+    let bit = |i: usize| 1u32 << i.min(31);
+    let touching = |a: &[SharedShape], b: &[SharedShape]| {
+        a.iter().any(|sa| {
+            b.iter().any(|sb| {
+                rapier3d::parry::query::distance(&Pose::IDENTITY, sa.as_ref(), &Pose::IDENTITY, sb.as_ref())
+                    .is_ok_and(|d| d.distance <= 0.0)
+            })
+        })
+    };
+    let mut masks = vec![0u32; hulls.len()];
+    for i in 0..hulls.len() {
+        for j in i + 1..hulls.len() {
+            if touching(&hulls[i].1, &hulls[j].1) {
+                masks[i] |= bit(j);
+                masks[j] |= bit(i);
+            }
+        }
+    }
+    masks
+        .iter()
+        .enumerate()
+        .map(|(i, &touch)| {
+            InteractionGroups::new(
+                Group::from_bits_truncate(bit(i)),
+                Group::from_bits_truncate(!touch),
+                InteractionTestMode::And,
+            )
+        })
+        .collect()
 }

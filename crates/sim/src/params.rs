@@ -37,8 +37,11 @@ pub struct SimParams {
     /// 0.15 s: a finger follows a step in activation to 90 % in about 0.4 s, the pace of a
     /// deliberate gesture rather than a twitch.
     pub damping_time: f32,
-    /// Mass of the light link between the two wrist hinges (kg). Default 1 g.
-    pub wrist_link_mass: f32,
+    /// Mass of the light link between a body's two hinges (kg) where the model file gives
+    /// none. Default 1 g: on the hinge axis it adds no gravity torque, and its inertia (a
+    /// 5 mm sphere, 0.01 kg mm^2) is under 1 % of the lightest subtree it turns (a finger
+    /// from its MCP).
+    pub link_mass: f32,
     /// Activation rise time constant when activation dynamics are on (s). Default 10 ms
     /// (Zajac 1989, Crit. Rev. Biomed. Eng. 17: 10-20 ms).
     pub activation_rise: f32,
@@ -113,7 +116,7 @@ impl Default for SimParams {
                 wrist: 1600.0,
             },
             damping_time: 0.15,
-            wrist_link_mass: 1e-3,
+            link_mass: 1e-3,
             activation_rise: 0.010,
             activation_fall: 0.040,
         }

@@ -12,8 +12,8 @@ use crate::{SimError, SimErrorKind};
 /// rapier works in kg, mm, s, so its force unit is kg mm / s^2 = 1 mN.
 pub const NEWTON: f32 = 1000.0;
 
-/// Radius of the sphere whose inertia the light wrist link gets (mm).
-const WRIST_LINK_RADIUS: f32 = 5.0;
+/// Radius of the sphere whose inertia a light link between two hinges gets (mm).
+const LINK_RADIUS: f32 = 5.0;
 
 /// The physics world: bodies, joints and the pipeline that steps them.
 pub struct World {
@@ -166,7 +166,10 @@ impl World {
                 let (child_handle, child_centre) = if k + 1 == body.joints.len() {
                     (handles[i], centres[i])
                 } else {
-                    (self.add_link(pivot, params.wrist_link_mass), pivot)
+                    (
+                        self.add_link(pivot, body.link_mass.unwrap_or(params.link_mass)),
+                        pivot,
+                    )
                 };
                 let (a1, a2) = (pivot - parent_centre, pivot - child_centre);
                 let is_locked = locked.contains(&joint.name);
@@ -227,7 +230,7 @@ impl World {
 
     /// A light link body at `pivot` between two hinge axes.
     fn add_link(&mut self, pivot: Vec3, mass: f32) -> RigidBodyHandle {
-        let inertia = 0.4 * mass * WRIST_LINK_RADIUS * WRIST_LINK_RADIUS;
+        let inertia = 0.4 * mass * LINK_RADIUS * LINK_RADIUS;
         let link = RigidBodyBuilder::dynamic()
             .translation(pivot)
             .can_sleep(false)

@@ -62,6 +62,9 @@ pub struct RegisteredBone {
     pub mesh: Mesh,
     /// The MyoHand body it came from.
     pub source: String,
+    /// The map from MyoHand's tree (mm, unmirrored) to the model's rest pose that placed it:
+    /// it carries the body's sites and joint axes over too.
+    pub map: Affine3A,
     /// After the global fit, how far the bone's start and end lay from their targets (mm);
     /// for a carpal, the group fit's RMS residual (twice).
     pub residual_mm: [f32; 2],
@@ -167,6 +170,7 @@ pub fn register(model: &Model, myo: &MyoHand) -> Result<Registration> {
                     Some(RegisteredBone {
                         mesh,
                         source: body,
+                        map,
                         residual_mm: placed.residual_mm,
                         turn_deg: placed.turn_deg,
                         stretch: placed.stretch,

@@ -7,6 +7,7 @@ pub mod anatomy;
 pub mod appendix;
 pub mod decimate;
 pub mod emit;
+pub mod hand25;
 pub mod make_meshes;
 pub mod meshgen;
 pub mod myohand;

@@ -18,6 +18,10 @@ use crate::skeleton::{BoneRole, Segment};
 
 /// The body tree file, relative to the package folder.
 const CHAIN: &str = "models/arm/assets/myoarm_r_chain.xml";
+/// The tendon paths (site lists), relative to the package folder.
+const TENDONS: &str = "models/arm/assets/myoarm_r_tendon.xml";
+/// The actuators (peak forces), relative to the package folder.
+const MUSCLES: &str = "models/arm/assets/myoarm_r_muscle.xml";
 /// The mesh asset list, relative to the package folder.
 const ASSETS: &str = "models/arm/assets/myoarm_r_assets.xml";
 /// Mesh paths in the asset list are relative to this folder.
@@ -53,10 +57,26 @@ struct Body {
     mesh: Option<PathBuf>,
 }
 
+/// A point or direction of the tree and the body it belongs to.
+#[derive(Clone, Debug)]
+pub struct OnBody {
+    /// The body's name.
+    pub body: String,
+    /// A site: its position in the tree's world frame (mm); a joint: its unit axis.
+    pub at: Vec3,
+}
+
 /// The MyoHand body tree and its meshes.
 #[derive(Clone, Debug)]
 pub struct MyoHand {
     bodies: HashMap<String, Body>,
+    sites: HashMap<String, OnBody>,
+    joints: HashMap<String, OnBody>,
+    /// Each spatial tendon's sites, origin first, as the tendon file lists them (its
+    /// wrapping surfaces left out).
+    tendons: HashMap<String, Vec<String>>,
+    /// Each muscle actuator's peak force (N).
+    forces: HashMap<String, f32>,
 }
 
 impl MyoHand {
@@ -76,6 +96,7 @@ impl MyoHand {
         let chain_text = read(CHAIN)?;
         let chain = roxmltree::Document::parse(&chain_text).context(CHAIN)?;
         let mut bodies = HashMap::new();
+        let (mut sites, mut joints) = (HashMap::new(), HashMap::new());
         for node in chain.descendants().filter(|n| n.has_tag_name("body")) {
             let name = node
                 .attribute("name")
@@ -101,6 +122,25 @@ impl MyoHand {
                         .ok_or(anyhow!("{ASSETS}: no file for mesh {m}"))
                 })
                 .transpose()?;
+            for child in node.children().filter(|c| c.is_element()) {
+                let Some(item) = child.attribute("name") else {
+                    continue;
+                };
+                let on = |at: Vec3| OnBody {
+                    body: name.to_owned(),
+                    at,
+                };
+                let context = || format!("{CHAIN}: {item}");
+                if child.has_tag_name("site") {
+                    let pos = parse_vec(child.attribute("pos").unwrap_or("0 0 0"))
+                        .with_context(context)?;
+                    sites.insert(item.to_owned(), on((origin + pos) * MM_PER_M));
+                } else if child.has_tag_name("joint") {
+                    let axis = parse_vec(child.attribute("axis").unwrap_or("0 0 1"))
+                        .with_context(context)?;
+                    joints.insert(item.to_owned(), on(axis.normalize()));
+                }
+            }
             bodies.insert(
                 name.to_owned(),
                 Body {
@@ -109,7 +149,44 @@ impl MyoHand {
                 },
             );
         }
-        Ok(Self { bodies })
+        Ok(Self {
+            bodies,
+            sites,
+            joints,
+            tendons: read_tendons(&read(TENDONS)?)?,
+            forces: read_forces(&read(MUSCLES)?)?,
+        })
+    }
+
+    /// The sites of tendon `name` (`APL_tendon`), origin first.
+    pub fn tendon(&self, name: &str) -> Result<&[String]> {
+        self.tendons
+            .get(name)
+            .map(Vec::as_slice)
+            .ok_or(anyhow!("{TENDONS} has no tendon {name}"))
+    }
+
+    /// The peak force of muscle `name` (N): a `muscle` actuator's `force`, a `general`
+    /// one's third gain parameter.
+    pub fn force(&self, name: &str) -> Result<f32> {
+        self.forces
+            .get(name)
+            .copied()
+            .ok_or(anyhow!("{MUSCLES} has no muscle {name}"))
+    }
+
+    /// Site `name`: its body and position (mm, the tree's world frame).
+    pub fn site(&self, name: &str) -> Result<&OnBody> {
+        self.sites
+            .get(name)
+            .ok_or(anyhow!("{CHAIN} has no site {name}"))
+    }
+
+    /// Joint `name`: its body and unit axis (the tree's world frame).
+    pub fn joint(&self, name: &str) -> Result<&OnBody> {
+        self.joints
+            .get(name)
+            .ok_or(anyhow!("{CHAIN} has no joint {name}"))
     }
 
     fn body(&self, name: &str) -> Result<&Body> {
@@ -193,6 +270,47 @@ pub fn child_of(body: &str) -> Option<String> {
             }
         }
     })
+}
+
+/// Every spatial tendon's site names, in path order.
+fn read_tendons(text: &str) -> Result<HashMap<String, Vec<String>>> {
+    let doc = roxmltree::Document::parse(text).context(TENDONS)?;
+    Ok(doc
+        .descendants()
+        .filter(|n| n.has_tag_name("spatial"))
+        .filter_map(|n| {
+            let path = n
+                .children()
+                .filter(|c| c.has_tag_name("site"))
+                .filter_map(|c| c.attribute("site").map(str::to_owned))
+                .collect();
+            Some((n.attribute("name")?.to_owned(), path))
+        })
+        .collect())
+}
+
+/// Every muscle actuator's peak force (N).
+fn read_forces(text: &str) -> Result<HashMap<String, f32>> {
+    let doc = roxmltree::Document::parse(text).context(MUSCLES)?;
+    let mut forces = HashMap::new();
+    for n in doc.descendants() {
+        let force = if n.has_tag_name("muscle") {
+            n.attribute("force").map(str::to_owned)
+        } else if n.has_tag_name("general") {
+            n.attribute("gainprm")
+                .and_then(|g| g.split_whitespace().nth(2).map(str::to_owned))
+        } else {
+            None
+        };
+        if let (Some(name), Some(force)) = (n.attribute("name"), force) {
+            let value: f32 = force
+                .trim()
+                .parse()
+                .with_context(|| format!("{MUSCLES}: force of {name}"))?;
+            forces.insert(name.to_owned(), value);
+        }
+    }
+    Ok(forces)
 }
 
 fn parse_vec(text: &str) -> Result<Vec3> {

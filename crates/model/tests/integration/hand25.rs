@@ -1,0 +1,144 @@
+//! The default 25-degree hand: its structure, the thesis hand kept inside it, and its new
+//! muscles acting as anatomy says.
+
+use hand_model::{Model, default_model, load_meshes, thesis_model};
+
+use crate::thesis_model::moment_arm;
+
+/// The nine joints the 25-degree hand adds to the thesis's sixteen.
+const NEW_JOINTS: [&str; 9] = [
+    "forearm.pronation",
+    "thumb.cmc_flexion",
+    "thumb.cmc_abduction",
+    "index.mcp_abduction",
+    "middle.mcp_abduction",
+    "ring.mcp_abduction",
+    "little.mcp_abduction",
+    "ring.cmc",
+    "little.cmc",
+];
+
+#[test]
+fn the_default_hand_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
+    let (model, thesis) = (default_model().unwrap(), thesis_model().unwrap());
+    assert_eq!(model.bones.len(), 30);
+    assert_eq!(model.bodies.len(), 20);
+    assert_eq!(model.dof(), 25);
+    assert_eq!(model.muscles.len(), 47);
+    for name in NEW_JOINTS {
+        assert!(model.joint(name).is_some(), "joint {name}");
+    }
+    // The thesis's hinges keep their names, axes, signs and ranges.
+    for (_, j) in thesis.joints() {
+        let (_, k) = model.joint(&j.name).unwrap();
+        assert_eq!((k.position, k.range_deg), (j.position, j.range_deg), "{}", j.name);
+        assert!(k.axis.distance(j.axis) < 1e-6, "{}: {} vs {}", j.name, k.axis, j.axis);
+    }
+    // And its muscles their control points (some now ride on the ulna).
+    for m in &thesis.muscles {
+        let n = &model.muscles[model.muscle(&m.id).unwrap()];
+        let rest: Vec<_> = n.points.iter().map(|p| p.rest).collect();
+        assert_eq!(rest, m.points.iter().map(|p| p.rest).collect::<Vec<_>>());
+    }
+    let root = model.body_ids().find(|&b| model.bodies[b].parent.is_none());
+    assert_eq!(root, model.body("ulna"));
+    let radius = model.body("radius").unwrap();
+    assert_eq!(model.bodies[model.body("palm").unwrap()].parent, Some(radius));
+    for digit in ["thumb", "ring", "little"] {
+        let mc = model.body(&format!("{digit}.metacarpal")).unwrap();
+        let proximal = model.body(&format!("{digit}.proximal")).unwrap();
+        assert_eq!(model.bodies[proximal].parent, Some(mc), "{digit}");
+    }
+    for group in ["thumb", "index", "middle", "ring", "little"]
+        .iter()
+        .flat_map(|d| [format!("{d}.abductors"), format!("{d}.adductors")])
+    {
+        assert!(model.group(&group).is_some(), "group {group}");
+    }
+}
+
+/// `(muscle, joint, sign)` of every moment arm at rest that anatomy texts state.
+const ANATOMY: [(&str, &str, f32); 27] = [
+    ("di1", "index.mcp_abduction", 1.0),
+    ("di2", "middle.mcp_abduction", 1.0),
+    ("di3", "middle.mcp_abduction", -1.0),
+    ("di4", "ring.mcp_abduction", 1.0),
+    ("pi1", "index.mcp_abduction", -1.0),
+    ("pi2", "ring.mcp_abduction", -1.0),
+    ("pi3", "little.mcp_abduction", -1.0),
+    ("lu1", "index.mcp", 1.0),
+    ("lu2", "middle.mcp", 1.0),
+    ("lu3", "ring.mcp", 1.0),
+    ("lu4", "little.mcp", 1.0),
+    ("lu1", "index.pip", -1.0),
+    ("lu2", "middle.pip", -1.0),
+    ("lu3", "ring.pip", -1.0),
+    ("lu4", "little.pip", -1.0),
+    ("op", "thumb.cmc_flexion", 1.0),
+    ("op", "thumb.cmc_abduction", 1.0),
+    ("adp", "thumb.cmc_abduction", -1.0),
+    ("apb", "thumb.cmc_abduction", 1.0),
+    ("adm", "little.mcp_abduction", 1.0),
+    ("pt", "forearm.pronation", 1.0),
+    ("pq", "forearm.pronation", 1.0),
+    ("sup", "forearm.pronation", -1.0),
+    ("fdm", "little.mcp", 1.0),
+    ("odm", "little.cmc", 1.0),
+    ("apl", "thumb.cmc_abduction", 1.0),
+    ("fpb", "thumb.mcp", 1.0),
+];
+
+#[test]
+fn new_muscles_act_as_anatomy_says_at_rest() {
+    let model = default_model().unwrap();
+    let mut wrong = Vec::new();
+    for (muscle, joint, sign) in ANATOMY {
+        let arm = moment_arm(&model, muscle, joint);
+        if arm * sign < 0.3 {
+            wrong.push(format!("{muscle} about {joint}: {arm:.2} mm/rad"));
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+#[test]
+fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
+    let model = default_model().unwrap();
+    let meshes = load_meshes(&model).unwrap();
+    for digit in ["thumb", "index", "middle", "ring", "little"] {
+        let body = &model.bodies[model.body(&format!("{digit}.distal")).unwrap()];
+        let tip = body.tip.unwrap_or_else(|| panic!("{digit} has no tip"));
+        let bone = &meshes[body.bones[0].index()];
+        let gap = bone.distance_to_surface(tip);
+        assert!(bone.depth_of(tip) <= 0.0 && (1.0..8.0).contains(&gap), "{digit}: {gap} mm");
+    }
+    assert!(thesis_model().unwrap().bodies.iter().all(|b| b.tip.is_none()));
+}
+
+/// The thesis muscles' signs hold in the 25-degree hand as in the thesis's.
+#[test]
+fn thesis_muscles_keep_their_moment_arms_at_rest() {
+    let (model, thesis): (Model, Model) = (default_model().unwrap(), thesis_model().unwrap());
+    for (_, j) in thesis.joints() {
+        for m in &thesis.muscles {
+            let (a, b) = (moment_arm(&thesis, &m.id, &j.name), moment_arm(&model, &m.id, &j.name));
+            assert!((a - b).abs() < 1e-2, "{} about {}: {a} vs {b}", m.id, j.name);
+        }
+    }
+}
+
+/// Every muscle's moment arm about every joint at rest, for the record (`--nocapture`).
+#[test]
+#[ignore = "prints a table; run by hand"]
+fn print_moment_arms() {
+    let model = default_model().unwrap();
+    for m in &model.muscles {
+        let arms: Vec<String> = model
+            .joints()
+            .map(|(_, j)| (j.name.clone(), moment_arm(&model, &m.id, &j.name)))
+            .filter(|(_, a)| a.abs() > 0.05)
+            .map(|(n, a)| format!("{n} {a:.1}"))
+            .collect();
+        eprintln!("{}: {}", m.id, arms.join(", "));
+    }
+}

@@ -1,0 +1,392 @@
+//! The 25-degree hand's 47 muscles: the thesis's 25, their forearm points split between
+//! radius and ulna, and 22 new ones, from MyoHand's sites where it has the muscle and from
+//! named landmarks of the registered bones where it does not.
+
+use anyhow::{Result, anyhow};
+use glam::Vec3;
+use hand_model::BoneId;
+use hand_model::frame::HandFrame;
+use hand_model::spline::MIN_CONTROL_POINTS;
+
+use super::Sources;
+use super::landmarks::{BoneName, Landmark};
+
+/// Specific tension (N/cm^2) relating peak force and PCSA, as for the thesis's muscles.
+pub const SPECIFIC_TENSION: f32 = 140.0;
+
+/// Where the new muscles' paths and forces come from.
+pub const MYOHAND_SOURCE: &str = "MyoHand (myo-sim 0.2.3, Apache-2.0)";
+/// The anatomy text the landmark muscles follow.
+pub const ANATOMY_SOURCE: &str =
+    "Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)";
+/// The PCSA source of the landmark muscles.
+pub const PCSA_SOURCE: &str =
+    "Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)";
+
+/// A muscle of the generated model.
+#[derive(Clone, Debug)]
+pub struct NewMuscle {
+    /// Its id.
+    pub id: String,
+    /// What anatomy calls it (empty for the thesis's, whose ids are the appendix's).
+    pub name: String,
+    /// Control points, insertion first: the bone and rest position (mm).
+    pub points: Vec<(BoneId, Vec3)>,
+    /// Peak isometric force (N) and its source, for a muscle the simulator has no default for.
+    pub peak_force: Option<(f32, String)>,
+    /// PCSA (cm^2) and its source.
+    pub pcsa: Option<(f32, String)>,
+    /// Where the path came from, and for a thesis muscle how its forearm points were split.
+    pub note: String,
+}
+
+/// The MyoHand muscles taken over: our id, its name, MyoHand's actuator.
+const FROM_MYOHAND: [(&str, &str, &str); 14] = [
+    ("apl", "abductor pollicis longus", "APL"),
+    ("di1", "first dorsal interosseous (index, radial)", "RI2"),
+    ("di2", "second dorsal interosseous (middle, radial)", "RI3"),
+    ("di3", "third dorsal interosseous (middle, ulnar)", "UI_UB3"),
+    ("di4", "fourth dorsal interosseous (ring, ulnar)", "UI_UB4"),
+    ("pi1", "first palmar interosseous (index, ulnar)", "UI_UB2"),
+    ("pi2", "second palmar interosseous (ring, radial)", "RI4"),
+    ("pi3", "third palmar interosseous (little, radial)", "RI5"),
+    ("lu1", "first lumbrical (index)", "LU_RB2"),
+    ("lu2", "second lumbrical (middle)", "LU_RB3"),
+    ("lu3", "third lumbrical (ring)", "LU_RB4"),
+    ("lu4", "fourth lumbrical (little)", "LU_RB5"),
+    ("pt", "pronator teres", "PT"),
+    ("pq", "pronator quadratus", "PQ"),
+];
+
+/// A landmark on a thesis bone.
+const fn on(name: &'static str, bone: &'static str, along: [f32; 2], toward: [f32; 3]) -> Landmark {
+    Landmark {
+        name,
+        bone: BoneName::Thesis(bone),
+        along,
+        toward,
+    }
+}
+
+/// A landmark on a carpal, by the MyoHand carpal registered onto it.
+const fn carpal(name: &'static str, body: &'static str, toward: [f32; 3]) -> Landmark {
+    Landmark {
+        name,
+        bone: BoneName::Carpal(body),
+        along: [0.0, 1.0],
+        toward,
+    }
+}
+
+/// A muscle placed on landmarks: id, name, PCSA (cm^2) and its source, landmarks from
+/// insertion to origin (Gray's Anatomy's attachments).
+type LandmarkMuscle = (&'static str, &'static str, f32, &'static str, [Landmark; 4]);
+
+/// The supinator's PCSA source (Jacobson et al. studied the hand's muscles only).
+const SUPINATOR_PCSA: &str = "MyoHand's SUP peak force, 339.1 N, over 140 N/cm^2";
+
+/// The muscles placed on landmarks: those MyoHand lacks, and two whose MyoHand path needs
+/// its wrapping surface to act as anatomy says (carried without it, opponens pollicis adducts
+/// the CMC by 0.6 mm/rad and the supinator pronates by 4.3). Their PCSA is Jacobson et
+/// al.'s but the supinator's ([`SUPINATOR_PCSA`]).
+const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
+    (
+        "op",
+        "opponens pollicis",
+        1.02,
+        PCSA_SOURCE,
+        [
+            on("radial border of the thumb metacarpal, distal", "lsul013", [0.65, 0.9], [0.0, -0.5, 1.0]),
+            on("radial-palmar thumb metacarpal shaft", "lsul013", [0.4, 0.6], [0.0, -0.7, 1.0]),
+            on("palmar base of the thumb metacarpal", "lsul013", [0.1, 0.3], [0.0, -1.0, 0.3]),
+            carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
+        ],
+    ),
+    (
+        "sup",
+        "supinator",
+        2.42,
+        SUPINATOR_PCSA,
+        [
+            on("anterolateral radius shaft, proximal third", "lsul003", [0.72, 0.82], [0.0, -1.0, 1.0]),
+            on("lateral surface of the radius neck", "lsul003", [0.84, 0.92], [0.0, 0.0, 1.0]),
+            on("posterolateral surface of the radius neck", "lsul003", [0.86, 0.94], [0.0, 1.0, 1.0]),
+            on("supinator crest of the ulna", "lsul004", [0.82, 0.92], [0.0, 1.0, 0.3]),
+        ],
+    ),
+    (
+        "apb",
+        "abductor pollicis brevis",
+        0.68,
+        PCSA_SOURCE,
+        [
+            on("radial side of the base of the thumb's proximal phalanx", "lsul018", [0.0, 0.25], [0.0, -0.3, 1.0]),
+            on("radial-palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -0.7, 1.0]),
+            on("palmar-radial thumb metacarpal shaft", "lsul013", [0.35, 0.6], [0.0, -1.0, 0.7]),
+            carpal("tubercle of the scaphoid", "scaphoid_r", [0.3, -1.0, 0.5]),
+        ],
+    ),
+    (
+        "fpb",
+        "flexor pollicis brevis",
+        0.74,
+        PCSA_SOURCE,
+        [
+            on("palmar-radial base of the thumb's proximal phalanx (radial sesamoid)", "lsul018", [0.0, 0.25], [0.0, -1.0, 0.5]),
+            on("palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -1.0, 0.2]),
+            on("palmar thumb metacarpal shaft", "lsul013", [0.35, 0.6], [0.0, -1.0, 0.0]),
+            carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
+        ],
+    ),
+    (
+        "adp",
+        "adductor pollicis",
+        1.94,
+        PCSA_SOURCE,
+        [
+            on("ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid)", "lsul018", [0.0, 0.25], [0.0, -0.3, -1.0]),
+            on("ulnar-palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -0.5, -1.0]),
+            on("palmar index metacarpal shaft, distal half", "lsul014", [0.5, 0.8], [0.0, -1.0, 0.0]),
+            on("palmar ridge of the middle metacarpal (transverse head)", "lsul015", [0.3, 0.7], [0.0, -1.0, 0.0]),
+        ],
+    ),
+    (
+        "adm",
+        "abductor digiti minimi",
+        0.89,
+        PCSA_SOURCE,
+        [
+            on("ulnar side of the base of the little finger's proximal phalanx", "lsul022", [0.0, 0.25], [0.0, 0.0, -1.0]),
+            on("ulnar side of the little metacarpal's head", "lsul017", [0.75, 1.0], [0.0, -0.3, -1.0]),
+            on("ulnar-palmar little metacarpal shaft", "lsul017", [0.3, 0.6], [0.0, -0.6, -1.0]),
+            carpal("distal surface of the pisiform", "pisiform_r", [1.0, -0.5, -0.3]),
+        ],
+    ),
+    (
+        "fdm",
+        "flexor digiti minimi brevis",
+        0.33,
+        PCSA_SOURCE,
+        [
+            on("ulnar-palmar base of the little finger's proximal phalanx", "lsul022", [0.0, 0.25], [0.0, -1.0, -0.6]),
+            on("palmar side of the little metacarpal's head", "lsul017", [0.75, 1.0], [0.0, -1.0, -0.3]),
+            on("palmar little metacarpal shaft", "lsul017", [0.3, 0.6], [0.0, -1.0, -0.3]),
+            carpal("hook of the hamate", "hamate_r", [0.3, -1.0, 0.0]),
+        ],
+    ),
+    (
+        "odm",
+        "opponens digiti minimi",
+        0.77,
+        PCSA_SOURCE,
+        [
+            on("ulnar-palmar border of the little metacarpal, distal", "lsul017", [0.65, 0.9], [0.0, -0.7, -1.0]),
+            on("ulnar-palmar border of the little metacarpal, middle", "lsul017", [0.4, 0.6], [0.0, -0.7, -1.0]),
+            on("palmar base of the little metacarpal", "lsul017", [0.05, 0.25], [0.0, -1.0, -0.5]),
+            carpal("hook of the hamate", "hamate_r", [0.3, -1.0, 0.0]),
+        ],
+    ),
+];
+
+/// Every muscle: the thesis's first, then the new ones.
+pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
+    let mut out = thesis_muscles(s)?;
+    for (id, name, actuator) in FROM_MYOHAND {
+        out.push(from_myohand(s, id, name, actuator)?);
+    }
+    let hand = HandFrame::of(&s.thesis)?;
+    for (id, name, pcsa, pcsa_source, landmarks) in &FROM_LANDMARKS {
+        let points = landmarks
+            .iter()
+            .map(|l| l.locate(s, &hand))
+            .collect::<Result<Vec<_>>>()?;
+        let names: Vec<&str> = landmarks.iter().map(|l| l.name).collect();
+        out.push(NewMuscle {
+            id: (*id).into(),
+            name: (*name).into(),
+            points,
+            peak_force: Some((
+                pcsa * SPECIFIC_TENSION,
+                format!("PCSA x {SPECIFIC_TENSION} N/cm^2"),
+            )),
+            pcsa: Some((*pcsa, (*pcsa_source).into())),
+            note: format!(
+                "path on landmarks of the registered bones ({ANATOMY_SOURCE}): {}",
+                names.join("; ")
+            ),
+        });
+    }
+    Ok(out)
+}
+
+/// The thesis's muscles, their points on the forearm (the thesis parents them all to the
+/// radius, lsul003) each moved to whichever of radius and ulna has the nearer registered
+/// surface; points proximal of the radial head (origins on the humerus's epicondyles, which
+/// the model lacks) stay with the ulna.
+fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
+    let (radius, ulna) = (s.bone("lsul003")?, s.bone("lsul004")?);
+    let target = &s.targets[radius.index()];
+    let distal = (target.start - target.end).normalize();
+    let radial_head = s.meshes[radius.index()]
+        .positions
+        .iter()
+        .map(|v| v.dot(distal))
+        .fold(f32::MAX, f32::min);
+    let (radius_mesh, ulna_mesh) = (&s.meshes[radius.index()], &s.meshes[ulna.index()]);
+    s.thesis
+        .muscles
+        .iter()
+        .map(|m| {
+            let (mut on_radius, mut on_ulna, mut humeral) = (0, 0, 0);
+            let points = m
+                .points
+                .iter()
+                .map(|p| {
+                    if p.bone != radius {
+                        return (p.bone, p.rest);
+                    }
+                    let bone = if p.rest.dot(distal) < radial_head {
+                        humeral += 1;
+                        ulna
+                    } else if ulna_mesh.distance_to_surface(p.rest)
+                        < radius_mesh.distance_to_surface(p.rest)
+                    {
+                        on_ulna += 1;
+                        ulna
+                    } else {
+                        on_radius += 1;
+                        radius
+                    };
+                    (bone, p.rest)
+                })
+                .collect();
+            let pcsa = crate::pcsa::pcsa(&m.id).map(|(a, src)| (a, src.to_string()));
+            Ok(NewMuscle {
+                id: m.id.clone(),
+                name: String::new(),
+                points,
+                peak_force: None,
+                pcsa,
+                note: format!(
+                    "the thesis's path; forearm points: {on_radius} on the radius, {on_ulna} on the ulna (nearer surface), {humeral} proximal of the radial head (with the ulna)"
+                ),
+            })
+        })
+        .collect()
+}
+
+/// A muscle from MyoHand's tendon sites, each carried onto the thesis bone that its MyoHand
+/// body was registered onto, insertion first. Wrapping surfaces are left out (tried as a
+/// point on each surface towards its side site, they turned the first dorsal interosseous
+/// into an adductor).
+fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<NewMuscle> {
+    let sites = s.myo.tendon(&format!("{actuator}_tendon"))?;
+    let mut points = sites
+        .iter()
+        .rev()
+        .map(|site| {
+            let on = s.myo.site(site)?;
+            let bone = s.bone_of_myo_body(&on.body)?;
+            Ok((bone, s.carry_point(bone, on.at)?))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let sites = sites.len();
+    if points.len() < 2 {
+        return Err(anyhow!("MyoHand's {actuator} has fewer than two sites"));
+    }
+    pad(&mut points);
+    let force = s.myo.force(actuator)?;
+    Ok(NewMuscle {
+        id: id.into(),
+        name: name.into(),
+        points,
+        peak_force: Some((force, format!("{MYOHAND_SOURCE}, actuator {actuator}"))),
+        pcsa: Some((
+            force / SPECIFIC_TENSION,
+            format!("peak force / {SPECIFIC_TENSION} N/cm^2"),
+        )),
+        note: format!(
+            "{MYOHAND_SOURCE} tendon {actuator}_tendon: {sites} sites carried by the per-bone registration{}",
+            if sites < MIN_CONTROL_POINTS {
+                ", with points added on its longest segments"
+            } else {
+                ""
+            }
+        ),
+    })
+}
+
+/// Adds points on the longest segment until the path has [`MIN_CONTROL_POINTS`]: two at its
+/// thirds where two are missing (the first on its insertion-side end's bone, the second on the
+/// other's), else one at its middle on the insertion side's bone.
+fn pad(points: &mut Vec<(BoneId, Vec3)>) {
+    while points.len() < MIN_CONTROL_POINTS {
+        let len = |i: usize| points[i].1.distance(points[i + 1].1);
+        let k = (0..points.len() - 1)
+            .max_by(|&a, &b| len(a).total_cmp(&len(b)))
+            .unwrap_or(0);
+        let (a, b) = (points[k], points[k + 1]);
+        if points.len() + 2 <= MIN_CONTROL_POINTS {
+            points.insert(k + 1, (a.0, a.1.lerp(b.1, 1.0 / 3.0)));
+            points.insert(k + 2, (b.0, a.1.lerp(b.1, 2.0 / 3.0)));
+        } else {
+            points.insert(k + 1, (a.0, a.1.lerp(b.1, 0.5)));
+        }
+    }
+}
+
+/// The muscle groups: the thesis's, with the new muscles added where they belong, and the
+/// new groups.
+pub fn groups(thesis: &hand_model::Model) -> Vec<(String, Vec<String>)> {
+    let additions: [(&str, &[&str]); 30] = [
+        ("thumb.flexors", &["fpb"]),
+        ("thumb.extensors", &["apl"]),
+        ("thumb.abductors", &["apl", "apb"]),
+        ("thumb.adductors", &["adp"]),
+        ("thumb.opposers", &["apb", "fpb", "op"]),
+        ("thenar", &["apb", "fpb", "op", "adp"]),
+        ("wrist.abductors", &["apl"]),
+        ("index.flexors", &["lu1"]),
+        ("middle.flexors", &["lu2"]),
+        ("ring.flexors", &["lu3"]),
+        ("little.flexors", &["lu4", "fdm"]),
+        ("index.abductors", &["di1"]),
+        ("index.adductors", &["pi1"]),
+        ("middle.abductors", &["di2"]),
+        ("middle.adductors", &["di3"]),
+        ("ring.abductors", &["di4"]),
+        ("ring.adductors", &["pi2"]),
+        ("little.abductors", &["adm"]),
+        ("little.adductors", &["pi3"]),
+        ("little.opposers", &["odm"]),
+        ("hypothenar", &["adm", "fdm", "odm"]),
+        ("interossei", &["di1", "di2", "di3", "di4", "pi1", "pi2", "pi3"]),
+        ("dorsal.interossei", &["di1", "di2", "di3", "di4"]),
+        ("palmar.interossei", &["pi1", "pi2", "pi3"]),
+        ("lumbricals", &["lu1", "lu2", "lu3", "lu4"]),
+        ("intrinsics", &[
+            "apb", "fpb", "op", "adp", "di1", "di2", "di3", "di4", "pi1", "pi2", "pi3", "lu1",
+            "lu2", "lu3", "lu4", "adm", "fdm", "odm",
+        ]),
+        ("forearm.pronators", &["pt", "pq"]),
+        ("forearm.supinators", &["sup"]),
+        ("thumb.cmc", &["apl", "op", "apb", "fpb", "adp"]),
+        ("palm.cuppers", &["odm"]),
+    ];
+    let mut groups: Vec<(String, Vec<String>)> = thesis
+        .groups
+        .iter()
+        .map(|g| {
+            let members = g.muscles.iter().map(|&m| thesis.muscles[m].id.clone()).collect();
+            (g.name.clone(), members)
+        })
+        .collect();
+    for (name, members) in additions {
+        let members = members.iter().map(|m| m.to_string());
+        match groups.iter_mut().find(|(g, _)| g == name) {
+            Some((_, existing)) => existing.extend(members),
+            None => groups.push((name.to_string(), members.collect())),
+        }
+    }
+    groups
+}
