@@ -21,8 +21,9 @@ pub struct Cli {
 /// Options shared by every command that needs the hand model.
 #[derive(Debug, Args, Clone, Default)]
 pub struct ModelArgs {
-    /// A model file to use instead of the built-in thesis hand, or `thesis` for the built-in
-    /// one (a file of that name is `./thesis`).
+    /// A model file to use instead of the built-in thesis hand; `thesis` names the built-in
+    /// one, `hand25` the built-in 25-degree hand (files of those names are `./thesis`,
+    /// `./hand25`).
     #[arg(long, value_name = "FILE", global = true)]
     pub model: Option<PathBuf>,
 }

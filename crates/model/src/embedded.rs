@@ -11,19 +11,19 @@ use crate::skin::Skin;
 
 include!(concat!(env!("OUT_DIR"), "/embedded_meshes.rs"));
 
-/// The default model file (`assets/hand/model.yaml`): the 25-degree hand.
+/// The default model file (`assets/hand/model.yaml`): the thesis's 16-degree hand.
 const DEFAULT_MODEL_YAML: &str = include_str!("../../../assets/hand/model.yaml");
 
-/// The thesis's 16-degree hand (`assets/hand/thesis.yaml`).
-const THESIS_MODEL_YAML: &str = include_str!("../../../assets/hand/thesis.yaml");
+/// The 25-degree hand (`assets/hand/hand25.yaml`).
+const HAND25_MODEL_YAML: &str = include_str!("../../../assets/hand/hand25.yaml");
 
 /// The name the embedded default model goes by in messages.
 pub const DEFAULT_MODEL_LABEL: &str = "<built-in model assets/hand/model.yaml>";
 
-/// The name the embedded thesis model goes by in messages.
-pub const THESIS_MODEL_LABEL: &str = "<built-in model assets/hand/thesis.yaml>";
+/// The name the embedded 25-degree hand goes by in messages.
+pub const HAND25_MODEL_LABEL: &str = "<built-in model assets/hand/hand25.yaml>";
 
-/// The default hand model that ships with the program: 25 degrees of freedom, 47 muscles.
+/// The thesis hand model that ships with the program.
 pub fn default_model() -> Result<Model, InputError> {
     Model::from_yaml(Path::new(DEFAULT_MODEL_LABEL), DEFAULT_MODEL_YAML)
 }
@@ -33,14 +33,15 @@ pub fn default_model_yaml() -> &'static str {
     DEFAULT_MODEL_YAML
 }
 
-/// The thesis's own hand model: 16 hinges, 25 muscles, as Appendices B and C give them.
-pub fn thesis_model() -> Result<Model, InputError> {
-    Model::from_yaml(Path::new(THESIS_MODEL_LABEL), THESIS_MODEL_YAML)
+/// The 25-degree hand: the thesis hand with forearm rotation, thumb CMC, finger spread and
+/// palm cupping, and 47 muscles.
+pub fn hand25_model() -> Result<Model, InputError> {
+    Model::from_yaml(Path::new(HAND25_MODEL_LABEL), HAND25_MODEL_YAML)
 }
 
-/// The text of the thesis model file.
-pub fn thesis_model_yaml() -> &'static str {
-    THESIS_MODEL_YAML
+/// The text of the 25-degree hand's model file.
+pub fn hand25_model_yaml() -> &'static str {
+    HAND25_MODEL_YAML
 }
 
 /// Loads the model's skin and binds it to the bodies of `bones` (the model's bone meshes,

@@ -31,8 +31,8 @@ pub mod thesis_tables;
 
 pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{
-    DEFAULT_MODEL_LABEL, THESIS_MODEL_LABEL, default_model, default_model_yaml, thesis_model,
-    thesis_model_yaml, load_meshes, load_skin, mesh_files,
+    DEFAULT_MODEL_LABEL, HAND25_MODEL_LABEL, default_model, default_model_yaml, hand25_model,
+    hand25_model_yaml, load_meshes, load_skin, mesh_files,
 };
 pub use ids::{BodyId, BoneId, JointId, MuscleId};
 pub use mesh::{Mesh, MeshError};

@@ -128,8 +128,13 @@ fn rest_contact_groups(hulls: &[(BodyId, Vec<SharedShape>)]) -> Vec<InteractionG
     let touching = |a: &[SharedShape], b: &[SharedShape]| {
         a.iter().any(|sa| {
             b.iter().any(|sb| {
-                rapier3d::parry::query::distance(&Pose::IDENTITY, sa.as_ref(), &Pose::IDENTITY, sb.as_ref())
-                    .is_ok_and(|d| d.distance <= 0.0)
+                rapier3d::parry::query::distance(
+                    &Pose::IDENTITY,
+                    sa.as_ref(),
+                    &Pose::IDENTITY,
+                    sb.as_ref(),
+                )
+                .is_ok_and(|d| d.distance <= 0.0)
             })
         })
     };

@@ -1,7 +1,7 @@
-//! The default 25-degree hand: its structure, the thesis hand kept inside it, and its new
+//! The 25-degree hand (`--model hand25`): its structure, the thesis hand kept inside it, and its new
 //! muscles acting as anatomy says.
 
-use hand_model::{Model, default_model, load_meshes, thesis_model};
+use hand_model::{Model, default_model, hand25_model, load_meshes};
 
 use crate::thesis_model::moment_arm;
 
@@ -19,8 +19,8 @@ const NEW_JOINTS: [&str; 9] = [
 ];
 
 #[test]
-fn the_default_hand_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
-    let (model, thesis) = (default_model().unwrap(), thesis_model().unwrap());
+fn hand25_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
+    let (model, thesis) = (hand25_model().unwrap(), default_model().unwrap());
     assert_eq!(model.bones.len(), 30);
     assert_eq!(model.bodies.len(), 20);
     assert_eq!(model.dof(), 25);
@@ -31,19 +31,36 @@ fn the_default_hand_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
     // The thesis's hinges keep their names, axes, signs and ranges.
     for (_, j) in thesis.joints() {
         let (_, k) = model.joint(&j.name).unwrap();
-        assert_eq!((k.position, k.range_deg), (j.position, j.range_deg), "{}", j.name);
-        assert!(k.axis.distance(j.axis) < 1e-6, "{}: {} vs {}", j.name, k.axis, j.axis);
+        assert_eq!(
+            (k.position, k.range_deg),
+            (j.position, j.range_deg),
+            "{}",
+            j.name
+        );
+        assert!(
+            k.axis.distance(j.axis) < 1e-6,
+            "{}: {} vs {}",
+            j.name,
+            k.axis,
+            j.axis
+        );
     }
-    // And its muscles their control points (some now ride on the ulna).
+    // And its muscles their control points (some now ride on the ulna) and rest lengths
+    // (Tables 5.1-5.6's, to 0.01 %, as the thesis model's).
     for m in &thesis.muscles {
         let n = &model.muscles[model.muscle(&m.id).unwrap()];
         let rest: Vec<_> = n.points.iter().map(|p| p.rest).collect();
         assert_eq!(rest, m.points.iter().map(|p| p.rest).collect::<Vec<_>>());
+        let change = (n.rest_length / m.rest_length - 1.0).abs();
+        assert!(change < 1e-4, "{}: {change}", m.id);
     }
     let root = model.body_ids().find(|&b| model.bodies[b].parent.is_none());
     assert_eq!(root, model.body("ulna"));
     let radius = model.body("radius").unwrap();
-    assert_eq!(model.bodies[model.body("palm").unwrap()].parent, Some(radius));
+    assert_eq!(
+        model.bodies[model.body("palm").unwrap()].parent,
+        Some(radius)
+    );
     for digit in ["thumb", "ring", "little"] {
         let mc = model.body(&format!("{digit}.metacarpal")).unwrap();
         let proximal = model.body(&format!("{digit}.proximal")).unwrap();
@@ -90,7 +107,7 @@ const ANATOMY: [(&str, &str, f32); 27] = [
 
 #[test]
 fn new_muscles_act_as_anatomy_says_at_rest() {
-    let model = default_model().unwrap();
+    let model = hand25_model().unwrap();
     let mut wrong = Vec::new();
     for (muscle, joint, sign) in ANATOMY {
         let arm = moment_arm(&model, muscle, joint);
@@ -103,26 +120,43 @@ fn new_muscles_act_as_anatomy_says_at_rest() {
 
 #[test]
 fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
-    let model = default_model().unwrap();
+    let model = hand25_model().unwrap();
     let meshes = load_meshes(&model).unwrap();
     for digit in ["thumb", "index", "middle", "ring", "little"] {
         let body = &model.bodies[model.body(&format!("{digit}.distal")).unwrap()];
         let tip = body.tip.unwrap_or_else(|| panic!("{digit} has no tip"));
         let bone = &meshes[body.bones[0].index()];
         let gap = bone.distance_to_surface(tip);
-        assert!(bone.depth_of(tip) <= 0.0 && (1.0..8.0).contains(&gap), "{digit}: {gap} mm");
+        assert!(
+            bone.depth_of(tip) <= 0.0 && (1.0..8.0).contains(&gap),
+            "{digit}: {gap} mm"
+        );
     }
-    assert!(thesis_model().unwrap().bodies.iter().all(|b| b.tip.is_none()));
+    assert!(
+        default_model()
+            .unwrap()
+            .bodies
+            .iter()
+            .all(|b| b.tip.is_none())
+    );
 }
 
 /// The thesis muscles' signs hold in the 25-degree hand as in the thesis's.
 #[test]
 fn thesis_muscles_keep_their_moment_arms_at_rest() {
-    let (model, thesis): (Model, Model) = (default_model().unwrap(), thesis_model().unwrap());
+    let (model, thesis): (Model, Model) = (hand25_model().unwrap(), default_model().unwrap());
     for (_, j) in thesis.joints() {
         for m in &thesis.muscles {
-            let (a, b) = (moment_arm(&thesis, &m.id, &j.name), moment_arm(&model, &m.id, &j.name));
-            assert!((a - b).abs() < 1e-2, "{} about {}: {a} vs {b}", m.id, j.name);
+            let (a, b) = (
+                moment_arm(&thesis, &m.id, &j.name),
+                moment_arm(&model, &m.id, &j.name),
+            );
+            assert!(
+                (a - b).abs() < 1e-2,
+                "{} about {}: {a} vs {b}",
+                m.id,
+                j.name
+            );
         }
     }
 }
@@ -131,7 +165,7 @@ fn thesis_muscles_keep_their_moment_arms_at_rest() {
 #[test]
 #[ignore = "prints a table; run by hand"]
 fn print_moment_arms() {
-    let model = default_model().unwrap();
+    let model = hand25_model().unwrap();
     for m in &model.muscles {
         let arms: Vec<String> = model
             .joints()

@@ -10,10 +10,8 @@ use hand_model::poses::PoseLibrary;
 use hand_model::skin::DualQuat;
 use hand_model::{Mesh, Model, Skin};
 
-/// The thesis hand with its skin (the 25-degree hand's binding to its new bodies is issue
-/// 24's: in the fist it turns one triangle over).
 fn shipped() -> (Model, Vec<Mesh>, Skin) {
-    let model = hand_model::thesis_model().unwrap();
+    let model = hand_model::default_model().unwrap();
     let bones = hand_model::load_meshes(&model).unwrap();
     let skin = hand_model::load_skin(&model, &bones)
         .unwrap()

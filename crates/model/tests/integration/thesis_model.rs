@@ -1,19 +1,13 @@
-//! The thesis model (`--model thesis`) against the thesis's own numbers, and the rest
-//! lengths of its 25 muscles in the default 25-degree hand too.
+//! The default model against the thesis's own numbers.
 
 use hand_model::mass::body_masses;
 use hand_model::pose::muscle_length;
 use hand_model::thesis_tables::rest_lengths;
-use hand_model::{Model, default_model, load_meshes, thesis_model};
+use hand_model::{Model, default_model, load_meshes};
 
 #[test]
 fn rest_lengths_match_tables_5_1_to_5_6() {
-    for model in [thesis_model().unwrap(), default_model().unwrap()] {
-        rest_lengths_match(&model);
-    }
-}
-
-fn rest_lengths_match(model: &Model) {
+    let model = default_model().unwrap();
     let mut worst = 0.0f64;
     for (id, expected) in rest_lengths() {
         let m = &model.muscles[model.muscle(id).unwrap_or_else(|| panic!("no muscle {id}"))];
@@ -26,12 +20,12 @@ fn rest_lengths_match(model: &Model) {
         );
         worst = worst.max(err);
     }
-    eprintln!("{}: worst rest-length error {:.5} %", model.name, worst * 100.0);
+    eprintln!("worst rest-length error {:.5} %", worst * 100.0);
 }
 
 #[test]
-fn thesis_model_has_the_thesis_structure() {
-    let model = thesis_model().unwrap();
+fn default_model_has_the_thesis_structure() {
+    let model = default_model().unwrap();
     assert_eq!(model.bones.len(), 30);
     assert_eq!(model.bodies.len(), 16);
     assert_eq!(model.dof(), 16);
@@ -79,7 +73,7 @@ pub fn moment_arm(model: &Model, muscle: &str, joint: &str) -> f32 {
 
 #[test]
 fn axes_make_flexors_flex_and_extensors_extend() {
-    let model = thesis_model().unwrap();
+    let model = default_model().unwrap();
     for finger in ["index", "middle", "ring", "little"] {
         for joint in ["mcp", "pip"] {
             let j = format!("{finger}.{joint}");
@@ -110,7 +104,7 @@ fn axes_make_flexors_flex_and_extensors_extend() {
 
 #[test]
 fn meshes_are_closed_and_give_plausible_masses() {
-    let model = thesis_model().unwrap();
+    let model = default_model().unwrap();
     let meshes = load_meshes(&model).unwrap();
     assert_eq!(meshes.len(), 30);
     for (bone, mesh) in model.bones.iter().zip(&meshes) {

@@ -1,4 +1,4 @@
-//! Regenerates `assets/hand/thesis.yaml` (the thesis hand) from `assets/hand/thesis-appendix-bc.txt`.
+//! Regenerates `assets/hand/model.yaml` from `assets/hand/thesis-appendix-bc.txt`.
 //!
 //! Usage: `cargo run -p hand-tools --bin extract-model [APPENDIX.txt [OUT.yaml]]`.
 
@@ -13,7 +13,7 @@ fn main() -> Result<()> {
         .unwrap_or_else(|| format!("{root}/assets/hand/thesis-appendix-bc.txt"));
     let output = args
         .next()
-        .unwrap_or_else(|| format!("{root}/assets/hand/thesis.yaml"));
+        .unwrap_or_else(|| format!("{root}/assets/hand/model.yaml"));
     let text = std::fs::read_to_string(&input).with_context(|| format!("reading {input}"))?;
     let data = Appendix::parse(&text).map_err(|e| anyhow!("{input}: {e}"))?;
     let anatomy = Anatomy::derive(&data).map_err(|e| anyhow!("{input}: {e}"))?;

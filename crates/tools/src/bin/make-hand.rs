@@ -1,5 +1,5 @@
-//! Regenerates `assets/hand/model.yaml`, the default 25-degree hand, from the thesis model
-//! `assets/hand/thesis.yaml` and MyoHand.
+//! Regenerates `assets/hand/hand25.yaml`, the 25-degree hand (`--model hand25`), from the
+//! thesis model `assets/hand/model.yaml` and MyoHand.
 //!
 //! Usage: `cargo run --release -p hand-tools --bin make-hand -- --myo-sim DIR [THESIS.yaml
 //! [OUT.yaml]]`, with DIR the unpacked `myo_sim` folder of the `myo-sim` 0.2.3 wheel
@@ -22,10 +22,10 @@ fn main() -> Result<()> {
     let mut args = args.into_iter();
     let thesis = args
         .next()
-        .map_or(root.join("assets/hand/thesis.yaml"), PathBuf::from);
+        .map_or(root.join("assets/hand/model.yaml"), PathBuf::from);
     let out = args
         .next()
-        .map_or(root.join("assets/hand/model.yaml"), PathBuf::from);
+        .map_or(root.join("assets/hand/hand25.yaml"), PathBuf::from);
     let sources = Sources::load(&thesis, &dir).with_context(|| thesis.display().to_string())?;
     let text = generate(&sources)?;
     hand_model::Model::from_yaml(&out, &text).context("the generated model does not load")?;

@@ -1,4 +1,4 @@
-//! Regenerates `assets/bones/*.obj` for `assets/hand/thesis.yaml`.
+//! Regenerates `assets/bones/*.obj` for `assets/hand/model.yaml`.
 //!
 //! Usage: `cargo run --release -p hand-tools --bin make-meshes [--myo-sim DIR] [MODEL.yaml [OUT_DIR]]`.
 //!
@@ -31,7 +31,7 @@ fn main() -> Result<()> {
     let mut args = args.into_iter();
     let model_path = args
         .next()
-        .map_or(root.join("assets/hand/thesis.yaml"), PathBuf::from);
+        .map_or(root.join("assets/hand/model.yaml"), PathBuf::from);
     let out = args.next().map_or(root.join("assets/bones"), PathBuf::from);
     let model = Model::load(&model_path)?;
     let (meshes, registration) = bone_meshes(&model, myo_sim.as_deref())

@@ -1,4 +1,4 @@
-//! Regenerates `assets/skin/skin.obj` for `assets/hand/thesis.yaml` and its bone meshes.
+//! Regenerates `assets/skin/skin.obj` for `assets/hand/model.yaml` and its bone meshes.
 //!
 //! Usage: `cargo run --release -p hand-tools --bin make-skin [MODEL.yaml [OUT.obj]]`.
 //! Prints the triangle counts and the enclosed volume.
@@ -14,7 +14,7 @@ fn main() -> Result<()> {
     let mut args = std::env::args().skip(1);
     let model_path = args
         .next()
-        .map_or(root.join("assets/hand/thesis.yaml"), PathBuf::from);
+        .map_or(root.join("assets/hand/model.yaml"), PathBuf::from);
     let out = args
         .next()
         .map_or(root.join("assets/skin/skin.obj"), PathBuf::from);

@@ -22,12 +22,8 @@ pub const CMC_ABDUCTION_DEG: [f32; 2] = [-10.0, 50.0];
 /// MCP abduction and adduction (degrees) for index, middle and ring: about 20 each side
 /// (AAOS 1965 tabulates none; 20 is the usual clinical figure, Kapandji, "The Physiology of
 /// the Joints", vol. 1); the little finger abducts 30.
-pub const MCP_ABDUCTION_DEG: [[f32; 2]; 4] = [
-    [-20.0, 20.0],
-    [-20.0, 20.0],
-    [-20.0, 20.0],
-    [-20.0, 30.0],
-];
+pub const MCP_ABDUCTION_DEG: [[f32; 2]; 4] =
+    [[-20.0, 20.0], [-20.0, 20.0], [-20.0, 20.0], [-20.0, 30.0]];
 /// Flexion of the ring and little metacarpals at the carpus (degrees): 0-10 and 0-25
 /// (El-shennawy et al. 2001, J. Hand Surg. 26A: 1030-1035, measured about 9 and 20; the
 /// index and middle CMC joints are practically rigid).
@@ -111,12 +107,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
         link_mass: None,
         tip: None,
     }];
-    out.push(body(
-        "radius",
-        "ulna",
-        vec![pronation(s, &hand)?],
-        None,
-    ));
+    out.push(body("radius", "ulna", vec![pronation(s, &hand)?], None));
     for b in s.thesis.bodies.iter().skip(1) {
         let parent = s.thesis.bodies[b.parent.ok_or(anyhow!("{} has no parent", b.name))?]
             .name
@@ -191,7 +182,11 @@ fn end_centroid(mesh: &[Vec3], dir: Vec3, share: f32, from_low: bool) -> Vec3 {
         .copied()
         .filter(|v| {
             let t = v.dot(dir);
-            if from_low { t <= lo + cut } else { t >= hi - cut }
+            if from_low {
+                t <= lo + cut
+            } else {
+                t >= hi - cut
+            }
         })
         .collect();
     picked.iter().sum::<Vec3>() / picked.len().max(1) as f32
@@ -328,7 +323,11 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
 /// `ring.cmc` / `little.cmc`: flexion of the metacarpal about its base, parallel to the
 /// finger's MCP flexion axis, positive carrying the head palmarwards (the palm cups).
 fn cupping(s: &Sources, hand: &HandFrame, digit: &str) -> Result<NewJoint> {
-    let bone = s.bone(if digit == "ring" { "lsul016" } else { "lsul017" })?;
+    let bone = s.bone(if digit == "ring" {
+        "lsul016"
+    } else {
+        "lsul017"
+    })?;
     let target = &s.targets[bone.index()];
     let mcp = s
         .thesis

@@ -1,4 +1,4 @@
-//! The default 25-degree hand, built from the thesis's 16-degree model: the forearm split into
+//! The 25-degree hand (`--model hand25`), built from the thesis's 16-degree model: the forearm split into
 //! ulna and radius, the thumb's, ring and little fingers' metacarpals freed from the palm, nine
 //! new hinges, and 22 muscles more (intrinsics, the thumb's long abductor, the forearm's
 //! rotators). MyoHand's sites and axes come over through the per-bone registration that
@@ -24,7 +24,7 @@ use crate::skeleton::{BoneTarget, bone_targets};
 /// Everything the generator reads: the thesis model, its shipped bone meshes and skin, and
 /// MyoHand with the registration that places it.
 pub struct Sources {
-    /// The thesis model (`assets/hand/thesis.yaml`).
+    /// The thesis model (`assets/hand/model.yaml`).
     pub thesis: Model,
     /// Its bone meshes, bone order (the shipped, registered ones).
     pub meshes: Vec<Mesh>,
@@ -95,15 +95,20 @@ impl Sources {
     /// A direction of MyoHand's tree carried by bone `bone`'s registration (unit; the
     /// mirror flips a rotation's sense, so callers choose the sign by what it must mean).
     pub fn carry_axis(&self, bone: BoneId, axis: Vec3) -> Result<Vec3> {
-        Ok((self.registered(bone)?.map.matrix3 * glam::Vec3A::from(axis))
-            .normalize()
-            .into())
+        Ok(
+            (self.registered(bone)?.map.matrix3 * glam::Vec3A::from(axis))
+                .normalize()
+                .into(),
+        )
     }
 
     fn registered(&self, bone: BoneId) -> Result<&crate::anatomical::RegisteredBone> {
         self.registration.bones[bone.index()]
             .as_ref()
-            .ok_or(anyhow!("bone {} was not registered", self.thesis.bones[bone].name))
+            .ok_or(anyhow!(
+                "bone {} was not registered",
+                self.thesis.bones[bone].name
+            ))
     }
 }
 

@@ -96,9 +96,24 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         1.02,
         PCSA_SOURCE,
         [
-            on("radial border of the thumb metacarpal, distal", "lsul013", [0.65, 0.9], [0.0, -0.5, 1.0]),
-            on("radial-palmar thumb metacarpal shaft", "lsul013", [0.4, 0.6], [0.0, -0.7, 1.0]),
-            on("palmar base of the thumb metacarpal", "lsul013", [0.1, 0.3], [0.0, -1.0, 0.3]),
+            on(
+                "radial border of the thumb metacarpal, distal",
+                "lsul013",
+                [0.65, 0.9],
+                [0.0, -0.5, 1.0],
+            ),
+            on(
+                "radial-palmar thumb metacarpal shaft",
+                "lsul013",
+                [0.4, 0.6],
+                [0.0, -0.7, 1.0],
+            ),
+            on(
+                "palmar base of the thumb metacarpal",
+                "lsul013",
+                [0.1, 0.3],
+                [0.0, -1.0, 0.3],
+            ),
             carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
         ],
     ),
@@ -108,10 +123,30 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         2.42,
         SUPINATOR_PCSA,
         [
-            on("anterolateral radius shaft, proximal third", "lsul003", [0.72, 0.82], [0.0, -1.0, 1.0]),
-            on("lateral surface of the radius neck", "lsul003", [0.84, 0.92], [0.0, 0.0, 1.0]),
-            on("posterolateral surface of the radius neck", "lsul003", [0.86, 0.94], [0.0, 1.0, 1.0]),
-            on("supinator crest of the ulna", "lsul004", [0.82, 0.92], [0.0, 1.0, 0.3]),
+            on(
+                "anterolateral radius shaft, proximal third",
+                "lsul003",
+                [0.72, 0.82],
+                [0.0, -1.0, 1.0],
+            ),
+            on(
+                "lateral surface of the radius neck",
+                "lsul003",
+                [0.84, 0.92],
+                [0.0, 0.0, 1.0],
+            ),
+            on(
+                "posterolateral surface of the radius neck",
+                "lsul003",
+                [0.86, 0.94],
+                [0.0, 1.0, 1.0],
+            ),
+            on(
+                "supinator crest of the ulna",
+                "lsul004",
+                [0.82, 0.92],
+                [0.0, 1.0, 0.3],
+            ),
         ],
     ),
     (
@@ -120,9 +155,24 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         0.68,
         PCSA_SOURCE,
         [
-            on("radial side of the base of the thumb's proximal phalanx", "lsul018", [0.0, 0.25], [0.0, -0.3, 1.0]),
-            on("radial-palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -0.7, 1.0]),
-            on("palmar-radial thumb metacarpal shaft", "lsul013", [0.35, 0.6], [0.0, -1.0, 0.7]),
+            on(
+                "radial side of the base of the thumb's proximal phalanx",
+                "lsul018",
+                [0.0, 0.25],
+                [0.0, -0.3, 1.0],
+            ),
+            on(
+                "radial-palmar side of the thumb metacarpal's head",
+                "lsul013",
+                [0.75, 1.0],
+                [0.0, -0.7, 1.0],
+            ),
+            on(
+                "palmar-radial thumb metacarpal shaft",
+                "lsul013",
+                [0.35, 0.6],
+                [0.0, -1.0, 0.7],
+            ),
             carpal("tubercle of the scaphoid", "scaphoid_r", [0.3, -1.0, 0.5]),
         ],
     ),
@@ -132,9 +182,24 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         0.74,
         PCSA_SOURCE,
         [
-            on("palmar-radial base of the thumb's proximal phalanx (radial sesamoid)", "lsul018", [0.0, 0.25], [0.0, -1.0, 0.5]),
-            on("palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -1.0, 0.2]),
-            on("palmar thumb metacarpal shaft", "lsul013", [0.35, 0.6], [0.0, -1.0, 0.0]),
+            on(
+                "palmar-radial base of the thumb's proximal phalanx (radial sesamoid)",
+                "lsul018",
+                [0.0, 0.25],
+                [0.0, -1.0, 0.5],
+            ),
+            on(
+                "palmar side of the thumb metacarpal's head",
+                "lsul013",
+                [0.75, 1.0],
+                [0.0, -1.0, 0.2],
+            ),
+            on(
+                "palmar thumb metacarpal shaft",
+                "lsul013",
+                [0.35, 0.6],
+                [0.0, -1.0, 0.0],
+            ),
             carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
         ],
     ),
@@ -144,10 +209,30 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         1.94,
         PCSA_SOURCE,
         [
-            on("ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid)", "lsul018", [0.0, 0.25], [0.0, -0.3, -1.0]),
-            on("ulnar-palmar side of the thumb metacarpal's head", "lsul013", [0.75, 1.0], [0.0, -0.5, -1.0]),
-            on("palmar index metacarpal shaft, distal half", "lsul014", [0.5, 0.8], [0.0, -1.0, 0.0]),
-            on("palmar ridge of the middle metacarpal (transverse head)", "lsul015", [0.3, 0.7], [0.0, -1.0, 0.0]),
+            on(
+                "ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid)",
+                "lsul018",
+                [0.0, 0.25],
+                [0.0, -0.3, -1.0],
+            ),
+            on(
+                "ulnar-palmar side of the thumb metacarpal's head",
+                "lsul013",
+                [0.75, 1.0],
+                [0.0, -0.5, -1.0],
+            ),
+            on(
+                "palmar index metacarpal shaft, distal half",
+                "lsul014",
+                [0.5, 0.8],
+                [0.0, -1.0, 0.0],
+            ),
+            on(
+                "palmar ridge of the middle metacarpal (transverse head)",
+                "lsul015",
+                [0.3, 0.7],
+                [0.0, -1.0, 0.0],
+            ),
         ],
     ),
     (
@@ -156,10 +241,29 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         0.89,
         PCSA_SOURCE,
         [
-            on("ulnar side of the base of the little finger's proximal phalanx", "lsul022", [0.0, 0.25], [0.0, 0.0, -1.0]),
-            on("ulnar side of the little metacarpal's head", "lsul017", [0.75, 1.0], [0.0, -0.3, -1.0]),
-            on("ulnar-palmar little metacarpal shaft", "lsul017", [0.3, 0.6], [0.0, -0.6, -1.0]),
-            carpal("distal surface of the pisiform", "pisiform_r", [1.0, -0.5, -0.3]),
+            on(
+                "ulnar side of the base of the little finger's proximal phalanx",
+                "lsul022",
+                [0.0, 0.25],
+                [0.0, 0.0, -1.0],
+            ),
+            on(
+                "ulnar side of the little metacarpal's head",
+                "lsul017",
+                [0.75, 1.0],
+                [0.0, -0.3, -1.0],
+            ),
+            on(
+                "ulnar-palmar little metacarpal shaft",
+                "lsul017",
+                [0.3, 0.6],
+                [0.0, -0.6, -1.0],
+            ),
+            carpal(
+                "distal surface of the pisiform",
+                "pisiform_r",
+                [1.0, -0.5, -0.3],
+            ),
         ],
     ),
     (
@@ -168,9 +272,24 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         0.33,
         PCSA_SOURCE,
         [
-            on("ulnar-palmar base of the little finger's proximal phalanx", "lsul022", [0.0, 0.25], [0.0, -1.0, -0.6]),
-            on("palmar side of the little metacarpal's head", "lsul017", [0.75, 1.0], [0.0, -1.0, -0.3]),
-            on("palmar little metacarpal shaft", "lsul017", [0.3, 0.6], [0.0, -1.0, -0.3]),
+            on(
+                "ulnar-palmar base of the little finger's proximal phalanx",
+                "lsul022",
+                [0.0, 0.25],
+                [0.0, -1.0, -0.6],
+            ),
+            on(
+                "palmar side of the little metacarpal's head",
+                "lsul017",
+                [0.75, 1.0],
+                [0.0, -1.0, -0.3],
+            ),
+            on(
+                "palmar little metacarpal shaft",
+                "lsul017",
+                [0.3, 0.6],
+                [0.0, -1.0, -0.3],
+            ),
             carpal("hook of the hamate", "hamate_r", [0.3, -1.0, 0.0]),
         ],
     ),
@@ -180,9 +299,24 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         0.77,
         PCSA_SOURCE,
         [
-            on("ulnar-palmar border of the little metacarpal, distal", "lsul017", [0.65, 0.9], [0.0, -0.7, -1.0]),
-            on("ulnar-palmar border of the little metacarpal, middle", "lsul017", [0.4, 0.6], [0.0, -0.7, -1.0]),
-            on("palmar base of the little metacarpal", "lsul017", [0.05, 0.25], [0.0, -1.0, -0.5]),
+            on(
+                "ulnar-palmar border of the little metacarpal, distal",
+                "lsul017",
+                [0.65, 0.9],
+                [0.0, -0.7, -1.0],
+            ),
+            on(
+                "ulnar-palmar border of the little metacarpal, middle",
+                "lsul017",
+                [0.4, 0.6],
+                [0.0, -0.7, -1.0],
+            ),
+            on(
+                "palmar base of the little metacarpal",
+                "lsul017",
+                [0.05, 0.25],
+                [0.0, -1.0, -0.5],
+            ),
             carpal("hook of the hamate", "hamate_r", [0.3, -1.0, 0.0]),
         ],
     ),
@@ -360,14 +494,20 @@ pub fn groups(thesis: &hand_model::Model) -> Vec<(String, Vec<String>)> {
         ("little.adductors", &["pi3"]),
         ("little.opposers", &["odm"]),
         ("hypothenar", &["adm", "fdm", "odm"]),
-        ("interossei", &["di1", "di2", "di3", "di4", "pi1", "pi2", "pi3"]),
+        (
+            "interossei",
+            &["di1", "di2", "di3", "di4", "pi1", "pi2", "pi3"],
+        ),
         ("dorsal.interossei", &["di1", "di2", "di3", "di4"]),
         ("palmar.interossei", &["pi1", "pi2", "pi3"]),
         ("lumbricals", &["lu1", "lu2", "lu3", "lu4"]),
-        ("intrinsics", &[
-            "apb", "fpb", "op", "adp", "di1", "di2", "di3", "di4", "pi1", "pi2", "pi3", "lu1",
-            "lu2", "lu3", "lu4", "adm", "fdm", "odm",
-        ]),
+        (
+            "intrinsics",
+            &[
+                "apb", "fpb", "op", "adp", "di1", "di2", "di3", "di4", "pi1", "pi2", "pi3", "lu1",
+                "lu2", "lu3", "lu4", "adm", "fdm", "odm",
+            ],
+        ),
         ("forearm.pronators", &["pt", "pq"]),
         ("forearm.supinators", &["sup"]),
         ("thumb.cmc", &["apl", "op", "apb", "fpb", "adp"]),
@@ -377,7 +517,11 @@ pub fn groups(thesis: &hand_model::Model) -> Vec<(String, Vec<String>)> {
         .groups
         .iter()
         .map(|g| {
-            let members = g.muscles.iter().map(|&m| thesis.muscles[m].id.clone()).collect();
+            let members = g
+                .muscles
+                .iter()
+                .map(|&m| thesis.muscles[m].id.clone())
+                .collect();
             (g.name.clone(), members)
         })
         .collect();

@@ -17,10 +17,10 @@ fn model_file_is_regenerated_identically() {
     assert_eq!(data.muscles.len(), 25);
     let anatomy = Anatomy::derive(&data).unwrap();
     let generated = emit::model_yaml(&data, &anatomy);
-    let shipped = std::fs::read_to_string(root().join("assets/hand/thesis.yaml")).unwrap();
+    let shipped = std::fs::read_to_string(root().join("assets/hand/model.yaml")).unwrap();
     assert!(
         generated == shipped,
-        "assets/hand/thesis.yaml is stale: run `cargo run -p hand-tools --bin extract-model`"
+        "assets/hand/model.yaml is stale: run `cargo run -p hand-tools --bin extract-model`"
     );
     // The wrist fit reproduces Table 5.6's flexed and extended lengths closely.
     assert!(anatomy.wrist.rms < 1.5, "{}", anatomy.wrist.rms);
@@ -28,7 +28,7 @@ fn model_file_is_regenerated_identically() {
 
 #[test]
 fn skin_is_regenerated_identically() {
-    let model = hand_model::Model::load(&root().join("assets/hand/thesis.yaml")).unwrap();
+    let model = hand_model::Model::load(&root().join("assets/hand/model.yaml")).unwrap();
     let meshes = hand_model::load_meshes(&model).unwrap();
     let generated = hand_tools::skin::generate(&model, &meshes)
         .unwrap()

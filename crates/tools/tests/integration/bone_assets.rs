@@ -24,7 +24,7 @@ fn root() -> &'static Path {
 }
 
 fn shipped() -> (Model, Vec<Mesh>) {
-    let model = Model::load(&root().join("assets/hand/thesis.yaml")).unwrap();
+    let model = Model::load(&root().join("assets/hand/model.yaml")).unwrap();
     let meshes = hand_model::load_meshes(&model).unwrap();
     (model, meshes)
 }
