@@ -87,18 +87,7 @@ pub fn add_colliders(
     colliders: &mut ColliderSet,
     bodies: &mut RigidBodySet,
 ) {
-    // Each moving body's hulls, in rest-pose model coordinates.
-    let hulls: Vec<(BodyId, Vec<SharedShape>)> = model
-        .body_ids()
-        .filter(|&b| model.bodies[b].parent.is_some())
-        .map(|body| {
-            let shapes = collision_shape_points(model, meshes, body)
-                .iter()
-                .filter_map(|cloud| SharedShape::convex_hull(&thin_for_hull(cloud)))
-                .collect();
-            (body, shapes)
-        })
-        .collect();
+    let hulls = rest_hulls(model, meshes);
     let groups = rest_contact_groups(&hulls);
     for ((body, shapes), groups) in hulls.iter().zip(groups) {
         let offset = origin + centres[body.index()];
@@ -119,6 +108,21 @@ pub fn add_colliders(
             colliders.insert_with_parent(collider, handles[body.index()], bodies);
         }
     }
+}
+
+/// Each moving body's hulls, in rest-pose model coordinates.
+fn rest_hulls(model: &Model, meshes: &[Mesh]) -> Vec<(BodyId, Vec<SharedShape>)> {
+    model
+        .body_ids()
+        .filter(|&b| model.bodies[b].parent.is_some())
+        .map(|body| {
+            let shapes = collision_shape_points(model, meshes, body)
+                .iter()
+                .filter_map(|cloud| SharedShape::convex_hull(&thin_for_hull(cloud)))
+                .collect();
+            (body, shapes)
+        })
+        .collect()
 }
 
 /// One collision group per body of `hulls` (the 32nd and later share the last), each
@@ -158,4 +162,43 @@ fn rest_contact_groups(hulls: &[(BodyId, Vec<SharedShape>)]) -> Vec<InteractionG
             )
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bodies whose hulls touch at rest, as name pairs.
+    fn touching(model: &Model) -> Vec<(String, String)> {
+        let meshes = hand_model::load_meshes(model).unwrap();
+        let hulls = rest_hulls(model, &meshes);
+        let groups = rest_contact_groups(&hulls);
+        let mut pairs = Vec::new();
+        for (i, (a, _)) in hulls.iter().enumerate() {
+            for (j, (b, _)) in hulls.iter().enumerate().skip(i + 1) {
+                if !groups[i].test(groups[j]) {
+                    pairs.push((model.bodies[*a].name.clone(), model.bodies[*b].name.clone()));
+                }
+            }
+        }
+        pairs
+    }
+
+    #[test]
+    fn bodies_touching_at_rest_never_collide_and_in_the_thesis_hand_only_jointed_ones_touch() {
+        // The joint already switches those pairs' contacts off: nothing changes there.
+        let thesis = hand_model::default_model().unwrap();
+        for (a, b) in touching(&thesis) {
+            let parent = |x: &str| thesis.bodies[thesis.body(x).unwrap()].parent;
+            let jointed = parent(&b) == thesis.body(&a) || parent(&a) == thesis.body(&b);
+            assert!(jointed, "{a} and {b} touch at rest");
+        }
+        let pairs = touching(&hand_model::hand25_model().unwrap());
+        for (a, b) in [("radius", "palm"), ("palm", "thumb.metacarpal")] {
+            assert!(
+                pairs.contains(&(a.to_string(), b.to_string())),
+                "{a} and {b} touch at rest: {pairs:?}"
+            );
+        }
+    }
 }

@@ -173,3 +173,33 @@ fn muscle_volume_fields_out_of_range() {
     assert_eq!(model.muscles[0].pcsa, Some(2.5));
     assert_eq!(model.muscles[0].junction, Some(0.4));
 }
+
+#[test]
+fn a_link_needs_a_mass_and_two_hinges() {
+    let text = edited(
+        "    parent: forearm\n",
+        "    parent: forearm\n    link_mass: 0\n",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[1].link_mass", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "link_mass: 0"));
+    assert!(e.message.contains("not a link mass"), "{e}");
+    let text = edited(
+        "  - name: thumb.proximal\n    parent: palm\n",
+        "  - name: thumb.proximal\n    parent: palm\n    link_mass: 0.001\n",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[2].link_mass", "{e}");
+    assert!(e.message.contains("only a body with two hinges"), "{e}");
+}
+
+#[test]
+fn a_fingertip_must_lie_within_bounds() {
+    let text = edited(
+        "  - name: thumb.distal\n",
+        "  - name: thumb.distal\n    tip: [1e9, 0, 0]\n",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[3].tip", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "tip: [1e9"));
+}

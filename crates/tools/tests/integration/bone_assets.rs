@@ -173,3 +173,17 @@ fn body(s: &str) -> Vec<String> {
         .map(str::to_owned)
         .collect()
 }
+
+#[test]
+#[ignore = "needs the myo-sim 0.2.3 wheel unpacked, named by MYO_SIM_DIR (as above)"]
+fn the_25_degree_hand_is_regenerated_identically() {
+    let dir = myo_sim().expect("MYO_SIM_DIR names the unpacked myo_sim folder of the wheel");
+    let sources =
+        hand_tools::hand25::Sources::load(&root().join("assets/hand/model.yaml"), &dir).unwrap();
+    let generated = hand_tools::hand25::generate(&sources).unwrap();
+    let shipped = std::fs::read_to_string(root().join("assets/hand/hand25.yaml")).unwrap();
+    assert!(
+        generated == shipped,
+        "assets/hand/hand25.yaml is stale: run make-hand --myo-sim"
+    );
+}
