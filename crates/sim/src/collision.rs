@@ -77,7 +77,7 @@ pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: BodyId) -> V
     vec![cloud]
 }
 
-/// Attaches the collision hulls of every moving body (the fixed forearm gets none).
+/// Attaches the collision hulls of every moving body (the fixed root, the forearm, gets none).
 pub fn add_colliders(
     model: &Model,
     meshes: &[Mesh],
@@ -87,65 +87,69 @@ pub fn add_colliders(
     colliders: &mut ColliderSet,
     bodies: &mut RigidBodySet,
 ) {
-    let hulls = rest_hulls(model, meshes);
+    let hulls = body_hulls(model, meshes, centres, origin);
     let groups = rest_contact_groups(&hulls);
-    for ((body, shapes), groups) in hulls.iter().zip(groups) {
-        let offset = origin + centres[body.index()];
-        for shape in shapes {
-            let Some(hull) = shape.as_convex_polyhedron() else {
-                continue;
-            };
-            let local: Vec<Vec3> = hull.points().iter().map(|p| *p - offset).collect();
-            let Some(builder) = ColliderBuilder::convex_hull(&local) else {
-                continue;
-            };
+    for (hull, groups) in hulls.into_iter().zip(groups) {
+        for shape in hull.shapes {
             // Mass comes from the meshes already; the collider adds shape only.
-            let collider = builder
+            let collider = ColliderBuilder::new(shape)
                 .density(0.0)
                 .friction(0.3)
                 .collision_groups(groups)
                 .build();
-            colliders.insert_with_parent(collider, handles[body.index()], bodies);
+            colliders.insert_with_parent(collider, handles[hull.body.index()], bodies);
         }
     }
 }
 
-/// Each moving body's hulls, in rest-pose model coordinates.
-fn rest_hulls(model: &Model, meshes: &[Mesh]) -> Vec<(BodyId, Vec<SharedShape>)> {
+/// A moving body's convex hulls in its own frame, and where that frame sits at rest.
+struct BodyHulls {
+    body: BodyId,
+    shapes: Vec<SharedShape>,
+    rest: Pose,
+}
+
+/// Each moving body's hulls, about its rest centre of mass (`centres`, simulation
+/// coordinates, which are model coordinates less `origin`).
+fn body_hulls(model: &Model, meshes: &[Mesh], centres: &[Vec3], origin: Vec3) -> Vec<BodyHulls> {
     model
         .body_ids()
         .filter(|&b| model.bodies[b].parent.is_some())
         .map(|body| {
+            let offset = origin + centres[body.index()];
             let shapes = collision_shape_points(model, meshes, body)
                 .iter()
-                .filter_map(|cloud| SharedShape::convex_hull(&thin_for_hull(cloud)))
+                .filter_map(|cloud| {
+                    let local: Vec<Vec3> =
+                        thin_for_hull(cloud).iter().map(|p| *p - offset).collect();
+                    SharedShape::convex_hull(&local)
+                })
                 .collect();
-            (body, shapes)
+            BodyHulls {
+                body,
+                shapes,
+                rest: Pose::from_translation(offset),
+            }
         })
         .collect()
 }
 
 /// One collision group per body of `hulls` (the 32nd and later share the last), each
 /// filtering out the bodies whose hulls already touch its own at rest.
-fn rest_contact_groups(hulls: &[(BodyId, Vec<SharedShape>)]) -> Vec<InteractionGroups> {
+fn rest_contact_groups(hulls: &[BodyHulls]) -> Vec<InteractionGroups> {
     let bit = |i: usize| 1u32 << i.min(31);
-    let touching = |a: &[SharedShape], b: &[SharedShape]| {
-        a.iter().any(|sa| {
-            b.iter().any(|sb| {
-                rapier3d::parry::query::distance(
-                    &Pose::IDENTITY,
-                    sa.as_ref(),
-                    &Pose::IDENTITY,
-                    sb.as_ref(),
-                )
-                .is_ok_and(|d| d.distance <= 0.0)
+    let touching = |a: &BodyHulls, b: &BodyHulls| {
+        a.shapes.iter().any(|sa| {
+            b.shapes.iter().any(|sb| {
+                rapier3d::parry::query::distance(&a.rest, sa.as_ref(), &b.rest, sb.as_ref())
+                    .is_ok_and(|d| d.distance <= 0.0)
             })
         })
     };
     let mut masks = vec![0u32; hulls.len()];
     for i in 0..hulls.len() {
         for j in i + 1..hulls.len() {
-            if touching(&hulls[i].1, &hulls[j].1) {
+            if touching(&hulls[i], &hulls[j]) {
                 masks[i] |= bit(j);
                 masks[j] |= bit(i);
             }
@@ -171,13 +175,15 @@ mod tests {
     /// The bodies whose hulls touch at rest, as name pairs.
     fn touching(model: &Model) -> Vec<(String, String)> {
         let meshes = hand_model::load_meshes(model).unwrap();
-        let hulls = rest_hulls(model, &meshes);
+        let centres = vec![Vec3::ZERO; model.bodies.len()];
+        let hulls = body_hulls(model, &meshes, &centres, Vec3::ZERO);
         let groups = rest_contact_groups(&hulls);
         let mut pairs = Vec::new();
-        for (i, (a, _)) in hulls.iter().enumerate() {
-            for (j, (b, _)) in hulls.iter().enumerate().skip(i + 1) {
+        for (i, a) in hulls.iter().enumerate() {
+            for (j, b) in hulls.iter().enumerate().skip(i + 1) {
                 if !groups[i].test(groups[j]) {
-                    pairs.push((model.bodies[*a].name.clone(), model.bodies[*b].name.clone()));
+                    let name = |h: &BodyHulls| model.bodies[h.body].name.clone();
+                    pairs.push((name(a), name(b)));
                 }
             }
         }

@@ -160,19 +160,3 @@ fn thesis_muscles_keep_their_moment_arms_at_rest() {
         }
     }
 }
-
-/// Every muscle's moment arm about every joint at rest, for the record (`--nocapture`).
-#[test]
-#[ignore = "prints a table; run by hand"]
-fn print_moment_arms() {
-    let model = hand25_model().unwrap();
-    for m in &model.muscles {
-        let arms: Vec<String> = model
-            .joints()
-            .map(|(_, j)| (j.name.clone(), moment_arm(&model, &m.id, &j.name)))
-            .filter(|(_, a)| a.abs() > 0.05)
-            .map(|(n, a)| format!("{n} {a:.1}"))
-            .collect();
-        eprintln!("{}: {}", m.id, arms.join(", "));
-    }
-}

@@ -4,7 +4,6 @@
 
 use anyhow::{Result, anyhow};
 use glam::Vec3;
-use hand_model::frame::HandFrame;
 
 use super::Sources;
 use super::frames::bone_frame;
@@ -99,7 +98,6 @@ pub fn body_of_bone(thesis_body: &str, part: &str) -> String {
 
 /// Every body, parents first: the thesis's with the new ones inserted where they hang.
 pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
-    let hand = HandFrame::of(&s.thesis)?;
     let mut out = vec![NewBody {
         name: "ulna".into(),
         parent: None,
@@ -107,7 +105,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
         link_mass: None,
         tip: None,
     }];
-    out.push(body("radius", "ulna", vec![pronation(s, &hand)?], None));
+    out.push(body("radius", "ulna", vec![pronation(s)?], None));
     for b in s.thesis.bodies.iter().skip(1) {
         let parent = s.thesis.bodies[b.parent.ok_or(anyhow!("{} has no parent", b.name))?]
             .name
@@ -121,9 +119,9 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
         if segment == "proximal" && ["thumb", "ring", "little"].contains(&digit) {
             let metacarpal = format!("{digit}.metacarpal");
             let joints = if digit == "thumb" {
-                thumb_cmc(s, &hand)?
+                thumb_cmc(s)?
             } else {
-                vec![cupping(s, &hand, digit)?]
+                vec![cupping(s, digit)?]
             };
             out.push(body(&metacarpal, &parent, joints, None));
             parent = metacarpal;
@@ -144,7 +142,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
             joints.insert(0, mcp_abduction(s, digit)?);
         }
         let tip = (segment == "distal")
-            .then(|| pulp(s, &hand, b.bones[0]))
+            .then(|| pulp(s, b.bones[0]))
             .transpose()?;
         out.push(body(&b.name, &parent, joints, tip));
     }
@@ -196,10 +194,9 @@ fn end_centroid(mesh: &[Vec3], dir: Vec3, share: f32, from_low: bool) -> Vec3 {
 /// head's, each the centroid of its bone's last 6 % towards that end. The rest pose's place in
 /// the range is measured against the elbow's flexion axis (MyoHand's, carried by the ulna's
 /// registration): in neutral rotation the back of the hand faces laterally along it.
-fn pronation(s: &Sources, hand: &HandFrame) -> Result<NewJoint> {
-    let (radius, ulna) = (s.bone("lsul003")?, s.bone("lsul004")?);
-    let target = &s.targets[radius.index()];
-    let distal = (target.start - target.end).normalize();
+fn pronation(s: &Sources) -> Result<NewJoint> {
+    let (radius, ulna, hand) = (s.bone("lsul003")?, s.bone("lsul004")?, &s.hand);
+    let distal = s.forearm_distal()?;
     let radius_mesh = &s.meshes[radius.index()].positions;
     let ulna_mesh = &s.meshes[ulna.index()].positions;
     let radial_head = end_centroid(radius_mesh, distal, 0.06, true);
@@ -238,7 +235,8 @@ fn pronation(s: &Sources, hand: &HandFrame) -> Result<NewJoint> {
 /// `thumb.cmc_flexion` then `thumb.cmc_abduction`: MyoHand's two CMC axes (Hollister et al.
 /// 1992's measured axes, as MyoHand models them) carried onto the thesis's thumb metacarpal by
 /// its registration, about MyoHand's CMC centre carried the same way.
-fn thumb_cmc(s: &Sources, hand: &HandFrame) -> Result<Vec<NewJoint>> {
+fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
+    let hand = &s.hand;
     let metacarpal = s.bone("lsul013")?;
     let centre = s.carry_point(metacarpal, s.myo.origin("firstmc_r")?)?;
     let head = s
@@ -301,7 +299,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
     };
     let mcp = joint(format!("{digit}.mcp"))?;
     let pip = joint(format!("{digit}.pip"))?;
-    let hand = HandFrame::of(&s.thesis)?;
+    let hand = &s.hand;
     let long = (pip.position - mcp.position).normalize();
     let axis = mcp.axis.cross(long).normalize();
     let away = if matches!(digit, "index" | "middle") {
@@ -322,7 +320,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
 
 /// `ring.cmc` / `little.cmc`: flexion of the metacarpal about its base, parallel to the
 /// finger's MCP flexion axis, positive carrying the head palmarwards (the palm cups).
-fn cupping(s: &Sources, hand: &HandFrame, digit: &str) -> Result<NewJoint> {
+fn cupping(s: &Sources, digit: &str) -> Result<NewJoint> {
     let bone = s.bone(if digit == "ring" {
         "lsul016"
     } else {
@@ -334,7 +332,7 @@ fn cupping(s: &Sources, hand: &HandFrame, digit: &str) -> Result<NewJoint> {
         .joint(&format!("{digit}.mcp"))
         .ok_or(anyhow!("the thesis has no {digit}.mcp"))?
         .1;
-    let frame = bone_frame(s, hand, bone);
+    let frame = bone_frame(s, bone);
     Ok(NewJoint {
         name: format!("{digit}.cmc"),
         position: target.start,
@@ -347,9 +345,9 @@ fn cupping(s: &Sources, hand: &HandFrame, digit: &str) -> Result<NewJoint> {
 
 /// The pulp of a distal phalanx: the skin point farthest palmar on the line from
 /// [`PULP_BACK`] of the bone's length behind its tip, within [`PULP_RADIUS_MM`] of it.
-fn pulp(s: &Sources, hand: &HandFrame, bone: hand_model::BoneId) -> Result<Vec3> {
+fn pulp(s: &Sources, bone: hand_model::BoneId) -> Result<Vec3> {
     let target = &s.targets[bone.index()];
-    let frame = bone_frame(s, hand, bone);
+    let frame = bone_frame(s, bone);
     let from = target.end - target.axis() * PULP_BACK * target.length();
     let palmar = -frame.dorsal;
     s.skin

@@ -3,7 +3,6 @@
 
 use glam::Vec3;
 use hand_model::BoneId;
-use hand_model::frame::HandFrame;
 
 use super::Sources;
 use crate::skeleton::{BoneRole, DIGITS};
@@ -28,7 +27,8 @@ impl BoneFrame {
 
 /// The frame of bone `bone`. A digit's bones take `dorsal` from their flexion axis (which is
 /// dorsal x long), a metacarpal from its MCP's; carpals and the forearm take the hand's.
-pub fn bone_frame(s: &Sources, hand: &HandFrame, bone: BoneId) -> BoneFrame {
+pub fn bone_frame(s: &Sources, bone: BoneId) -> BoneFrame {
+    let hand = &s.hand;
     let target = &s.targets[bone.index()];
     let digit = match target.role {
         BoneRole::Phalanx { digit, .. } | BoneRole::Metacarpal { digit } => Some(digit),

@@ -4,7 +4,6 @@
 use anyhow::Result;
 use glam::Vec3;
 use hand_model::BoneId;
-use hand_model::frame::HandFrame;
 
 use super::Sources;
 use super::frames::bone_frame;
@@ -48,9 +47,9 @@ impl Landmark {
 
     /// Its control point: the bone mesh's extreme vertex in [`Landmark::toward`] within
     /// [`Landmark::along`], moved [`SURFACE_OFFSET_MM`] further out.
-    pub fn locate(&self, s: &Sources, hand: &HandFrame) -> Result<(BoneId, Vec3)> {
+    pub fn locate(&self, s: &Sources) -> Result<(BoneId, Vec3)> {
         let bone = self.bone(s)?;
-        let frame = bone_frame(s, hand, bone);
+        let frame = bone_frame(s, bone);
         let dir = frame.towards(self.toward);
         let target = &s.targets[bone.index()];
         let carpal = matches!(self.bone, BoneName::Carpal(_));

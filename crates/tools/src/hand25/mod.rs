@@ -15,6 +15,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, anyhow};
 use glam::Vec3;
+use hand_model::frame::HandFrame;
 use hand_model::{BoneId, Mesh, Model};
 
 use crate::anatomical::{Registration, register};
@@ -32,6 +33,8 @@ pub struct Sources {
     pub skin: Mesh,
     /// Each bone's two joint ends.
     pub targets: Vec<BoneTarget>,
+    /// The thesis hand's anatomical directions at the wrist.
+    pub hand: HandFrame,
     /// MyoHand's tree, sites, tendons and forces.
     pub myo: MyoHand,
     /// How MyoHand's bones were laid onto the thesis's.
@@ -53,6 +56,7 @@ impl Sources {
         let skin = Mesh::from_obj(&mut text.as_bytes())
             .map_err(|e| anyhow!("{}: {e}", skin_path.display()))?;
         let targets = bone_targets(&thesis).map_err(|e| anyhow!(e))?;
+        let hand = HandFrame::of(&thesis)?;
         let myo = MyoHand::load(myo_dir)?;
         let registration = register(&thesis, &myo)?;
         Ok(Self {
@@ -60,6 +64,7 @@ impl Sources {
             meshes,
             skin,
             targets,
+            hand,
             myo,
             registration,
         })
@@ -73,6 +78,12 @@ impl Sources {
             .position(|b| b.name == name)
             .map(BoneId::new)
             .ok_or(anyhow!("the thesis model has no bone {name}"))
+    }
+
+    /// The forearm's long direction, from the elbow towards the wrist (along the radius).
+    pub fn forearm_distal(&self) -> Result<Vec3> {
+        let target = &self.targets[self.bone("lsul003")?.index()];
+        Ok((target.start - target.end).normalize())
     }
 
     /// The thesis bone that MyoHand's body `body` was registered onto (the humerus, which the

@@ -5,7 +5,6 @@
 use anyhow::{Result, anyhow};
 use glam::Vec3;
 use hand_model::BoneId;
-use hand_model::frame::HandFrame;
 use hand_model::spline::MIN_CONTROL_POINTS;
 
 use super::Sources;
@@ -328,11 +327,10 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
     for (id, name, actuator) in FROM_MYOHAND {
         out.push(from_myohand(s, id, name, actuator)?);
     }
-    let hand = HandFrame::of(&s.thesis)?;
     for (id, name, pcsa, pcsa_source, landmarks) in &FROM_LANDMARKS {
         let points = landmarks
             .iter()
-            .map(|l| l.locate(s, &hand))
+            .map(|l| l.locate(s))
             .collect::<Result<Vec<_>>>()?;
         let names: Vec<&str> = landmarks.iter().map(|l| l.name).collect();
         out.push(NewMuscle {
@@ -359,8 +357,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
 /// the model lacks) stay with the ulna.
 fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
     let (radius, ulna) = (s.bone("lsul003")?, s.bone("lsul004")?);
-    let target = &s.targets[radius.index()];
-    let distal = (target.start - target.end).normalize();
+    let distal = s.forearm_distal()?;
     let radial_head = s.meshes[radius.index()]
         .positions
         .iter()
