@@ -1099,8 +1099,8 @@ muscles:
       - {bone: lsul009, at: [791.36, -1589.82, 94.37]}
   # supinator: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): anterolateral radius shaft, proximal third; lateral surface of the radius neck; posterolateral surface of the radius neck; supinator crest of the ulna
   - id: sup
-    peak_force: 338.8 # PCSA x 140 N/cm^2
-    pcsa: 2.420 # MyoHand's SUP peak force, 339.1 N, over 140 N/cm^2
+    peak_force: 339.1 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator SUP
+    pcsa: 2.422 # peak force / 140 N/cm^2
     points:
       - {bone: lsul003, at: [554.46, -1573.79, 124.56]}
       - {bone: lsul003, at: [497.13, -1570.40, 134.21]}

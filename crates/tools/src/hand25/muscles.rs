@@ -77,23 +77,29 @@ const fn carpal(name: &'static str, body: &'static str, toward: [f32; 3]) -> Lan
     }
 }
 
-/// A muscle placed on landmarks: id, name, PCSA (cm^2) and its source, landmarks from
-/// insertion to origin (Gray's Anatomy's attachments).
-type LandmarkMuscle = (&'static str, &'static str, f32, &'static str, [Landmark; 4]);
+/// Where a landmark muscle's strength comes from.
+#[derive(Clone, Copy, Debug)]
+enum Strength {
+    /// Jacobson et al.'s PCSA (cm^2); the peak force is that times [`SPECIFIC_TENSION`].
+    Pcsa(f32),
+    /// The peak force of this MyoHand actuator; the PCSA is that over [`SPECIFIC_TENSION`].
+    MyoHand(&'static str),
+}
 
-/// The supinator's PCSA source (Jacobson et al. studied the hand's muscles only).
-const SUPINATOR_PCSA: &str = "MyoHand's SUP peak force, 339.1 N, over 140 N/cm^2";
+/// A muscle placed on landmarks: id, name, strength, landmarks from insertion to origin
+/// (Gray's Anatomy's attachments).
+type LandmarkMuscle = (&'static str, &'static str, Strength, [Landmark; 4]);
 
 /// The muscles placed on landmarks: those MyoHand lacks, and two whose MyoHand path needs
 /// its wrapping surface to act as anatomy says (carried without it, opponens pollicis adducts
 /// the CMC by 0.6 mm/rad and the supinator pronates by 4.3). Their PCSA is Jacobson et
-/// al.'s but the supinator's ([`SUPINATOR_PCSA`]).
+/// al.'s but the supinator's, which that study of the hand's muscles lacks: its strength is
+/// MyoHand's.
 const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "op",
         "opponens pollicis",
-        1.02,
-        PCSA_SOURCE,
+        Strength::Pcsa(1.02),
         [
             on(
                 "radial border of the thumb metacarpal, distal",
@@ -119,8 +125,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "sup",
         "supinator",
-        2.42,
-        SUPINATOR_PCSA,
+        Strength::MyoHand("SUP"),
         [
             on(
                 "anterolateral radius shaft, proximal third",
@@ -151,8 +156,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "apb",
         "abductor pollicis brevis",
-        0.68,
-        PCSA_SOURCE,
+        Strength::Pcsa(0.68),
         [
             on(
                 "radial side of the base of the thumb's proximal phalanx",
@@ -178,8 +182,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "fpb",
         "flexor pollicis brevis",
-        0.74,
-        PCSA_SOURCE,
+        Strength::Pcsa(0.74),
         [
             on(
                 "palmar-radial base of the thumb's proximal phalanx (radial sesamoid)",
@@ -205,8 +208,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "adp",
         "adductor pollicis",
-        1.94,
-        PCSA_SOURCE,
+        Strength::Pcsa(1.94),
         [
             on(
                 "ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid)",
@@ -237,8 +239,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "adm",
         "abductor digiti minimi",
-        0.89,
-        PCSA_SOURCE,
+        Strength::Pcsa(0.89),
         [
             on(
                 "ulnar side of the base of the little finger's proximal phalanx",
@@ -268,8 +269,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "fdm",
         "flexor digiti minimi brevis",
-        0.33,
-        PCSA_SOURCE,
+        Strength::Pcsa(0.33),
         [
             on(
                 "ulnar-palmar base of the little finger's proximal phalanx",
@@ -295,8 +295,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
     (
         "odm",
         "opponens digiti minimi",
-        0.77,
-        PCSA_SOURCE,
+        Strength::Pcsa(0.77),
         [
             on(
                 "ulnar-palmar border of the little metacarpal, distal",
@@ -327,7 +326,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
     for (id, name, actuator) in FROM_MYOHAND {
         out.push(from_myohand(s, id, name, actuator)?);
     }
-    for (id, name, pcsa, pcsa_source, landmarks) in &FROM_LANDMARKS {
+    for (id, name, strength, landmarks) in &FROM_LANDMARKS {
         let points = landmarks
             .iter()
             .map(|l| l.locate(s))
@@ -337,11 +336,8 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
             id: (*id).into(),
             name: (*name).into(),
             points,
-            peak_force: Some((
-                pcsa * SPECIFIC_TENSION,
-                format!("PCSA x {SPECIFIC_TENSION} N/cm^2"),
-            )),
-            pcsa: Some((*pcsa, (*pcsa_source).into())),
+            peak_force: Some(peak_force(s, *strength)?),
+            pcsa: Some(pcsa(s, *strength)?),
             note: format!(
                 "path on landmarks of the registered bones ({ANATOMY_SOURCE}): {}",
                 names.join("; ")
@@ -349,6 +345,41 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
         });
     }
     Ok(out)
+}
+
+/// A landmark muscle's peak force (N) and its source.
+fn peak_force(s: &Sources, strength: Strength) -> Result<(f32, String)> {
+    Ok(match strength {
+        Strength::Pcsa(area) => (
+            area * SPECIFIC_TENSION,
+            format!("PCSA x {SPECIFIC_TENSION} N/cm^2"),
+        ),
+        Strength::MyoHand(actuator) => myohand_force(s, actuator)?,
+    })
+}
+
+/// A landmark muscle's PCSA (cm^2) and its source.
+fn pcsa(s: &Sources, strength: Strength) -> Result<(f32, String)> {
+    Ok(match strength {
+        Strength::Pcsa(area) => (area, PCSA_SOURCE.into()),
+        Strength::MyoHand(actuator) => myohand_pcsa(s.myo.force(actuator)?),
+    })
+}
+
+/// MyoHand actuator `actuator`'s peak force (N) and its source.
+fn myohand_force(s: &Sources, actuator: &str) -> Result<(f32, String)> {
+    Ok((
+        s.myo.force(actuator)?,
+        format!("{MYOHAND_SOURCE}, actuator {actuator}"),
+    ))
+}
+
+/// The PCSA (cm^2) of a muscle of peak force `force` (N), and how it was obtained.
+fn myohand_pcsa(force: f32) -> (f32, String) {
+    (
+        force / SPECIFIC_TENSION,
+        format!("peak force / {SPECIFIC_TENSION} N/cm^2"),
+    )
 }
 
 /// The thesis's muscles, their points on the forearm (the thesis parents them all to the
@@ -426,16 +457,13 @@ fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<New
         return Err(anyhow!("MyoHand's {actuator} has fewer than two sites"));
     }
     pad(&mut points);
-    let force = s.myo.force(actuator)?;
+    let force = myohand_force(s, actuator)?;
     Ok(NewMuscle {
         id: id.into(),
         name: name.into(),
         points,
-        peak_force: Some((force, format!("{MYOHAND_SOURCE}, actuator {actuator}"))),
-        pcsa: Some((
-            force / SPECIFIC_TENSION,
-            format!("peak force / {SPECIFIC_TENSION} N/cm^2"),
-        )),
+        pcsa: Some(myohand_pcsa(force.0)),
+        peak_force: Some(force),
         note: format!(
             "{MYOHAND_SOURCE} tendon {actuator}_tendon: {sites} sites carried by the per-bone registration{}",
             if sites < MIN_CONTROL_POINTS {
