@@ -89,7 +89,7 @@ impl<'a> RunPlan<'a> {
         }
         let centre = self.hand.centre;
         if choice == FramingChoice::Hand {
-            let corners = self.moving_points(box_corners);
+            let corners = self.hand_points(box_corners);
             let mut clip = HandBox::around([centre], &self.hand);
             self.simulate_ahead(stop, |_, bodies| {
                 let frame = HandBox::around(moved(bodies, &corners).chain([centre]), &self.hand);
@@ -104,7 +104,7 @@ impl<'a> RunPlan<'a> {
             fov_deg: HAND_FOV_DEG,
             ..arm
         });
-        let outlines = self.moving_points(outline_points);
+        let outlines = self.hand_points(outline_points);
         let fps = self.scene.options.fps as f32;
         let mut views = Vec::with_capacity(self.frames);
         self.simulate_ahead(stop, |frame, bodies| {
@@ -123,14 +123,14 @@ impl<'a> RunPlan<'a> {
         )))
     }
 
-    /// `points` of every bone that moves (not on the fixed root), with its body.
-    fn moving_points(&self, points: fn(&Mesh) -> Vec<Vec3>) -> Vec<(BodyId, Vec<Vec3>)> {
+    /// `points` of every bone of the hand (not on the forearm), with its body.
+    fn hand_points(&self, points: fn(&Mesh) -> Vec<Vec3>) -> Vec<(BodyId, Vec<Vec3>)> {
         let model = self.model;
         model
             .bones
             .iter()
             .zip(&self.meshes)
-            .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
+            .filter(|(bone, _)| !model.is_forearm(bone.body))
             .map(|(bone, mesh)| (bone.body, points(mesh)))
             .collect()
     }

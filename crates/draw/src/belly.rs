@@ -124,14 +124,14 @@ impl BellyProfile {
 }
 
 /// [`DEFAULT_JUNCTION_OF_FOREARM`] of the way from the origin to where the path leaves the
-/// forearm (the sample nearest its most distal control point on the fixed root body), as a
+/// forearm (the sample nearest its most distal control point on a forearm body), as a
 /// fraction of the path.
 fn default_junction(model: &Model, muscle: &Muscle, samples: &[Vec3], from_origin: &[f32]) -> f32 {
     let total = from_origin.first().copied().unwrap_or(0.0);
     let leaves = muscle
         .points
         .iter()
-        .find(|p| model.bodies[p.body].parent.is_none())
+        .find(|p| model.is_forearm(p.body))
         .and_then(|p| {
             samples
                 .iter()

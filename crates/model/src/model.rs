@@ -242,6 +242,16 @@ impl Model {
             .collect()
     }
 
+    /// Whether `body` is part of the forearm, which the hand hangs from: proximal of the
+    /// wrist (the fixed root in the thesis hand; radius and ulna in the 25-degree hand), or
+    /// the root where the model has no `wrist.flexion`.
+    pub fn is_forearm(&self, body: BodyId) -> bool {
+        match self.joint("wrist.flexion") {
+            Some((_, wrist)) => wrist.body != body && self.is_ancestor(body, wrist.body),
+            None => self.bodies[body].parent.is_none(),
+        }
+    }
+
     /// Whether `ancestor` is `body` or lies on the path from `body` to the root.
     pub fn is_ancestor(&self, ancestor: BodyId, mut body: BodyId) -> bool {
         loop {

@@ -21,7 +21,7 @@ fn hand_points(
         .bones
         .iter()
         .zip(meshes)
-        .filter(|(bone, _)| model.bodies[bone.body].parent.is_some())
+        .filter(|(bone, _)| !model.is_forearm(bone.body))
         .flat_map(|(bone, mesh)| {
             mesh.positions
                 .iter()
