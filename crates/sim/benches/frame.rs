@@ -1,6 +1,6 @@
 //! Wall time per simulated 1/24 s frame: the whole hand with every muscle active, then the
-//! pose controller driving all 25 muscles through a fist and back.
-//! Run with `cargo bench -p hand-sim`.
+//! pose controller driving every muscle through a fist and back; for the thesis hand, then
+//! the 25-degree hand (`--model hand25`). Run with `cargo bench -p hand-sim`.
 
 use std::time::Instant;
 
@@ -22,7 +22,12 @@ fn per_frame(sim: &mut HandSim, frames: u32) -> f64 {
 }
 
 fn main() {
-    let model = hand_model::default_model().expect("model");
+    bench("thesis hand", hand_model::default_model().expect("model"));
+    bench("25-degree hand", hand_model::hand25_model().expect("model"));
+}
+
+/// Times `model` (called `label` in the output) plain and under the controller.
+fn bench(label: &str, model: hand_model::Model) {
     let meshes = hand_model::load_meshes(&model).expect("meshes");
     let params = SimParams::default();
     let options = SimOptions::default();
@@ -35,9 +40,10 @@ fn main() {
     let steps = sim.steps_per_frame();
     let plain = per_frame(&mut sim, 240);
     println!(
-        "simulation: {plain:.3} ms per 1/24 s frame ({steps} physics steps of at most {:.2} ms, {} muscles active, 16 DoF)",
+        "{label}: simulation {plain:.3} ms per 1/24 s frame ({steps} physics steps of at most {:.2} ms, {} muscles active, {} DoF)",
         params.max_step * 1000.0,
-        model.muscles.len()
+        model.muscles.len(),
+        model.dof()
     );
 
     // The controller: a fist keyed at 0.5 s, open again at 1.5 s, repeated.
@@ -69,7 +75,7 @@ fn main() {
         .expect("targets");
     let tracked = per_frame(&mut sim, 120);
     println!(
-        "with the pose controller: {tracked:.3} ms per frame; the controller {:.3} ms per frame, {:.1} us per physics step",
+        "{label}: with the pose controller {tracked:.3} ms per frame; the controller {:.3} ms per frame, {:.1} us per physics step",
         tracked - plain,
         (tracked - plain) * 1000.0 / f64::from(steps)
     );
