@@ -188,7 +188,7 @@ bodies:
       - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-25, 90]}
 
 muscles:
-  # the thesis's path; forearm points: 11 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla007
     pcsa: 0.279 # extensor pollicis longus: 39 N / 140 N/cm^2
     points:
@@ -202,18 +202,18 @@ muscles:
       - {bone: lsul013, at: [792.14, -1606.73, 107.35]}
       - {bone: lsul013, at: [775.65, -1601.57, 122.80]}
       - {bone: lsul013, at: [762.48, -1597.13, 130.63]}
-      - {bone: lsul003, at: [750.74, -1593.47, 134.27]}
-      - {bone: lsul003, at: [740.96, -1590.51, 134.62]}
-      - {bone: lsul003, at: [726.32, -1584.81, 131.91]}
-      - {bone: lsul003, at: [714.24, -1581.07, 129.09]}
-      - {bone: lsul003, at: [694.88, -1575.40, 126.69]}
-      - {bone: lsul003, at: [675.85, -1570.98, 126.62]}
-      - {bone: lsul003, at: [657.04, -1567.82, 126.76]}
-      - {bone: lsul003, at: [638.29, -1566.03, 126.52]}
-      - {bone: lsul003, at: [620.94, -1564.57, 125.34]}
-      - {bone: lsul003, at: [605.73, -1564.02, 124.18]}
-      - {bone: lsul003, at: [596.71, -1563.90, 123.15]}
-  # the thesis's path; forearm points: 7 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [750.74, -1593.47, 134.27], share: 0.918}
+      - {bone: lsul003, at: [740.96, -1590.51, 134.62], share: 0.884}
+      - {bone: lsul003, at: [726.32, -1584.81, 131.91], share: 0.832}
+      - {bone: lsul003, at: [714.24, -1581.07, 129.09], share: 0.789}
+      - {bone: lsul003, at: [694.88, -1575.40, 126.69], share: 0.721}
+      - {bone: lsul003, at: [675.85, -1570.98, 126.62], share: 0.654}
+      - {bone: lsul003, at: [657.04, -1567.82, 126.76], share: 0.589}
+      - {bone: lsul003, at: [638.29, -1566.03, 126.52], share: 0.523}
+      - {bone: lsul003, at: [620.94, -1564.57, 125.34], share: 0.463}
+      - {bone: lsul003, at: [605.73, -1564.02, 124.18], share: 0.411}
+      - {bone: lsul003, at: [596.71, -1563.90, 123.15], share: 0.379}
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla008_thumb
     pcsa: 0.336 # extensor pollicis brevis: 47 N / 140 N/cm^2
     points:
@@ -225,14 +225,14 @@ muscles:
       - {bone: lsul013, at: [787.32, -1605.18, 98.29]}
       - {bone: lsul013, at: [773.39, -1601.06, 109.65]}
       - {bone: lsul013, at: [755.42, -1601.68, 121.90]}
-      - {bone: lsul003, at: [741.12, -1601.85, 125.80]}
-      - {bone: lsul003, at: [727.36, -1597.38, 129.12]}
-      - {bone: lsul003, at: [712.86, -1589.50, 131.48]}
-      - {bone: lsul003, at: [699.76, -1584.37, 130.16]}
-      - {bone: lsul003, at: [685.33, -1582.07, 128.29]}
-      - {bone: lsul003, at: [667.14, -1582.92, 125.32]}
-      - {bone: lsul003, at: [650.02, -1585.93, 122.45]}
-  # the thesis's path; forearm points: 11 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [741.12, -1601.85, 125.80], share: 0.887}
+      - {bone: lsul003, at: [727.36, -1597.38, 129.12], share: 0.838}
+      - {bone: lsul003, at: [712.86, -1589.50, 131.48], share: 0.786}
+      - {bone: lsul003, at: [699.76, -1584.37, 130.16], share: 0.740}
+      - {bone: lsul003, at: [685.33, -1582.07, 128.29], share: 0.690}
+      - {bone: lsul003, at: [667.14, -1582.92, 125.32], share: 0.627}
+      - {bone: lsul003, at: [650.02, -1585.93, 122.45], share: 0.569}
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla013
     pcsa: 0.557 # flexor pollicis longus: 78 N / 140 N/cm^2
     points:
@@ -248,18 +248,18 @@ muscles:
       - {bone: lsul013, at: [789.05, -1578.24, 100.93]}
       - {bone: lsul013, at: [774.57, -1578.43, 100.07]}
       - {bone: lsul013, at: [760.19, -1580.49, 98.84]}
-      - {bone: lsul003, at: [743.31, -1582.92, 101.39]}
-      - {bone: lsul003, at: [728.57, -1584.93, 104.16]}
-      - {bone: lsul003, at: [711.84, -1586.84, 105.25]}
-      - {bone: lsul003, at: [691.35, -1586.57, 106.30]}
-      - {bone: lsul003, at: [670.04, -1584.94, 106.90]}
-      - {bone: lsul003, at: [642.17, -1581.92, 107.74]}
-      - {bone: lsul003, at: [613.75, -1578.18, 108.34]}
-      - {bone: lsul003, at: [587.86, -1575.01, 109.09]}
-      - {bone: lsul003, at: [564.67, -1572.59, 109.41]}
-      - {bone: lsul003, at: [548.37, -1571.23, 110.36]}
-      - {bone: lsul003, at: [537.20, -1570.81, 111.95]}
-  # the thesis's path; forearm points: 16 on the radius, 0 on the ulna (nearer surface), 3 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [743.31, -1582.92, 101.39], share: 0.891}
+      - {bone: lsul003, at: [728.57, -1584.93, 104.16], share: 0.840}
+      - {bone: lsul003, at: [711.84, -1586.84, 105.25], share: 0.783}
+      - {bone: lsul003, at: [691.35, -1586.57, 106.30], share: 0.712}
+      - {bone: lsul003, at: [670.04, -1584.94, 106.90], share: 0.638}
+      - {bone: lsul003, at: [642.17, -1581.92, 107.74], share: 0.541}
+      - {bone: lsul003, at: [613.75, -1578.18, 108.34], share: 0.442}
+      - {bone: lsul003, at: [587.86, -1575.01, 109.09], share: 0.352}
+      - {bone: lsul003, at: [564.67, -1572.59, 109.41], share: 0.271}
+      - {bone: lsul003, at: [548.37, -1571.23, 110.36], share: 0.214}
+      - {bone: lsul003, at: [537.20, -1570.81, 111.95], share: 0.176}
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
     points:
@@ -278,26 +278,26 @@ muscles:
       - {bone: lsul014, at: [830.90, -1594.72, 124.35]}
       - {bone: lsul014, at: [806.36, -1588.55, 129.00]}
       - {bone: lsul014, at: [789.94, -1584.18, 133.23]}
-      - {bone: lsul003, at: [769.16, -1579.19, 134.03]}
-      - {bone: lsul003, at: [752.69, -1575.38, 135.27]}
-      - {bone: lsul003, at: [737.08, -1572.94, 135.25]}
-      - {bone: lsul003, at: [725.66, -1572.87, 134.31]}
-      - {bone: lsul003, at: [711.50, -1574.68, 133.01]}
-      - {bone: lsul003, at: [696.32, -1578.52, 133.21]}
-      - {bone: lsul003, at: [682.80, -1582.22, 134.03]}
-      - {bone: lsul003, at: [665.03, -1587.11, 134.64]}
-      - {bone: lsul003, at: [645.91, -1591.76, 133.85]}
-      - {bone: lsul003, at: [625.43, -1595.18, 132.56]}
-      - {bone: lsul003, at: [604.55, -1597.27, 130.83]}
-      - {bone: lsul003, at: [581.34, -1599.17, 127.89]}
-      - {bone: lsul003, at: [558.35, -1600.15, 125.39]}
-      - {bone: lsul003, at: [536.22, -1599.96, 123.16]}
-      - {bone: lsul003, at: [517.01, -1598.78, 121.98]}
-      - {bone: lsul003, at: [497.36, -1596.23, 120.65]}
+      - {bone: lsul003, at: [769.16, -1579.19, 134.03], share: 0.978}
+      - {bone: lsul003, at: [752.69, -1575.38, 135.27], share: 0.921}
+      - {bone: lsul003, at: [737.08, -1572.94, 135.25], share: 0.866}
+      - {bone: lsul003, at: [725.66, -1572.87, 134.31], share: 0.827}
+      - {bone: lsul003, at: [711.50, -1574.68, 133.01], share: 0.778}
+      - {bone: lsul003, at: [696.32, -1578.52, 133.21], share: 0.727}
+      - {bone: lsul003, at: [682.80, -1582.22, 134.03], share: 0.681}
+      - {bone: lsul003, at: [665.03, -1587.11, 134.64], share: 0.621}
+      - {bone: lsul003, at: [645.91, -1591.76, 133.85], share: 0.556}
+      - {bone: lsul003, at: [625.43, -1595.18, 132.56], share: 0.486}
+      - {bone: lsul003, at: [604.55, -1597.27, 130.83], share: 0.414}
+      - {bone: lsul003, at: [581.34, -1599.17, 127.89], share: 0.334}
+      - {bone: lsul003, at: [558.35, -1600.15, 125.39], share: 0.255}
+      - {bone: lsul003, at: [536.22, -1599.96, 123.16], share: 0.179}
+      - {bone: lsul003, at: [517.01, -1598.78, 121.98], share: 0.112}
+      - {bone: lsul003, at: [497.36, -1596.23, 120.65], share: 0.044}
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 16 on the radius, 0 on the ulna (nearer surface), 3 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
     points:
@@ -313,26 +313,26 @@ muscles:
       - {bone: lsul014, at: [830.90, -1594.72, 124.35]}
       - {bone: lsul014, at: [806.36, -1588.55, 129.00]}
       - {bone: lsul014, at: [789.94, -1584.18, 133.23]}
-      - {bone: lsul003, at: [769.16, -1579.19, 134.03]}
-      - {bone: lsul003, at: [752.69, -1575.38, 135.27]}
-      - {bone: lsul003, at: [737.08, -1572.94, 135.25]}
-      - {bone: lsul003, at: [725.66, -1572.87, 134.31]}
-      - {bone: lsul003, at: [711.50, -1574.68, 133.01]}
-      - {bone: lsul003, at: [696.32, -1578.52, 133.21]}
-      - {bone: lsul003, at: [682.80, -1582.22, 134.03]}
-      - {bone: lsul003, at: [665.03, -1587.11, 134.64]}
-      - {bone: lsul003, at: [645.91, -1591.76, 133.85]}
-      - {bone: lsul003, at: [625.43, -1595.18, 132.56]}
-      - {bone: lsul003, at: [604.55, -1597.27, 130.83]}
-      - {bone: lsul003, at: [581.34, -1599.17, 127.89]}
-      - {bone: lsul003, at: [558.35, -1600.15, 125.39]}
-      - {bone: lsul003, at: [536.22, -1599.96, 123.16]}
-      - {bone: lsul003, at: [517.01, -1598.78, 121.98]}
-      - {bone: lsul003, at: [497.36, -1596.23, 120.65]}
+      - {bone: lsul003, at: [769.16, -1579.19, 134.03], share: 0.978}
+      - {bone: lsul003, at: [752.69, -1575.38, 135.27], share: 0.921}
+      - {bone: lsul003, at: [737.08, -1572.94, 135.25], share: 0.866}
+      - {bone: lsul003, at: [725.66, -1572.87, 134.31], share: 0.827}
+      - {bone: lsul003, at: [711.50, -1574.68, 133.01], share: 0.778}
+      - {bone: lsul003, at: [696.32, -1578.52, 133.21], share: 0.727}
+      - {bone: lsul003, at: [682.80, -1582.22, 134.03], share: 0.681}
+      - {bone: lsul003, at: [665.03, -1587.11, 134.64], share: 0.621}
+      - {bone: lsul003, at: [645.91, -1591.76, 133.85], share: 0.556}
+      - {bone: lsul003, at: [625.43, -1595.18, 132.56], share: 0.486}
+      - {bone: lsul003, at: [604.55, -1597.27, 130.83], share: 0.414}
+      - {bone: lsul003, at: [581.34, -1599.17, 127.89], share: 0.334}
+      - {bone: lsul003, at: [558.35, -1600.15, 125.39], share: 0.255}
+      - {bone: lsul003, at: [536.22, -1599.96, 123.16], share: 0.179}
+      - {bone: lsul003, at: [517.01, -1598.78, 121.98], share: 0.112}
+      - {bone: lsul003, at: [497.36, -1596.23, 120.65], share: 0.044}
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 13 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
     points:
@@ -352,20 +352,20 @@ muscles:
       - {bone: lsul014, at: [808.21, -1579.33, 106.18]}
       - {bone: lsul014, at: [792.68, -1573.68, 104.00]}
       - {bone: lsul014, at: [776.71, -1574.36, 101.98]}
-      - {bone: lsul003, at: [762.72, -1574.67, 100.02]}
-      - {bone: lsul003, at: [749.61, -1575.40, 100.42]}
-      - {bone: lsul003, at: [733.63, -1575.46, 103.26]}
-      - {bone: lsul003, at: [714.39, -1575.65, 107.00]}
-      - {bone: lsul003, at: [693.99, -1574.39, 107.77]}
-      - {bone: lsul003, at: [672.90, -1572.84, 106.73]}
-      - {bone: lsul003, at: [648.86, -1571.14, 106.45]}
-      - {bone: lsul003, at: [624.95, -1569.04, 107.25]}
-      - {bone: lsul003, at: [606.77, -1567.40, 108.68]}
-      - {bone: lsul003, at: [588.56, -1565.88, 110.85]}
-      - {bone: lsul003, at: [571.28, -1564.49, 114.38]}
-      - {bone: lsul003, at: [559.59, -1563.45, 119.71]}
-      - {bone: lsul003, at: [550.76, -1562.58, 125.18]}
-  # the thesis's path; forearm points: 10 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [762.72, -1574.67, 100.02], share: 0.956}
+      - {bone: lsul003, at: [749.61, -1575.40, 100.42], share: 0.911}
+      - {bone: lsul003, at: [733.63, -1575.46, 103.26], share: 0.855}
+      - {bone: lsul003, at: [714.39, -1575.65, 107.00], share: 0.789}
+      - {bone: lsul003, at: [693.99, -1574.39, 107.77], share: 0.718}
+      - {bone: lsul003, at: [672.90, -1572.84, 106.73], share: 0.645}
+      - {bone: lsul003, at: [648.86, -1571.14, 106.45], share: 0.561}
+      - {bone: lsul003, at: [624.95, -1569.04, 107.25], share: 0.478}
+      - {bone: lsul003, at: [606.77, -1567.40, 108.68], share: 0.415}
+      - {bone: lsul003, at: [588.56, -1565.88, 110.85], share: 0.352}
+      - {bone: lsul003, at: [571.28, -1564.49, 114.38], share: 0.292}
+      - {bone: lsul003, at: [559.59, -1563.45, 119.71], share: 0.251}
+      - {bone: lsul003, at: [550.76, -1562.58, 125.18], share: 0.220}
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
     points:
@@ -384,17 +384,17 @@ muscles:
       - {bone: lsul014, at: [794.60, -1573.75, 100.37]}
       - {bone: lsul014, at: [779.39, -1574.17, 99.65]}
       - {bone: lsul014, at: [761.02, -1572.92, 96.56]}
-      - {bone: lsul003, at: [742.59, -1577.04, 96.83]}
-      - {bone: lsul003, at: [724.53, -1577.82, 97.81]}
-      - {bone: lsul003, at: [709.69, -1578.74, 99.03]}
-      - {bone: lsul003, at: [693.77, -1580.21, 99.46]}
-      - {bone: lsul003, at: [678.48, -1581.40, 99.34]}
-      - {bone: lsul003, at: [661.80, -1581.90, 99.30]}
-      - {bone: lsul003, at: [647.27, -1582.34, 100.25]}
-      - {bone: lsul003, at: [635.86, -1582.99, 102.20]}
-      - {bone: lsul003, at: [627.72, -1585.60, 104.75]}
-      - {bone: lsul003, at: [622.17, -1589.30, 108.88]}
-  # the thesis's path; forearm points: 17 on the radius, 1 on the ulna (nearer surface), 1 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [742.59, -1577.04, 96.83], share: 0.887}
+      - {bone: lsul003, at: [724.53, -1577.82, 97.81], share: 0.825}
+      - {bone: lsul003, at: [709.69, -1578.74, 99.03], share: 0.774}
+      - {bone: lsul003, at: [693.77, -1580.21, 99.46], share: 0.719}
+      - {bone: lsul003, at: [678.48, -1581.40, 99.34], share: 0.666}
+      - {bone: lsul003, at: [661.80, -1581.90, 99.30], share: 0.609}
+      - {bone: lsul003, at: [647.27, -1582.34, 100.25], share: 0.559}
+      - {bone: lsul003, at: [635.86, -1582.99, 102.20], share: 0.519}
+      - {bone: lsul003, at: [627.72, -1585.60, 104.75], share: 0.492}
+      - {bone: lsul003, at: [622.17, -1589.30, 108.88], share: 0.473}
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius
   - id: mla005c
     pcsa: 0.393 # extensor digitorum, middle (terminal slip): 55 N / 140 N/cm^2
     points:
@@ -414,25 +414,25 @@ muscles:
       - {bone: lsul015, at: [827.11, -1575.26, 127.45]}
       - {bone: lsul015, at: [799.23, -1574.78, 131.45]}
       - {bone: lsul003, at: [777.92, -1573.83, 133.51]}
-      - {bone: lsul003, at: [763.86, -1572.91, 135.23]}
-      - {bone: lsul004, at: [749.00, -1571.44, 135.37]}
-      - {bone: lsul003, at: [737.06, -1570.97, 134.54]}
-      - {bone: lsul003, at: [725.67, -1570.96, 133.66]}
-      - {bone: lsul003, at: [713.54, -1572.13, 133.00]}
-      - {bone: lsul003, at: [700.73, -1574.02, 132.76]}
-      - {bone: lsul003, at: [686.46, -1577.63, 133.84]}
-      - {bone: lsul003, at: [671.41, -1582.31, 135.01]}
-      - {bone: lsul003, at: [654.17, -1586.62, 134.93]}
-      - {bone: lsul003, at: [633.35, -1589.78, 134.64]}
-      - {bone: lsul003, at: [613.11, -1591.93, 134.12]}
-      - {bone: lsul003, at: [589.19, -1594.31, 132.21]}
-      - {bone: lsul003, at: [565.56, -1595.53, 129.72]}
-      - {bone: lsul003, at: [545.91, -1595.83, 127.40]}
-      - {bone: lsul003, at: [526.94, -1596.03, 125.17]}
-      - {bone: lsul003, at: [509.94, -1595.22, 123.44]}
-      - {bone: lsul003, at: [494.80, -1594.11, 121.81]}
+      - {bone: lsul003, at: [763.86, -1572.91, 135.23], share: 0.959}
+      - {bone: lsul003, at: [749.00, -1571.44, 135.37], share: 0.907}
+      - {bone: lsul003, at: [737.06, -1570.97, 134.54], share: 0.866}
+      - {bone: lsul003, at: [725.67, -1570.96, 133.66], share: 0.826}
+      - {bone: lsul003, at: [713.54, -1572.13, 133.00], share: 0.785}
+      - {bone: lsul003, at: [700.73, -1574.02, 132.76], share: 0.741}
+      - {bone: lsul003, at: [686.46, -1577.63, 133.84], share: 0.692}
+      - {bone: lsul003, at: [671.41, -1582.31, 135.01], share: 0.641}
+      - {bone: lsul003, at: [654.17, -1586.62, 134.93], share: 0.583}
+      - {bone: lsul003, at: [633.35, -1589.78, 134.64], share: 0.512}
+      - {bone: lsul003, at: [613.11, -1591.93, 134.12], share: 0.442}
+      - {bone: lsul003, at: [589.19, -1594.31, 132.21], share: 0.360}
+      - {bone: lsul003, at: [565.56, -1595.53, 129.72], share: 0.279}
+      - {bone: lsul003, at: [545.91, -1595.83, 127.40], share: 0.211}
+      - {bone: lsul003, at: [526.94, -1596.03, 125.17], share: 0.146}
+      - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
+      - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 17 on the radius, 1 on the ulna (nearer surface), 1 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius
   - id: mla005g
     pcsa: 0.393 # extensor digitorum, middle (central slip): 55 N / 140 N/cm^2
     points:
@@ -449,25 +449,25 @@ muscles:
       - {bone: lsul015, at: [827.11, -1575.26, 127.45]}
       - {bone: lsul015, at: [799.23, -1574.78, 131.45]}
       - {bone: lsul003, at: [777.92, -1573.83, 133.51]}
-      - {bone: lsul003, at: [763.86, -1572.91, 135.23]}
-      - {bone: lsul004, at: [749.00, -1571.44, 135.37]}
-      - {bone: lsul003, at: [737.06, -1570.97, 134.54]}
-      - {bone: lsul003, at: [725.67, -1570.96, 133.66]}
-      - {bone: lsul003, at: [713.54, -1572.13, 133.00]}
-      - {bone: lsul003, at: [700.73, -1574.02, 132.76]}
-      - {bone: lsul003, at: [686.46, -1577.63, 133.84]}
-      - {bone: lsul003, at: [671.41, -1582.31, 135.01]}
-      - {bone: lsul003, at: [654.17, -1586.62, 134.93]}
-      - {bone: lsul003, at: [633.35, -1589.78, 134.64]}
-      - {bone: lsul003, at: [613.11, -1591.93, 134.12]}
-      - {bone: lsul003, at: [589.19, -1594.31, 132.21]}
-      - {bone: lsul003, at: [565.56, -1595.53, 129.72]}
-      - {bone: lsul003, at: [545.91, -1595.83, 127.40]}
-      - {bone: lsul003, at: [526.94, -1596.03, 125.17]}
-      - {bone: lsul003, at: [509.94, -1595.22, 123.44]}
-      - {bone: lsul003, at: [494.80, -1594.11, 121.81]}
+      - {bone: lsul003, at: [763.86, -1572.91, 135.23], share: 0.959}
+      - {bone: lsul003, at: [749.00, -1571.44, 135.37], share: 0.907}
+      - {bone: lsul003, at: [737.06, -1570.97, 134.54], share: 0.866}
+      - {bone: lsul003, at: [725.67, -1570.96, 133.66], share: 0.826}
+      - {bone: lsul003, at: [713.54, -1572.13, 133.00], share: 0.785}
+      - {bone: lsul003, at: [700.73, -1574.02, 132.76], share: 0.741}
+      - {bone: lsul003, at: [686.46, -1577.63, 133.84], share: 0.692}
+      - {bone: lsul003, at: [671.41, -1582.31, 135.01], share: 0.641}
+      - {bone: lsul003, at: [654.17, -1586.62, 134.93], share: 0.583}
+      - {bone: lsul003, at: [633.35, -1589.78, 134.64], share: 0.512}
+      - {bone: lsul003, at: [613.11, -1591.93, 134.12], share: 0.442}
+      - {bone: lsul003, at: [589.19, -1594.31, 132.21], share: 0.360}
+      - {bone: lsul003, at: [565.56, -1595.53, 129.72], share: 0.279}
+      - {bone: lsul003, at: [545.91, -1595.83, 127.40], share: 0.211}
+      - {bone: lsul003, at: [526.94, -1596.03, 125.17], share: 0.146}
+      - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
+      - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 8 on the radius, 8 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius
   - id: mla011a
     pcsa: 1.229 # flexor digitorum profundus, middle: 172 N / 140 N/cm^2
     points:
@@ -486,22 +486,22 @@ muscles:
       - {bone: lsul015, at: [814.62, -1571.58, 105.48]}
       - {bone: lsul015, at: [803.79, -1569.73, 104.82]}
       - {bone: lsul003, at: [784.37, -1569.40, 102.21]}
-      - {bone: lsul003, at: [767.13, -1569.76, 100.40]}
-      - {bone: lsul003, at: [755.42, -1570.32, 100.94]}
-      - {bone: lsul003, at: [744.07, -1569.89, 102.61]}
-      - {bone: lsul003, at: [727.72, -1568.49, 105.90]}
-      - {bone: lsul004, at: [710.70, -1567.32, 108.95]}
-      - {bone: lsul004, at: [692.58, -1566.37, 110.20]}
-      - {bone: lsul004, at: [675.61, -1564.55, 109.34]}
-      - {bone: lsul004, at: [655.63, -1562.23, 108.84]}
-      - {bone: lsul004, at: [632.64, -1559.26, 109.25]}
-      - {bone: lsul004, at: [610.34, -1556.73, 109.92]}
-      - {bone: lsul004, at: [588.22, -1555.16, 111.83]}
-      - {bone: lsul004, at: [566.41, -1554.03, 115.33]}
-      - {bone: lsul003, at: [546.05, -1553.76, 119.25]}
-      - {bone: lsul003, at: [532.28, -1554.40, 123.87]}
-      - {bone: lsul003, at: [522.08, -1556.34, 130.12]}
-  # the thesis's path; forearm points: 14 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [767.13, -1569.76, 100.40], share: 0.970}
+      - {bone: lsul003, at: [755.42, -1570.32, 100.94], share: 0.930}
+      - {bone: lsul003, at: [744.07, -1569.89, 102.61], share: 0.890}
+      - {bone: lsul003, at: [727.72, -1568.49, 105.90], share: 0.833}
+      - {bone: lsul003, at: [710.70, -1567.32, 108.95], share: 0.774}
+      - {bone: lsul003, at: [692.58, -1566.37, 110.20], share: 0.711}
+      - {bone: lsul003, at: [675.61, -1564.55, 109.34], share: 0.652}
+      - {bone: lsul003, at: [655.63, -1562.23, 108.84], share: 0.583}
+      - {bone: lsul003, at: [632.64, -1559.26, 109.25], share: 0.503}
+      - {bone: lsul003, at: [610.34, -1556.73, 109.92], share: 0.425}
+      - {bone: lsul003, at: [588.22, -1555.16, 111.83], share: 0.348}
+      - {bone: lsul003, at: [566.41, -1554.03, 115.33], share: 0.273}
+      - {bone: lsul003, at: [546.05, -1553.76, 119.25], share: 0.202}
+      - {bone: lsul003, at: [532.28, -1554.40, 123.87], share: 0.155}
+      - {bone: lsul003, at: [522.08, -1556.34, 130.12], share: 0.120}
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius
   - id: mla012a
     pcsa: 1.850 # flexor digitorum superficialis, middle: 259 N / 140 N/cm^2
     points:
@@ -519,19 +519,19 @@ muscles:
       - {bone: lsul015, at: [814.94, -1571.53, 103.44]}
       - {bone: lsul003, at: [797.65, -1569.61, 100.60]}
       - {bone: lsul003, at: [779.21, -1570.24, 98.10]}
-      - {bone: lsul003, at: [761.91, -1571.33, 96.94]}
-      - {bone: lsul003, at: [745.56, -1571.90, 97.36]}
-      - {bone: lsul003, at: [723.33, -1571.75, 97.70]}
-      - {bone: lsul003, at: [703.95, -1571.80, 98.89]}
-      - {bone: lsul003, at: [682.84, -1572.38, 98.48]}
-      - {bone: lsul003, at: [661.20, -1571.99, 97.20]}
-      - {bone: lsul003, at: [641.66, -1571.31, 96.59]}
-      - {bone: lsul003, at: [622.47, -1570.88, 96.64]}
-      - {bone: lsul003, at: [603.11, -1571.77, 98.60]}
-      - {bone: lsul003, at: [585.93, -1573.33, 101.51]}
-      - {bone: lsul003, at: [572.26, -1575.49, 105.18]}
-      - {bone: lsul003, at: [562.86, -1578.02, 108.13]}
-  # the thesis's path; forearm points: 12 on the radius, 4 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [761.91, -1571.33, 96.94], share: 0.952}
+      - {bone: lsul003, at: [745.56, -1571.90, 97.36], share: 0.896}
+      - {bone: lsul003, at: [723.33, -1571.75, 97.70], share: 0.819}
+      - {bone: lsul003, at: [703.95, -1571.80, 98.89], share: 0.752}
+      - {bone: lsul003, at: [682.84, -1572.38, 98.48], share: 0.679}
+      - {bone: lsul003, at: [661.20, -1571.99, 97.20], share: 0.604}
+      - {bone: lsul003, at: [641.66, -1571.31, 96.59], share: 0.537}
+      - {bone: lsul003, at: [622.47, -1570.88, 96.64], share: 0.470}
+      - {bone: lsul003, at: [603.11, -1571.77, 98.60], share: 0.404}
+      - {bone: lsul003, at: [585.93, -1573.33, 101.51], share: 0.345}
+      - {bone: lsul003, at: [572.26, -1575.49, 105.18], share: 0.298}
+      - {bone: lsul003, at: [562.86, -1578.02, 108.13], share: 0.266}
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla005n
     pcsa: 0.229 # extensor digitorum, ring (terminal slip): 32 N / 140 N/cm^2
     points:
@@ -552,25 +552,25 @@ muscles:
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}
       - {bone: lsul016, at: [762.16, -1568.38, 134.99]}
-      - {bone: lsul004, at: [748.92, -1568.32, 134.90]}
-      - {bone: lsul004, at: [736.99, -1567.97, 134.35]}
-      - {bone: lsul004, at: [725.92, -1568.12, 133.64]}
-      - {bone: lsul004, at: [713.41, -1569.26, 133.09]}
-      - {bone: lsul003, at: [700.70, -1571.00, 132.79]}
-      - {bone: lsul003, at: [687.00, -1574.48, 133.97]}
-      - {bone: lsul003, at: [671.32, -1578.63, 135.22]}
-      - {bone: lsul003, at: [653.32, -1582.57, 135.99]}
-      - {bone: lsul003, at: [633.89, -1586.46, 135.59]}
-      - {bone: lsul003, at: [614.50, -1589.30, 134.30]}
-      - {bone: lsul003, at: [594.50, -1590.20, 132.21]}
-      - {bone: lsul003, at: [573.17, -1590.85, 129.72]}
-      - {bone: lsul003, at: [549.44, -1591.70, 126.72]}
-      - {bone: lsul003, at: [527.91, -1592.01, 124.13]}
-      - {bone: lsul003, at: [508.90, -1591.94, 121.82]}
-      - {bone: lsul003, at: [496.04, -1591.05, 120.73]}
+      - {bone: lsul003, at: [748.92, -1568.32, 134.90], share: 0.906}
+      - {bone: lsul003, at: [736.99, -1567.97, 134.35], share: 0.865}
+      - {bone: lsul003, at: [725.92, -1568.12, 133.64], share: 0.827}
+      - {bone: lsul003, at: [713.41, -1569.26, 133.09], share: 0.784}
+      - {bone: lsul003, at: [700.70, -1571.00, 132.79], share: 0.740}
+      - {bone: lsul003, at: [687.00, -1574.48, 133.97], share: 0.694}
+      - {bone: lsul003, at: [671.32, -1578.63, 135.22], share: 0.640}
+      - {bone: lsul003, at: [653.32, -1582.57, 135.99], share: 0.579}
+      - {bone: lsul003, at: [633.89, -1586.46, 135.59], share: 0.513}
+      - {bone: lsul003, at: [614.50, -1589.30, 134.30], share: 0.446}
+      - {bone: lsul003, at: [594.50, -1590.20, 132.21], share: 0.378}
+      - {bone: lsul003, at: [573.17, -1590.85, 129.72], share: 0.304}
+      - {bone: lsul003, at: [549.44, -1591.70, 126.72], share: 0.222}
+      - {bone: lsul003, at: [527.91, -1592.01, 124.13], share: 0.148}
+      - {bone: lsul003, at: [508.90, -1591.94, 121.82], share: 0.082}
+      - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 12 on the radius, 4 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla005p
     pcsa: 0.229 # extensor digitorum, ring (central slip): 32 N / 140 N/cm^2
     points:
@@ -587,25 +587,25 @@ muscles:
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}
       - {bone: lsul016, at: [762.16, -1568.38, 134.99]}
-      - {bone: lsul004, at: [748.92, -1568.32, 134.90]}
-      - {bone: lsul004, at: [736.99, -1567.97, 134.35]}
-      - {bone: lsul004, at: [725.92, -1568.12, 133.64]}
-      - {bone: lsul004, at: [713.41, -1569.26, 133.09]}
-      - {bone: lsul003, at: [700.70, -1571.00, 132.79]}
-      - {bone: lsul003, at: [687.00, -1574.48, 133.97]}
-      - {bone: lsul003, at: [671.32, -1578.63, 135.22]}
-      - {bone: lsul003, at: [653.32, -1582.57, 135.99]}
-      - {bone: lsul003, at: [633.89, -1586.46, 135.59]}
-      - {bone: lsul003, at: [614.50, -1589.30, 134.30]}
-      - {bone: lsul003, at: [594.50, -1590.20, 132.21]}
-      - {bone: lsul003, at: [573.17, -1590.85, 129.72]}
-      - {bone: lsul003, at: [549.44, -1591.70, 126.72]}
-      - {bone: lsul003, at: [527.91, -1592.01, 124.13]}
-      - {bone: lsul003, at: [508.90, -1591.94, 121.82]}
-      - {bone: lsul003, at: [496.04, -1591.05, 120.73]}
+      - {bone: lsul003, at: [748.92, -1568.32, 134.90], share: 0.906}
+      - {bone: lsul003, at: [736.99, -1567.97, 134.35], share: 0.865}
+      - {bone: lsul003, at: [725.92, -1568.12, 133.64], share: 0.827}
+      - {bone: lsul003, at: [713.41, -1569.26, 133.09], share: 0.784}
+      - {bone: lsul003, at: [700.70, -1571.00, 132.79], share: 0.740}
+      - {bone: lsul003, at: [687.00, -1574.48, 133.97], share: 0.694}
+      - {bone: lsul003, at: [671.32, -1578.63, 135.22], share: 0.640}
+      - {bone: lsul003, at: [653.32, -1582.57, 135.99], share: 0.579}
+      - {bone: lsul003, at: [633.89, -1586.46, 135.59], share: 0.513}
+      - {bone: lsul003, at: [614.50, -1589.30, 134.30], share: 0.446}
+      - {bone: lsul003, at: [594.50, -1590.20, 132.21], share: 0.378}
+      - {bone: lsul003, at: [573.17, -1590.85, 129.72], share: 0.304}
+      - {bone: lsul003, at: [549.44, -1591.70, 126.72], share: 0.222}
+      - {bone: lsul003, at: [527.91, -1592.01, 124.13], share: 0.148}
+      - {bone: lsul003, at: [508.90, -1591.94, 121.82], share: 0.082}
+      - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 2 on the radius, 12 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla011c
     pcsa: 1.071 # flexor digitorum profundus, ring: 150 N / 140 N/cm^2
     points:
@@ -623,21 +623,21 @@ muscles:
       - {bone: lsul016, at: [801.41, -1564.03, 106.12]}
       - {bone: lsul016, at: [778.64, -1564.82, 103.83]}
       - {bone: lsul016, at: [764.02, -1564.37, 101.75]}
-      - {bone: lsul003, at: [751.99, -1563.82, 103.06]}
-      - {bone: lsul004, at: [738.65, -1563.01, 105.41]}
-      - {bone: lsul004, at: [725.33, -1561.38, 108.31]}
-      - {bone: lsul004, at: [710.72, -1560.04, 110.37]}
-      - {bone: lsul004, at: [696.74, -1558.46, 111.72]}
-      - {bone: lsul004, at: [683.31, -1556.46, 111.95]}
-      - {bone: lsul004, at: [668.23, -1553.63, 111.18]}
-      - {bone: lsul004, at: [650.40, -1549.83, 111.01]}
-      - {bone: lsul004, at: [635.47, -1546.46, 112.04]}
-      - {bone: lsul004, at: [619.99, -1543.71, 113.35]}
-      - {bone: lsul004, at: [602.91, -1543.13, 118.35]}
-      - {bone: lsul004, at: [590.02, -1546.07, 123.45]}
-      - {bone: lsul004, at: [578.54, -1550.19, 127.73]}
-      - {bone: lsul003, at: [572.17, -1557.70, 131.90]}
-  # the thesis's path; forearm points: 1 on the radius, 13 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [751.99, -1563.82, 103.06], share: 0.916}
+      - {bone: lsul003, at: [738.65, -1563.01, 105.41], share: 0.870}
+      - {bone: lsul003, at: [725.33, -1561.38, 108.31], share: 0.823}
+      - {bone: lsul003, at: [710.72, -1560.04, 110.37], share: 0.773}
+      - {bone: lsul003, at: [696.74, -1558.46, 111.72], share: 0.724}
+      - {bone: lsul003, at: [683.31, -1556.46, 111.95], share: 0.677}
+      - {bone: lsul003, at: [668.23, -1553.63, 111.18], share: 0.624}
+      - {bone: lsul003, at: [650.40, -1549.83, 111.01], share: 0.562}
+      - {bone: lsul003, at: [635.47, -1546.46, 112.04], share: 0.509}
+      - {bone: lsul003, at: [619.99, -1543.71, 113.35], share: 0.455}
+      - {bone: lsul003, at: [602.91, -1543.13, 118.35], share: 0.396}
+      - {bone: lsul003, at: [590.02, -1546.07, 123.45], share: 0.352}
+      - {bone: lsul003, at: [578.54, -1550.19, 127.73], share: 0.313}
+      - {bone: lsul003, at: [572.17, -1557.70, 131.90], share: 0.293}
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla012k
     pcsa: 1.214 # flexor digitorum superficialis, ring: 170 N / 140 N/cm^2
     points:
@@ -655,21 +655,21 @@ muscles:
       - {bone: lsul016, at: [796.35, -1565.36, 101.94]}
       - {bone: lsul016, at: [777.27, -1564.60, 99.60]}
       - {bone: lsul016, at: [760.00, -1564.78, 98.56]}
-      - {bone: lsul003, at: [742.54, -1564.75, 98.90]}
-      - {bone: lsul004, at: [720.89, -1563.84, 99.99]}
-      - {bone: lsul004, at: [700.57, -1562.69, 100.05]}
-      - {bone: lsul004, at: [677.46, -1560.64, 97.60]}
-      - {bone: lsul004, at: [654.76, -1558.96, 95.26]}
-      - {bone: lsul004, at: [629.54, -1555.78, 93.57]}
-      - {bone: lsul004, at: [607.29, -1552.69, 93.91]}
-      - {bone: lsul004, at: [585.76, -1549.41, 96.22]}
-      - {bone: lsul004, at: [562.06, -1545.46, 100.47]}
-      - {bone: lsul004, at: [537.63, -1542.41, 107.05]}
-      - {bone: lsul004, at: [525.31, -1541.91, 110.46]}
-      - {bone: lsul004, at: [512.81, -1541.67, 114.50]}
-      - {bone: lsul004, at: [501.51, -1543.64, 118.38]}
-      - {bone: lsul004, at: [491.77, -1545.83, 122.45]}
-  # the thesis's path; forearm points: 7 on the radius, 4 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [742.54, -1564.75, 98.90], share: 0.884}
+      - {bone: lsul003, at: [720.89, -1563.84, 99.99], share: 0.809}
+      - {bone: lsul003, at: [700.57, -1562.69, 100.05], share: 0.738}
+      - {bone: lsul003, at: [677.46, -1560.64, 97.60], share: 0.658}
+      - {bone: lsul003, at: [654.76, -1558.96, 95.26], share: 0.579}
+      - {bone: lsul003, at: [629.54, -1555.78, 93.57], share: 0.491}
+      - {bone: lsul003, at: [607.29, -1552.69, 93.91], share: 0.414}
+      - {bone: lsul003, at: [585.76, -1549.41, 96.22], share: 0.339}
+      - {bone: lsul003, at: [562.06, -1545.46, 100.47], share: 0.256}
+      - {bone: lsul003, at: [537.63, -1542.41, 107.05], share: 0.171}
+      - {bone: lsul003, at: [525.31, -1541.91, 110.46], share: 0.128}
+      - {bone: lsul003, at: [512.81, -1541.67, 114.50], share: 0.085}
+      - {bone: lsul003, at: [501.51, -1543.64, 118.38], share: 0.046}
+      - {bone: lsul003, at: [491.77, -1545.83, 122.45], share: 0.013}
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
     points:
@@ -690,20 +690,20 @@ muscles:
       - {bone: lsul017, at: [781.03, -1555.40, 127.80]}
       - {bone: lsul017, at: [768.35, -1557.53, 130.98]}
       - {bone: lsul017, at: [755.97, -1558.46, 132.59]}
-      - {bone: lsul004, at: [740.43, -1559.58, 132.97]}
-      - {bone: lsul004, at: [725.88, -1561.73, 133.12]}
-      - {bone: lsul004, at: [713.16, -1563.75, 133.54]}
-      - {bone: lsul004, at: [695.04, -1567.37, 134.87]}
-      - {bone: lsul003, at: [666.69, -1573.39, 136.70]}
-      - {bone: lsul003, at: [631.34, -1579.77, 136.92]}
-      - {bone: lsul003, at: [594.43, -1585.87, 135.45]}
-      - {bone: lsul003, at: [556.40, -1588.56, 133.05]}
-      - {bone: lsul003, at: [529.32, -1591.42, 129.13]}
-      - {bone: lsul003, at: [503.75, -1591.10, 126.01]}
-      - {bone: lsul003, at: [485.54, -1589.89, 124.29]}
+      - {bone: lsul003, at: [740.43, -1559.58, 132.97], share: 0.875}
+      - {bone: lsul003, at: [725.88, -1561.73, 133.12], share: 0.825}
+      - {bone: lsul003, at: [713.16, -1563.75, 133.54], share: 0.781}
+      - {bone: lsul003, at: [695.04, -1567.37, 134.87], share: 0.720}
+      - {bone: lsul003, at: [666.69, -1573.39, 136.70], share: 0.623}
+      - {bone: lsul003, at: [631.34, -1579.77, 136.92], share: 0.502}
+      - {bone: lsul003, at: [594.43, -1585.87, 135.45], share: 0.376}
+      - {bone: lsul003, at: [556.40, -1588.56, 133.05], share: 0.246}
+      - {bone: lsul003, at: [529.32, -1591.42, 129.13], share: 0.153}
+      - {bone: lsul003, at: [503.75, -1591.10, 126.01], share: 0.064}
+      - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 7 on the radius, 4 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
     points:
@@ -721,20 +721,20 @@ muscles:
       - {bone: lsul017, at: [781.03, -1555.40, 127.80]}
       - {bone: lsul017, at: [768.35, -1557.53, 130.98]}
       - {bone: lsul017, at: [755.97, -1558.46, 132.59]}
-      - {bone: lsul004, at: [740.43, -1559.58, 132.97]}
-      - {bone: lsul004, at: [725.88, -1561.73, 133.12]}
-      - {bone: lsul004, at: [713.16, -1563.75, 133.54]}
-      - {bone: lsul004, at: [695.04, -1567.37, 134.87]}
-      - {bone: lsul003, at: [666.69, -1573.39, 136.70]}
-      - {bone: lsul003, at: [631.34, -1579.77, 136.92]}
-      - {bone: lsul003, at: [594.43, -1585.87, 135.45]}
-      - {bone: lsul003, at: [556.40, -1588.56, 133.05]}
-      - {bone: lsul003, at: [529.32, -1591.42, 129.13]}
-      - {bone: lsul003, at: [503.75, -1591.10, 126.01]}
-      - {bone: lsul003, at: [485.54, -1589.89, 124.29]}
+      - {bone: lsul003, at: [740.43, -1559.58, 132.97], share: 0.875}
+      - {bone: lsul003, at: [725.88, -1561.73, 133.12], share: 0.825}
+      - {bone: lsul003, at: [713.16, -1563.75, 133.54], share: 0.781}
+      - {bone: lsul003, at: [695.04, -1567.37, 134.87], share: 0.720}
+      - {bone: lsul003, at: [666.69, -1573.39, 136.70], share: 0.623}
+      - {bone: lsul003, at: [631.34, -1579.77, 136.92], share: 0.502}
+      - {bone: lsul003, at: [594.43, -1585.87, 135.45], share: 0.376}
+      - {bone: lsul003, at: [556.40, -1588.56, 133.05], share: 0.246}
+      - {bone: lsul003, at: [529.32, -1591.42, 129.13], share: 0.153}
+      - {bone: lsul003, at: [503.75, -1591.10, 126.01], share: 0.064}
+      - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 0 on the radius, 10 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
     points:
@@ -754,17 +754,17 @@ muscles:
       - {bone: lsul017, at: [789.49, -1560.24, 107.03]}
       - {bone: lsul017, at: [769.33, -1560.85, 104.14]}
       - {bone: lsul017, at: [758.26, -1558.83, 104.27]}
-      - {bone: lsul004, at: [747.72, -1557.61, 104.83]}
-      - {bone: lsul004, at: [730.75, -1555.00, 108.18]}
-      - {bone: lsul004, at: [714.36, -1552.48, 111.87]}
-      - {bone: lsul004, at: [689.14, -1546.63, 113.85]}
-      - {bone: lsul004, at: [667.16, -1540.67, 115.77]}
-      - {bone: lsul004, at: [649.14, -1537.22, 120.43]}
-      - {bone: lsul004, at: [631.13, -1539.98, 127.88]}
-      - {bone: lsul004, at: [618.26, -1545.68, 132.27]}
-      - {bone: lsul004, at: [609.61, -1551.20, 133.81]}
-      - {bone: lsul004, at: [606.82, -1559.33, 133.18]}
-  # the thesis's path; forearm points: 0 on the radius, 9 on the ulna (nearer surface), 3 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [747.72, -1557.61, 104.83], share: 0.900}
+      - {bone: lsul003, at: [730.75, -1555.00, 108.18], share: 0.841}
+      - {bone: lsul003, at: [714.36, -1552.48, 111.87], share: 0.783}
+      - {bone: lsul003, at: [689.14, -1546.63, 113.85], share: 0.695}
+      - {bone: lsul003, at: [667.16, -1540.67, 115.77], share: 0.618}
+      - {bone: lsul003, at: [649.14, -1537.22, 120.43], share: 0.554}
+      - {bone: lsul003, at: [631.13, -1539.98, 127.88], share: 0.493}
+      - {bone: lsul003, at: [618.26, -1545.68, 132.27], share: 0.449}
+      - {bone: lsul003, at: [609.61, -1551.20, 133.81], share: 0.421}
+      - {bone: lsul003, at: [606.82, -1559.33, 133.18], share: 0.413}
+  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
     points:
@@ -778,19 +778,19 @@ muscles:
       - {bone: lsul017, at: [803.47, -1559.27, 102.69]}
       - {bone: lsul017, at: [782.81, -1559.63, 101.68]}
       - {bone: lsul017, at: [761.35, -1559.87, 98.93]}
-      - {bone: lsul004, at: [729.59, -1556.54, 101.61]}
-      - {bone: lsul004, at: [702.58, -1552.21, 102.11]}
-      - {bone: lsul004, at: [669.94, -1545.52, 99.11]}
-      - {bone: lsul004, at: [646.41, -1539.58, 95.77]}
-      - {bone: lsul004, at: [604.05, -1532.95, 98.46]}
-      - {bone: lsul004, at: [569.46, -1528.46, 103.48]}
-      - {bone: lsul004, at: [539.91, -1525.16, 108.10]}
-      - {bone: lsul004, at: [508.71, -1522.05, 114.31]}
+      - {bone: lsul003, at: [729.59, -1556.54, 101.61], share: 0.837}
+      - {bone: lsul003, at: [702.58, -1552.21, 102.11], share: 0.743}
+      - {bone: lsul003, at: [669.94, -1545.52, 99.11], share: 0.629}
+      - {bone: lsul003, at: [646.41, -1539.58, 95.77], share: 0.546}
+      - {bone: lsul003, at: [604.05, -1532.95, 98.46], share: 0.398}
+      - {bone: lsul003, at: [569.46, -1528.46, 103.48], share: 0.277}
+      - {bone: lsul003, at: [539.91, -1525.16, 108.10], share: 0.175}
+      - {bone: lsul003, at: [508.71, -1522.05, 114.31], share: 0.066}
       - {bone: lsul004, at: [489.88, -1519.77, 117.94]}
       - {bone: lsul004, at: [472.36, -1516.54, 121.11]}
       - {bone: lsul004, at: [465.80, -1515.79, 122.30]}
       - {bone: lsul004, at: [458.90, -1516.63, 123.43]}
-  # the thesis's path; forearm points: 15 on the radius, 0 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla002
     pcsa: 2.407 # extensor carpi radialis longus: 337 N / 140 N/cm^2
     points:
@@ -798,24 +798,24 @@ muscles:
       - {bone: lsul005, at: [797.42, -1581.81, 127.65]}
       - {bone: lsul005, at: [788.53, -1584.10, 128.37]}
       - {bone: lsul005, at: [774.53, -1587.89, 129.54]}
-      - {bone: lsul003, at: [763.05, -1590.20, 129.84]}
-      - {bone: lsul003, at: [749.39, -1591.26, 130.34]}
-      - {bone: lsul003, at: [735.54, -1592.05, 128.86]}
-      - {bone: lsul003, at: [721.17, -1593.83, 126.81]}
-      - {bone: lsul003, at: [705.09, -1595.72, 124.51]}
-      - {bone: lsul003, at: [688.65, -1597.35, 122.05]}
-      - {bone: lsul003, at: [670.83, -1598.57, 119.45]}
-      - {bone: lsul003, at: [645.44, -1599.34, 115.64]}
-      - {bone: lsul003, at: [630.76, -1600.18, 115.24]}
-      - {bone: lsul003, at: [602.57, -1600.61, 114.39]}
-      - {bone: lsul003, at: [580.52, -1600.45, 113.04]}
-      - {bone: lsul003, at: [552.24, -1599.17, 108.91]}
-      - {bone: lsul003, at: [526.05, -1597.22, 106.91]}
-      - {bone: lsul003, at: [506.52, -1595.48, 107.77]}
-      - {bone: lsul003, at: [493.92, -1593.59, 109.29]}
+      - {bone: lsul003, at: [763.05, -1590.20, 129.84], share: 0.960}
+      - {bone: lsul003, at: [749.39, -1591.26, 130.34], share: 0.913}
+      - {bone: lsul003, at: [735.54, -1592.05, 128.86], share: 0.865}
+      - {bone: lsul003, at: [721.17, -1593.83, 126.81], share: 0.816}
+      - {bone: lsul003, at: [705.09, -1595.72, 124.51], share: 0.761}
+      - {bone: lsul003, at: [688.65, -1597.35, 122.05], share: 0.705}
+      - {bone: lsul003, at: [670.83, -1598.57, 119.45], share: 0.643}
+      - {bone: lsul003, at: [645.44, -1599.34, 115.64], share: 0.556}
+      - {bone: lsul003, at: [630.76, -1600.18, 115.24], share: 0.505}
+      - {bone: lsul003, at: [602.57, -1600.61, 114.39], share: 0.408}
+      - {bone: lsul003, at: [580.52, -1600.45, 113.04], share: 0.332}
+      - {bone: lsul003, at: [552.24, -1599.17, 108.91], share: 0.234}
+      - {bone: lsul003, at: [526.05, -1597.22, 106.91], share: 0.143}
+      - {bone: lsul003, at: [506.52, -1595.48, 107.77], share: 0.075}
+      - {bone: lsul003, at: [493.92, -1593.59, 109.29], share: 0.031}
       - {bone: lsul004, at: [482.98, -1591.15, 110.81]}
       - {bone: lsul004, at: [470.35, -1588.72, 113.39]}
-  # the thesis's path; forearm points: 18 on the radius, 0 on the ulna (nearer surface), 0 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 18 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mha003
     pcsa: 0.429 # abductor pollicis longus: 60 N / 140 N/cm^2
     points:
@@ -824,25 +824,25 @@ muscles:
       - {bone: lsul005, at: [777.62, -1599.51, 100.33]}
       - {bone: lsul005, at: [773.87, -1599.82, 102.56]}
       - {bone: lsul005, at: [770.04, -1600.41, 106.80]}
-      - {bone: lsul003, at: [764.64, -1602.67, 115.20]}
-      - {bone: lsul003, at: [760.33, -1603.45, 118.57]}
-      - {bone: lsul003, at: [747.76, -1603.54, 121.74]}
-      - {bone: lsul003, at: [734.69, -1601.87, 124.22]}
-      - {bone: lsul003, at: [723.32, -1599.63, 127.40]}
-      - {bone: lsul003, at: [708.03, -1596.57, 129.57]}
-      - {bone: lsul003, at: [695.77, -1592.08, 130.18]}
-      - {bone: lsul003, at: [681.05, -1588.46, 130.35]}
-      - {bone: lsul003, at: [664.38, -1586.17, 129.98]}
-      - {bone: lsul003, at: [646.69, -1584.77, 128.89]}
-      - {bone: lsul003, at: [629.60, -1584.09, 127.21]}
-      - {bone: lsul003, at: [612.18, -1584.15, 127.33]}
-      - {bone: lsul003, at: [596.35, -1582.54, 127.60]}
-      - {bone: lsul003, at: [582.95, -1580.16, 127.43]}
-      - {bone: lsul003, at: [569.59, -1578.23, 127.62]}
-      - {bone: lsul003, at: [555.21, -1576.90, 128.04]}
-      - {bone: lsul003, at: [541.91, -1575.87, 129.83]}
-      - {bone: lsul003, at: [528.21, -1574.38, 132.19]}
-  # the thesis's path; forearm points: 15 on the radius, 1 on the ulna (nearer surface), 5 proximal of the radial head (with the ulna)
+      - {bone: lsul003, at: [764.64, -1602.67, 115.20], share: 0.969}
+      - {bone: lsul003, at: [760.33, -1603.45, 118.57], share: 0.954}
+      - {bone: lsul003, at: [747.76, -1603.54, 121.74], share: 0.910}
+      - {bone: lsul003, at: [734.69, -1601.87, 124.22], share: 0.865}
+      - {bone: lsul003, at: [723.32, -1599.63, 127.40], share: 0.825}
+      - {bone: lsul003, at: [708.03, -1596.57, 129.57], share: 0.771}
+      - {bone: lsul003, at: [695.77, -1592.08, 130.18], share: 0.728}
+      - {bone: lsul003, at: [681.05, -1588.46, 130.35], share: 0.676}
+      - {bone: lsul003, at: [664.38, -1586.17, 129.98], share: 0.618}
+      - {bone: lsul003, at: [646.69, -1584.77, 128.89], share: 0.557}
+      - {bone: lsul003, at: [629.60, -1584.09, 127.21], share: 0.498}
+      - {bone: lsul003, at: [612.18, -1584.15, 127.33], share: 0.437}
+      - {bone: lsul003, at: [596.35, -1582.54, 127.60], share: 0.382}
+      - {bone: lsul003, at: [582.95, -1580.16, 127.43], share: 0.335}
+      - {bone: lsul003, at: [569.59, -1578.23, 127.62], share: 0.289}
+      - {bone: lsul003, at: [555.21, -1576.90, 128.04], share: 0.239}
+      - {bone: lsul003, at: [541.91, -1575.87, 129.83], share: 0.193}
+      - {bone: lsul003, at: [528.21, -1574.38, 132.19], share: 0.145}
+  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla003
     pcsa: 1.800 # extensor carpi radialis brevis: 252 N / 140 N/cm^2
     points:
@@ -850,28 +850,28 @@ muscles:
       - {bone: lsul005, at: [797.45, -1595.71, 121.64]}
       - {bone: lsul005, at: [790.83, -1596.44, 122.81]}
       - {bone: lsul005, at: [776.59, -1595.97, 123.78]}
-      - {bone: lsul003, at: [760.61, -1596.85, 125.28]}
-      - {bone: lsul003, at: [746.53, -1597.40, 125.36]}
-      - {bone: lsul003, at: [728.14, -1596.31, 123.35]}
-      - {bone: lsul003, at: [709.46, -1597.67, 121.07]}
-      - {bone: lsul003, at: [693.62, -1598.65, 119.08]}
-      - {bone: lsul003, at: [679.10, -1598.68, 116.09]}
-      - {bone: lsul003, at: [663.13, -1599.11, 113.05]}
-      - {bone: lsul003, at: [647.27, -1599.83, 110.05]}
-      - {bone: lsul003, at: [629.56, -1601.26, 107.64]}
-      - {bone: lsul003, at: [613.98, -1603.02, 105.93]}
-      - {bone: lsul003, at: [594.75, -1605.11, 104.45]}
-      - {bone: lsul003, at: [558.31, -1605.99, 101.42]}
-      - {bone: lsul003, at: [539.18, -1605.47, 100.30]}
-      - {bone: lsul003, at: [519.92, -1604.65, 100.07]}
-      - {bone: lsul003, at: [501.94, -1603.69, 101.64]}
-      - {bone: lsul004, at: [486.13, -1602.70, 104.05]}
+      - {bone: lsul003, at: [760.61, -1596.85, 125.28], share: 0.953}
+      - {bone: lsul003, at: [746.53, -1597.40, 125.36], share: 0.905}
+      - {bone: lsul003, at: [728.14, -1596.31, 123.35], share: 0.841}
+      - {bone: lsul003, at: [709.46, -1597.67, 121.07], share: 0.777}
+      - {bone: lsul003, at: [693.62, -1598.65, 119.08], share: 0.722}
+      - {bone: lsul003, at: [679.10, -1598.68, 116.09], share: 0.672}
+      - {bone: lsul003, at: [663.13, -1599.11, 113.05], share: 0.617}
+      - {bone: lsul003, at: [647.27, -1599.83, 110.05], share: 0.563}
+      - {bone: lsul003, at: [629.56, -1601.26, 107.64], share: 0.502}
+      - {bone: lsul003, at: [613.98, -1603.02, 105.93], share: 0.448}
+      - {bone: lsul003, at: [594.75, -1605.11, 104.45], share: 0.382}
+      - {bone: lsul003, at: [558.31, -1605.99, 101.42], share: 0.257}
+      - {bone: lsul003, at: [539.18, -1605.47, 100.30], share: 0.191}
+      - {bone: lsul003, at: [519.92, -1604.65, 100.07], share: 0.124}
+      - {bone: lsul003, at: [501.94, -1603.69, 101.64], share: 0.061}
+      - {bone: lsul003, at: [486.13, -1602.70, 104.05], share: 0.007}
       - {bone: lsul004, at: [468.60, -1600.68, 107.77]}
       - {bone: lsul004, at: [454.68, -1597.30, 111.30]}
       - {bone: lsul004, at: [443.28, -1592.72, 113.71]}
       - {bone: lsul004, at: [435.32, -1586.09, 114.88]}
       - {bone: lsul004, at: [429.74, -1576.27, 115.13]}
-  # the thesis's path; forearm points: 9 on the radius, 8 on the ulna (nearer surface), 3 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla004
     pcsa: 1.371 # extensor carpi ulnaris: 192 N / 140 N/cm^2
     points:
@@ -879,27 +879,27 @@ muscles:
       - {bone: lsul005, at: [791.04, -1540.68, 121.67]}
       - {bone: lsul005, at: [782.53, -1543.88, 124.65]}
       - {bone: lsul005, at: [773.09, -1546.99, 127.68]}
-      - {bone: lsul004, at: [759.57, -1550.37, 130.58]}
-      - {bone: lsul004, at: [744.72, -1552.67, 132.44]}
-      - {bone: lsul004, at: [731.28, -1554.78, 133.01]}
-      - {bone: lsul004, at: [716.67, -1557.21, 133.57]}
-      - {bone: lsul004, at: [702.15, -1559.31, 134.38]}
-      - {bone: lsul004, at: [687.99, -1561.35, 135.14]}
-      - {bone: lsul004, at: [673.10, -1563.01, 136.23]}
-      - {bone: lsul004, at: [656.25, -1564.97, 137.28]}
-      - {bone: lsul003, at: [640.43, -1567.36, 138.01]}
-      - {bone: lsul003, at: [623.97, -1570.20, 137.97]}
-      - {bone: lsul003, at: [607.15, -1572.90, 137.92]}
-      - {bone: lsul003, at: [588.36, -1575.81, 137.92]}
-      - {bone: lsul003, at: [567.52, -1578.94, 137.39]}
-      - {bone: lsul003, at: [547.06, -1582.08, 136.03]}
-      - {bone: lsul003, at: [527.99, -1584.43, 133.89]}
-      - {bone: lsul003, at: [512.41, -1586.01, 131.92]}
-      - {bone: lsul003, at: [494.73, -1586.76, 129.02]}
+      - {bone: lsul003, at: [759.57, -1550.37, 130.58], share: 0.939}
+      - {bone: lsul003, at: [744.72, -1552.67, 132.44], share: 0.888}
+      - {bone: lsul003, at: [731.28, -1554.78, 133.01], share: 0.842}
+      - {bone: lsul003, at: [716.67, -1557.21, 133.57], share: 0.792}
+      - {bone: lsul003, at: [702.15, -1559.31, 134.38], share: 0.742}
+      - {bone: lsul003, at: [687.99, -1561.35, 135.14], share: 0.694}
+      - {bone: lsul003, at: [673.10, -1563.01, 136.23], share: 0.643}
+      - {bone: lsul003, at: [656.25, -1564.97, 137.28], share: 0.585}
+      - {bone: lsul003, at: [640.43, -1567.36, 138.01], share: 0.531}
+      - {bone: lsul003, at: [623.97, -1570.20, 137.97], share: 0.475}
+      - {bone: lsul003, at: [607.15, -1572.90, 137.92], share: 0.417}
+      - {bone: lsul003, at: [588.36, -1575.81, 137.92], share: 0.353}
+      - {bone: lsul003, at: [567.52, -1578.94, 137.39], share: 0.282}
+      - {bone: lsul003, at: [547.06, -1582.08, 136.03], share: 0.212}
+      - {bone: lsul003, at: [527.99, -1584.43, 133.89], share: 0.146}
+      - {bone: lsul003, at: [512.41, -1586.01, 131.92], share: 0.093}
+      - {bone: lsul003, at: [494.73, -1586.76, 129.02], share: 0.032}
       - {bone: lsul004, at: [480.93, -1586.41, 126.59]}
       - {bone: lsul004, at: [470.37, -1585.36, 124.72]}
       - {bone: lsul004, at: [460.80, -1584.09, 122.78]}
-  # the thesis's path; forearm points: 9 on the radius, 5 on the ulna (nearer surface), 5 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla008_wrist
     pcsa: 0.529 # flexor carpi radialis: 74 N / 140 N/cm^2
     points:
@@ -908,44 +908,44 @@ muscles:
       - {bone: lsul005, at: [800.94, -1580.60, 107.21]}
       - {bone: lsul005, at: [790.52, -1581.36, 102.91]}
       - {bone: lsul005, at: [776.89, -1581.40, 99.73]}
-      - {bone: lsul003, at: [759.68, -1583.75, 97.45]}
-      - {bone: lsul003, at: [741.41, -1585.91, 96.64]}
-      - {bone: lsul003, at: [718.03, -1586.85, 96.81]}
-      - {bone: lsul003, at: [698.54, -1585.74, 96.66]}
-      - {bone: lsul003, at: [677.59, -1583.19, 93.20]}
-      - {bone: lsul003, at: [658.09, -1580.60, 88.90]}
-      - {bone: lsul003, at: [638.19, -1577.60, 85.83]}
-      - {bone: lsul003, at: [617.05, -1573.46, 84.11]}
-      - {bone: lsul003, at: [595.15, -1567.81, 82.74]}
-      - {bone: lsul004, at: [574.71, -1560.57, 82.01]}
-      - {bone: lsul004, at: [552.99, -1551.23, 81.84]}
-      - {bone: lsul004, at: [532.46, -1541.46, 84.04]}
-      - {bone: lsul004, at: [515.76, -1532.90, 87.86]}
-      - {bone: lsul004, at: [500.89, -1525.93, 93.65]}
+      - {bone: lsul003, at: [759.68, -1583.75, 97.45], share: 0.947}
+      - {bone: lsul003, at: [741.41, -1585.91, 96.64], share: 0.885}
+      - {bone: lsul003, at: [718.03, -1586.85, 96.81], share: 0.804}
+      - {bone: lsul003, at: [698.54, -1585.74, 96.66], share: 0.737}
+      - {bone: lsul003, at: [677.59, -1583.19, 93.20], share: 0.664}
+      - {bone: lsul003, at: [658.09, -1580.60, 88.90], share: 0.596}
+      - {bone: lsul003, at: [638.19, -1577.60, 85.83], share: 0.526}
+      - {bone: lsul003, at: [617.05, -1573.46, 84.11], share: 0.453}
+      - {bone: lsul003, at: [595.15, -1567.81, 82.74], share: 0.376}
+      - {bone: lsul003, at: [574.71, -1560.57, 82.01], share: 0.303}
+      - {bone: lsul003, at: [552.99, -1551.23, 81.84], share: 0.226}
+      - {bone: lsul003, at: [532.46, -1541.46, 84.04], share: 0.153}
+      - {bone: lsul003, at: [515.76, -1532.90, 87.86], share: 0.093}
+      - {bone: lsul003, at: [500.89, -1525.93, 93.65], share: 0.040}
       - {bone: lsul004, at: [488.92, -1521.31, 98.86]}
       - {bone: lsul004, at: [478.18, -1518.53, 105.09]}
       - {bone: lsul004, at: [470.29, -1517.51, 110.79]}
       - {bone: lsul004, at: [464.61, -1517.30, 115.27]}
       - {bone: lsul004, at: [458.32, -1517.76, 121.01]}
-  # the thesis's path; forearm points: 0 on the radius, 13 on the ulna (nearer surface), 2 proximal of the radial head (with the ulna)
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius
   - id: mla010
     pcsa: 0.921 # flexor carpi ulnaris: 129 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [773.16, -1546.67, 108.11]}
       - {bone: lsul005, at: [767.19, -1546.61, 108.01]}
-      - {bone: lsul004, at: [756.65, -1546.22, 107.92]}
-      - {bone: lsul004, at: [743.30, -1545.36, 108.22]}
-      - {bone: lsul004, at: [726.97, -1544.07, 109.48]}
-      - {bone: lsul004, at: [705.11, -1541.77, 111.29]}
-      - {bone: lsul004, at: [688.35, -1539.07, 112.16]}
-      - {bone: lsul004, at: [669.44, -1534.66, 114.45]}
-      - {bone: lsul004, at: [650.46, -1530.75, 116.45]}
-      - {bone: lsul004, at: [626.38, -1526.03, 117.70]}
-      - {bone: lsul004, at: [606.42, -1522.95, 119.11]}
-      - {bone: lsul004, at: [584.44, -1520.79, 121.17]}
-      - {bone: lsul004, at: [561.50, -1519.62, 122.85]}
-      - {bone: lsul004, at: [536.07, -1519.28, 124.33]}
-      - {bone: lsul004, at: [508.84, -1520.01, 127.66]}
+      - {bone: lsul003, at: [756.65, -1546.22, 107.92], share: 0.928}
+      - {bone: lsul003, at: [743.30, -1545.36, 108.22], share: 0.882}
+      - {bone: lsul003, at: [726.97, -1544.07, 109.48], share: 0.825}
+      - {bone: lsul003, at: [705.11, -1541.77, 111.29], share: 0.749}
+      - {bone: lsul003, at: [688.35, -1539.07, 112.16], share: 0.690}
+      - {bone: lsul003, at: [669.44, -1534.66, 114.45], share: 0.624}
+      - {bone: lsul003, at: [650.46, -1530.75, 116.45], share: 0.558}
+      - {bone: lsul003, at: [626.38, -1526.03, 117.70], share: 0.473}
+      - {bone: lsul003, at: [606.42, -1522.95, 119.11], share: 0.404}
+      - {bone: lsul003, at: [584.44, -1520.79, 121.17], share: 0.327}
+      - {bone: lsul003, at: [561.50, -1519.62, 122.85], share: 0.248}
+      - {bone: lsul003, at: [536.07, -1519.28, 124.33], share: 0.160}
+      - {bone: lsul003, at: [508.84, -1520.01, 127.66], share: 0.066}
       - {bone: lsul004, at: [487.99, -1521.65, 129.43]}
       - {bone: lsul004, at: [468.33, -1523.63, 130.70]}
   # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration

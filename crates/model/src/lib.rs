@@ -38,7 +38,7 @@ pub use ids::{BodyId, BoneId, JointId, MuscleId};
 pub use mesh::{Mesh, MeshError};
 pub use model::{
     Body, Bone, ControlPoint, Joint, MAX_COORDINATE_MM, MAX_PCSA_CM2, MIN_AXIS_ANGLE_DEG, Model,
-    Muscle, MuscleGroup, within_bounds,
+    Muscle, MuscleGroup, Share, within_bounds,
 };
 pub use skin::Skin;
 pub use spline::SplinePath;

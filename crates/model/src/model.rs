@@ -10,7 +10,7 @@ use crate::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use crate::ids::{BodyId, BoneId, JointId, MuscleId};
-use crate::schema::{BodyEntry, HillEntry, JointEntry, ModelFile, MuscleEntry};
+use crate::schema::{BodyEntry, HillEntry, JointEntry, ModelFile, MuscleEntry, PointEntry};
 use crate::spline::{MIN_CONTROL_POINTS, SplinePath};
 
 /// The largest coordinate a model may use (mm, each axis, either sign): 10 m. The thesis's
@@ -95,6 +95,21 @@ pub struct ControlPoint {
     pub body: BodyId,
     /// Rest-pose position (mm).
     pub rest: Vec3,
+    /// Where the point follows only part of its body's turn about the body's one hinge.
+    pub share: Option<Share>,
+}
+
+/// A control point that turns with its body through only a fraction of the body's hinge
+/// angle, the rest of the way staying with the parent: soft tissue that twists between two
+/// bones, as a forearm muscle's belly winds about the ulna when the radius pronates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Share {
+    /// The fraction of the hinge angle the point turns through, in (0, 1).
+    pub fraction: f32,
+    /// The body's parent, which the point follows wholly.
+    pub parent: BodyId,
+    /// A point of the hinge's axis at rest (mm): the body turns about it.
+    pub pivot: Vec3,
 }
 
 /// A muscle: an ordered path of control points from insertion to origin.
@@ -358,7 +373,7 @@ impl Builder<'_> {
                 ),
             ));
         }
-        let muscles = self.muscles(&raw, &bones)?;
+        let muscles = self.muscles(&raw, &bones, &bodies)?;
         let groups = self.groups(&raw, &muscles)?;
         Ok(Model {
             name: raw.name,
@@ -634,7 +649,12 @@ impl Builder<'_> {
         Ok(bones)
     }
 
-    fn muscles(&self, raw: &ModelFile, bones: &[Bone]) -> Result<Vec<Muscle>, InputError> {
+    fn muscles(
+        &self,
+        raw: &ModelFile,
+        bones: &[Bone],
+        bodies: &[Body],
+    ) -> Result<Vec<Muscle>, InputError> {
         let bone_index: HashMap<&str, BoneId> = bones
             .iter()
             .enumerate()
@@ -660,7 +680,7 @@ impl Builder<'_> {
                     format!("muscle `{shown}` has {count} control points; a cubic B-spline needs at least {MIN_CONTROL_POINTS}"),
                 ));
             };
-            let points = self.control_points(i, entry, &bone_index, bones)?;
+            let points = self.control_points(i, entry, &bone_index, bones, bodies)?;
             let hill = entry.hill.unwrap_or_default();
             for (name, value) in [
                 ("k_s", hill.k_s),
@@ -726,6 +746,7 @@ impl Builder<'_> {
         entry: &MuscleEntry,
         bone_index: &HashMap<&str, BoneId>,
         bones: &[Bone],
+        bodies: &[Body],
     ) -> Result<Vec<ControlPoint>, InputError> {
         let mut points = Vec::with_capacity(entry.points.value.len());
         for (k, p) in entry.points.value.iter().enumerate() {
@@ -743,13 +764,57 @@ impl Builder<'_> {
             if !within_bounds(Vec3::from(p.at)) {
                 return Err(self.out_of_bounds(&p.bone, format!("muscles[{i}].points[{k}].at")));
             }
+            let body = bones[bone.index()].body;
+            let share = self.share(p, body, bodies, format!("muscles[{i}].points[{k}].share"))?;
             points.push(ControlPoint {
                 bone,
-                body: bones[bone.index()].body,
+                body,
                 rest: Vec3::from(p.at),
+                share,
             });
         }
         Ok(points)
+    }
+
+    /// A control point's `share`: strictly between 0 and 1 (at 0 the point belongs on the
+    /// parent's bone, at 1 it rides its own rigidly), on a body with exactly one hinge.
+    fn share(
+        &self,
+        p: &PointEntry,
+        body: BodyId,
+        bodies: &[Body],
+        field: String,
+    ) -> Result<Option<Share>, InputError> {
+        let Some(at) = &p.share else {
+            return Ok(None);
+        };
+        let fraction = at.value;
+        if !(fraction > 0.0 && fraction < 1.0) {
+            return Err(self.err(
+                at,
+                field,
+                format!(
+                    "{fraction} is not a share of the hinge's turn: give a number strictly between 0 and 1 (a point that turns wholly with its bone has no share; one that does not turn belongs on the parent's bone)"
+                ),
+            ));
+        }
+        let b = &bodies[body.index()];
+        match (b.parent, b.joints.as_slice()) {
+            (Some(parent), [joint]) => Ok(Some(Share {
+                fraction,
+                parent,
+                pivot: joint.position,
+            })),
+            _ => Err(self.err(
+                at,
+                field,
+                format!(
+                    "body `{}` has {} hinge(s); a share of the turn needs a body with one hinge to its parent",
+                    b.name,
+                    b.joints.len()
+                ),
+            )),
+        }
     }
 
     fn groups(&self, raw: &ModelFile, muscles: &[Muscle]) -> Result<Vec<MuscleGroup>, InputError> {

@@ -2,7 +2,7 @@
 
 use glam::{Quat, Vec3};
 
-use crate::model::{Model, Muscle};
+use crate::model::{ControlPoint, Model, Muscle};
 
 /// A rigid motion `p -> rotation * p + translation`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,15 @@ impl RigidTransform {
     /// Moves a point.
     pub fn apply(&self, p: Vec3) -> Vec3 {
         self.rotation * p + self.translation
+    }
+
+    /// The motion that undoes this one.
+    pub fn inverse(&self) -> Self {
+        let rotation = self.rotation.inverse();
+        Self {
+            rotation,
+            translation: -(rotation * self.translation),
+        }
     }
 
     /// `self` after `other`: the motion that applies `other` first.
@@ -84,12 +93,22 @@ fn forward_kinematics(model: &Model, angles: &[f32]) -> (Vec<RigidTransform>, Ve
 /// The world positions of a muscle's control points with the bodies moved by `transforms`.
 pub fn muscle_points(muscle: &Muscle, transforms: &[RigidTransform], out: &mut Vec<Vec3>) {
     out.clear();
-    out.extend(
-        muscle
-            .points
-            .iter()
-            .map(|p| transforms[p.body.index()].apply(p.rest)),
-    );
+    out.extend(muscle.points.iter().map(|p| point_position(p, transforms)));
+}
+
+/// Where a control point is when the bodies have moved by `transforms`: carried by its body,
+/// or, with a [`Share`], turned through its share of the body's hinge angle about the hinge
+/// and carried by the parent.
+pub fn point_position(p: &ControlPoint, transforms: &[RigidTransform]) -> Vec3 {
+    let own = &transforms[p.body.index()];
+    let Some(share) = p.share else {
+        return own.apply(p.rest);
+    };
+    let parent = &transforms[share.parent.index()];
+    // The body's motion relative to its parent, a turn about the hinge through the pivot.
+    let relative = parent.inverse().then_after(own).rotation;
+    let turned = Quat::IDENTITY.slerp(relative, share.fraction);
+    parent.apply(share.pivot + turned * (p.rest - share.pivot))
 }
 
 /// A muscle's length at the given joint angles.
@@ -98,6 +117,19 @@ pub fn muscle_length(model: &Model, muscle: &Muscle, angles: &[f32]) -> f32 {
     let mut points = Vec::new();
     muscle_points(muscle, &transforms, &mut points);
     muscle.path.length(&points)
+}
+
+/// A muscle's moment arm `-dL/dq` (mm per radian) about the `joint`-th degree of freedom
+/// (`Model::joints` order) at the given joint angles: central differences of its length,
+/// 0.01 rad either side, so a positive arm turns the joint positively.
+pub fn moment_arm(model: &Model, muscle: &Muscle, joint: usize, angles: &[f32]) -> f32 {
+    const STEP: f32 = 1e-2;
+    let mut q = angles.to_vec();
+    q[joint] = angles[joint] + STEP;
+    let plus = muscle_length(model, muscle, &q);
+    q[joint] = angles[joint] - STEP;
+    let minus = muscle_length(model, muscle, &q);
+    -(plus - minus) / (2.0 * STEP)
 }
 
 #[cfg(test)]

@@ -118,6 +118,9 @@ pub struct PointEntry {
     pub bone: Spanned<String>,
     /// Its rest position (mm).
     pub at: [f32; 3],
+    /// The fraction of its body's hinge angle it turns through, if not all of it.
+    #[serde(default)]
+    pub share: Option<Spanned<f32>>,
 }
 
 /// Per-muscle Hill parameters (each optional).

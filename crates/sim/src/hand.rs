@@ -53,8 +53,34 @@ struct MuscleDrive {
     bodies: Vec<Option<BodyId>>,
     /// Each control point in its body's local frame (sim frame for the forearm).
     local: Vec<Vec3>,
+    /// For each control point that turns through only a share of its body's hinge angle,
+    /// how it does.
+    shares: Vec<Option<SharedPoint>>,
     /// Length, activation and tension at the current pose.
     state: MuscleState,
+}
+
+/// A control point that turns through a share of its body's hinge angle (see
+/// [`hand_model::Share`]), in its parent's frame.
+struct SharedPoint {
+    /// The share of the hinge angle, in (0, 1).
+    fraction: f32,
+    /// The parent body (`None` when it is the fixed root).
+    parent: Option<BodyId>,
+    /// The point at rest, and a point of the hinge's axis, in the parent's local frame.
+    local: Vec3,
+    pivot: Vec3,
+}
+
+impl MuscleDrive {
+    /// The bodies that carry control point `k` and the share of its motion each gives:
+    /// its own body wholly, or a shared point's body and parent in proportion.
+    fn carriers(&self, k: usize) -> [(Option<BodyId>, f32); 2] {
+        match &self.shares[k] {
+            None => [(self.bodies[k], 1.0), (None, 0.0)],
+            Some(s) => [(self.bodies[k], s.fraction), (s.parent, 1.0 - s.fraction)],
+        }
+    }
 }
 
 /// One hinge as the simulator steps it: how the world reads it, and what follows from that.
@@ -378,19 +404,29 @@ impl HandSim {
         let rb_of = |b: &Option<BodyId>| b.map(|b| &bodies[handles[b.index()]]);
         for (m, g) in self.muscles.iter().zip(&mut self.scratch.paths) {
             g.points.clear();
-            for (body, local) in m.bodies.iter().zip(&m.local) {
-                g.points
-                    .push(rb_of(body).map_or(*local, |rb| rb.position().transform_point(*local)));
+            for ((body, local), share) in m.bodies.iter().zip(&m.local).zip(&m.shares) {
+                let carried = |b: &Option<BodyId>, p: Vec3| {
+                    rb_of(b).map_or(p, |rb| rb.position().transform_point(p))
+                };
+                g.points.push(match share {
+                    None => carried(body, *local),
+                    Some(s) => {
+                        let rotation = |b: &Option<BodyId>| {
+                            rb_of(b).map_or(Quat::IDENTITY, |rb| rb.position().rotation)
+                        };
+                        let relative = rotation(&s.parent).inverse() * rotation(body);
+                        let turned = Quat::IDENTITY.slerp(relative, s.fraction);
+                        carried(&s.parent, s.pivot + turned * (s.local - s.pivot))
+                    }
+                });
             }
             g.grad.resize(m.local.len(), Vec3::ZERO);
             g.length = m.path.length_and_gradient(&g.points, &mut g.grad);
             // dL/dt = sum of dL/dP_j . dP_j/dt.
-            g.rate = m
-                .bodies
-                .iter()
-                .zip(g.points.iter().zip(&g.grad))
-                .filter_map(|(body, (p, grad))| {
-                    rb_of(body).map(|rb| grad.dot(rb.velocity_at_point(*p)))
+            g.rate = (0..m.local.len())
+                .flat_map(|k| m.carriers(k).map(|c| (k, c)))
+                .filter_map(|(k, (body, w))| {
+                    rb_of(&body).map(|rb| w * g.grad[k].dot(rb.velocity_at_point(g.points[k])))
                 })
                 .sum();
         }
@@ -424,13 +460,15 @@ impl HandSim {
             }
             // The tension pulls every control point along -dL/dP: the whole path, not just
             // the insertion, so each body it crosses feels its share.
-            for (body, (p, grad)) in m.bodies.iter().zip(g.points.iter().zip(&g.grad)) {
-                let Some(b) = *body else { continue };
-                let rb = &self.world.bodies[self.handles[b.index()]];
-                let force = -t * NEWTON * *grad;
-                let w = &mut scratch.wrench[b.index()];
-                w.0 += force;
-                w.1 += (*p - rb.center_of_mass()).cross(force);
+            for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
+                for (body, share) in m.carriers(k) {
+                    let Some(b) = body else { continue };
+                    let rb = &self.world.bodies[self.handles[b.index()]];
+                    let force = -t * NEWTON * share * *grad;
+                    let w = &mut scratch.wrench[b.index()];
+                    w.0 += force;
+                    w.1 += (*p - rb.center_of_mass()).cross(force);
+                }
             }
         }
         for (&h, &(force, torque)) in self.handles.iter().zip(&scratch.wrench) {
@@ -557,24 +595,36 @@ fn hinge_angle(world: &World, hinge: &HingeReadout) -> f32 {
 
 impl MuscleDrive {
     fn new(m: &Muscle, model: &Model, centres: &[Vec3], origin: Vec3) -> Result<Self, SimError> {
-        let (bodies, local) = m
+        let in_frame = |b: BodyId, p: Vec3| {
+            let sim = p - origin;
+            if model.bodies[b].parent.is_none() {
+                (None, sim)
+            } else {
+                (Some(b), sim - centres[b.index()])
+            }
+        };
+        let (bodies, local) = m.points.iter().map(|p| in_frame(p.body, p.rest)).unzip();
+        let shares = m
             .points
             .iter()
             .map(|p| {
-                let fixed = model.bodies[p.body].parent.is_none();
-                let sim = p.rest - origin;
-                if fixed {
-                    (None, sim)
-                } else {
-                    (Some(p.body), sim - centres[p.body.index()])
-                }
+                p.share.map(|s| {
+                    let (parent, local) = in_frame(s.parent, p.rest);
+                    SharedPoint {
+                        fraction: s.fraction,
+                        parent,
+                        local,
+                        pivot: in_frame(s.parent, s.pivot).1,
+                    }
+                })
             })
-            .unzip();
+            .collect();
         Ok(Self {
             hill: hill_params(m)?,
             path: m.path.clone(),
             bodies,
             local,
+            shares,
             state: MuscleState::default(),
         })
     }

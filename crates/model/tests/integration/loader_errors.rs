@@ -203,3 +203,44 @@ fn a_fingertip_must_lie_within_bounds() {
     assert_eq!(e.field, "bodies[3].tip", "{e}");
     assert_eq!(e.pos.line, line_of(&text, "tip: [1e9"));
 }
+
+#[test]
+fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_one_hinge_body() {
+    let point = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
+    let text = edited(
+        point,
+        "{bone: lsul027, at: [866.56, -1617.04, 49.32], share: 1.5}",
+    );
+    let e = load(&text);
+    assert_eq!(e.field, "muscles[0].points[0].share", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "share: 1.5"));
+    assert!(e.message.contains("strictly between 0 and 1"), "{e}");
+    // The palm turns on the wrist's two hinges: a share of which?
+    let point = "{bone: lsul015, at: [876.65, -1578.60, 126.73]}";
+    let text = edited(
+        point,
+        "{bone: lsul015, at: [876.65, -1578.60, 126.73], share: 0.5}",
+    );
+    let e = load(&text);
+    assert!(e.field.ends_with(".share"), "{e}");
+    assert!(e.message.contains("has 2 hinge(s)"), "{e}");
+    // A share the model accepts turns the point through that share of the hinge angle.
+    let point = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
+    let text = edited(
+        point,
+        "{bone: lsul027, at: [866.56, -1617.04, 49.32], share: 0.5}",
+    );
+    let model = Model::from_yaml(Path::new("ok.yaml"), &text).unwrap();
+    let p = model.muscles[0].points[0];
+    let ip = model
+        .joints()
+        .position(|(_, j)| j.name == "thumb.ip")
+        .unwrap();
+    let mut q = vec![0.0; model.dof()];
+    q[ip] = 0.8;
+    let transforms = hand_model::pose::body_transforms(&model, &q);
+    let half = hand_model::pose::point_position(&p, &transforms);
+    q[ip] = 0.4;
+    let whole = hand_model::pose::body_transforms(&model, &q)[p.body.index()].apply(p.rest);
+    assert!(half.distance(whole) < 1e-3, "{half} vs {whole}");
+}

@@ -2,5 +2,6 @@
 
 mod hand25;
 mod loader_errors;
+mod myohand_arms;
 mod skin;
 mod thesis_model;

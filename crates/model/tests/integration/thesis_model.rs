@@ -1,7 +1,7 @@
 //! The default model against the thesis's own numbers.
 
 use hand_model::mass::body_masses;
-use hand_model::pose::muscle_length;
+use hand_model::pose;
 use hand_model::thesis_tables::rest_lengths;
 use hand_model::{Model, default_model, load_meshes};
 
@@ -62,13 +62,7 @@ fn default_model_has_the_thesis_structure() {
 pub fn moment_arm(model: &Model, muscle: &str, joint: &str) -> f32 {
     let m = &model.muscles[model.muscle(muscle).unwrap()];
     let index = model.joints().position(|(_, j)| j.name == joint).unwrap();
-    let h = 1e-2;
-    let mut q = vec![0.0; model.dof()];
-    q[index] = h;
-    let plus = muscle_length(model, m, &q);
-    q[index] = -h;
-    let minus = muscle_length(model, m, &q);
-    -(plus - minus) / (2.0 * h)
+    pose::moment_arm(model, m, index, &vec![0.0; model.dof()])
 }
 
 #[test]

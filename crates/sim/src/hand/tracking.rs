@@ -175,12 +175,11 @@ impl HandSim {
     fn moment_arm(&self, m: MuscleId, h: JointId, pivot: Vec3, axis: Vec3) -> f32 {
         let path = &self.scratch.paths[m.index()];
         let moves = &self.hinges[h.index()].moves;
-        -self.muscles[m.index()]
-            .bodies
-            .iter()
-            .zip(path.points.iter().zip(&path.grad))
-            .filter(|(body, _)| body.is_some_and(|b| moves[b.index()]))
-            .map(|(_, (p, g))| g.dot(axis.cross(*p - pivot)))
+        let drive = &self.muscles[m.index()];
+        -(0..path.points.len())
+            .flat_map(|k| drive.carriers(k).map(|c| (k, c)))
+            .filter(|(_, (body, _))| body.is_some_and(|b| moves[b.index()]))
+            .map(|(k, (_, share))| share * path.grad[k].dot(axis.cross(path.points[k] - pivot)))
             .sum::<f32>()
     }
 

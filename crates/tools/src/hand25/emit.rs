@@ -111,10 +111,14 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
             let _ = writeln!(o, "    pcsa: {area:.3} # {source}");
         }
         let _ = writeln!(o, "    points:");
-        for (bone, at) in &m.points {
+        for (k, (bone, at)) in m.points.iter().enumerate() {
+            let share = match m.shares.get(k).copied().flatten() {
+                Some(f) => format!(", share: {f:.3}"),
+                None => String::new(),
+            };
             let _ = writeln!(
                 o,
-                "      - {{bone: {}, at: [{:.2}, {:.2}, {:.2}]}}",
+                "      - {{bone: {}, at: [{:.2}, {:.2}, {:.2}]{share}}}",
                 thesis.bones[*bone].name, at.x, at.y, at.z
             );
         }

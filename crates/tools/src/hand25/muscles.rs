@@ -31,6 +31,9 @@ pub struct NewMuscle {
     pub name: String,
     /// Control points, insertion first: the bone and rest position (mm).
     pub points: Vec<(BoneId, Vec3)>,
+    /// Per control point, the share of the forearm's rotation it turns through where it
+    /// turns through only part of it (empty where every point rides rigidly).
+    pub shares: Vec<Option<f32>>,
     /// Peak isometric force (N) and its source, for a muscle the simulator has no default for.
     pub peak_force: Option<(f32, String)>,
     /// PCSA (cm^2) and its source.
@@ -336,6 +339,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
             id: (*id).into(),
             name: (*name).into(),
             points,
+            shares: Vec::new(),
             peak_force: Some(peak_force(s, *strength)?),
             pcsa: Some(pcsa(s, *strength)?),
             note: format!(
@@ -383,59 +387,70 @@ fn myohand_pcsa(force: f32) -> (f32, String) {
 }
 
 /// The thesis's muscles, their points on the forearm (the thesis parents them all to the
-/// radius, lsul003) each moved to whichever of radius and ulna has the nearer registered
-/// surface; points proximal of the radial head (origins on the humerus's epicondyles, which
-/// the model lacks) stay with the ulna.
+/// radius, lsul003) turning with the radius by how far along the forearm they lie: a point
+/// level with the radial head or proximal of it (an origin on the humerus's epicondyles,
+/// which the model lacks, or on the proximal ulna) stays with the ulna; one level with the
+/// radius's distal end or beyond turns wholly with the radius, which carries the tendons to
+/// the wrist in their retinacula and the carpal tunnel; one between turns through its
+/// fraction of the way (a [`hand_model::Share`]), as a muscle belly winds about the ulna when
+/// the radius pronates.
+///
+/// Riding rigidly on one bone or the other (the nearer surface) instead, every segment between
+/// an ulna point and a radius point lengthened with the rotation: the extensor digitorum had
+/// a 25-37 mm pronation arm at 60 degrees, where MyoHand's (one long segment from the
+/// epicondyle to the distal radius) is 1-3 mm.
 fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
     let (radius, ulna) = (s.bone("lsul003")?, s.bone("lsul004")?);
     let distal = s.forearm_distal()?;
-    let radial_head = s.meshes[radius.index()]
+    let along = s.meshes[radius.index()]
         .positions
         .iter()
-        .map(|v| v.dot(distal))
-        .fold(f32::MAX, f32::min);
-    let (radius_mesh, ulna_mesh) = (&s.meshes[radius.index()], &s.meshes[ulna.index()]);
+        .map(|v| v.dot(distal));
+    let (head, end) = along.fold((f32::MAX, f32::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
     s.thesis
         .muscles
         .iter()
         .map(|m| {
-            let (mut on_radius, mut on_ulna, mut humeral) = (0, 0, 0);
-            let points = m
+            let (mut on_ulna, mut turning, mut on_radius) = (0, 0, 0);
+            let (points, shares) = m
                 .points
                 .iter()
                 .map(|p| {
                     if p.bone != radius {
-                        return (p.bone, p.rest);
+                        return ((p.bone, p.rest), None);
                     }
-                    let bone = if p.rest.dot(distal) < radial_head {
-                        humeral += 1;
-                        ulna
-                    } else if ulna_mesh.distance_to_surface(p.rest)
-                        < radius_mesh.distance_to_surface(p.rest)
-                    {
+                    let share = ((p.rest.dot(distal) - head) / (end - head)).clamp(0.0, 1.0);
+                    if share < SHARE_STEP {
                         on_ulna += 1;
-                        ulna
-                    } else {
+                        ((ulna, p.rest), None)
+                    } else if share > 1.0 - SHARE_STEP {
                         on_radius += 1;
-                        radius
-                    };
-                    (bone, p.rest)
+                        ((radius, p.rest), None)
+                    } else {
+                        turning += 1;
+                        ((radius, p.rest), Some((share / SHARE_STEP).round() * SHARE_STEP))
+                    }
                 })
-                .collect();
+                .unzip();
             let pcsa = crate::pcsa::pcsa(&m.id).map(|(a, src)| (a, src.to_string()));
             Ok(NewMuscle {
                 id: m.id.clone(),
                 name: String::new(),
                 points,
+                shares,
                 peak_force: None,
                 pcsa,
                 note: format!(
-                    "the thesis's path; forearm points: {on_radius} on the radius, {on_ulna} on the ulna (nearer surface), {humeral} proximal of the radial head (with the ulna)"
+                    "the thesis's path; forearm points: {on_ulna} on the ulna (proximal of the radial head), {turning} turning with the radius by their share of the way to its distal end, {on_radius} on the radius"
                 ),
             })
         })
         .collect()
 }
+
+/// The resolution of a forearm point's share of the radius's turn (it is written with three
+/// decimals).
+const SHARE_STEP: f32 = 1e-3;
 
 /// A muscle from MyoHand's tendon sites, each carried onto the thesis bone that its MyoHand
 /// body was registered onto, insertion first. Wrapping surfaces are left out (tried as a
@@ -462,6 +477,7 @@ fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<New
         id: id.into(),
         name: name.into(),
         points,
+        shares: Vec::new(),
         pcsa: Some(myohand_pcsa(force.0)),
         peak_force: Some(force),
         note: format!(
