@@ -989,16 +989,6 @@ muscles:
       - {bone: lsul020, at: [888.10, -1571.74, 98.63]}
       - {bone: lsul015, at: [868.40, -1572.69, 112.58]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # fourth dorsal interosseous (ring, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB4_tendon: 5 sites carried by the per-bone registration
-  - id: di4
-    peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB4
-    pcsa: 0.549 # peak force / 140 N/cm^2
-    points:
-      - {bone: lsul025, at: [925.70, -1541.87, 93.16]}
-      - {bone: lsul021, at: [918.32, -1542.27, 97.44]}
-      - {bone: lsul021, at: [890.53, -1546.35, 97.70]}
-      - {bone: lsul016, at: [863.36, -1547.63, 109.99]}
-      - {bone: lsul015, at: [833.64, -1563.33, 105.73]}
   # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
@@ -1097,14 +1087,16 @@ muscles:
       - {bone: lsul013, at: [799.55, -1599.29, 84.47]}
       - {bone: lsul013, at: [799.31, -1583.10, 92.45]}
       - {bone: lsul009, at: [791.36, -1589.82, 94.37]}
-  # supinator: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): anterolateral radius shaft, proximal third; lateral surface of the radius neck; posterolateral surface of the radius neck; supinator crest of the ulna
+  # supinator: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): anterior surface of the radius shaft, proximal third; anterolateral radius shaft, proximal third; lateral surface of the radius neck; posterolateral surface of the radius neck; posterior surface of the radius neck; supinator crest of the ulna
   - id: sup
     peak_force: 339.1 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator SUP
     pcsa: 2.422 # peak force / 140 N/cm^2
     points:
-      - {bone: lsul003, at: [554.46, -1573.79, 124.56]}
+      - {bone: lsul003, at: [556.48, -1566.16, 122.49]}
+      - {bone: lsul003, at: [544.19, -1570.82, 125.05]}
       - {bone: lsul003, at: [497.13, -1570.40, 134.21]}
       - {bone: lsul003, at: [494.73, -1568.83, 144.89]}
+      - {bone: lsul003, at: [492.92, -1559.28, 150.14]}
       - {bone: lsul004, at: [499.26, -1544.75, 136.21]}
   # abductor pollicis brevis: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial side of the base of the thumb's proximal phalanx; radial-palmar side of the thumb metacarpal's head; palmar-radial thumb metacarpal shaft; tubercle of the scaphoid
   - id: apb
@@ -1133,6 +1125,15 @@ muscles:
       - {bone: lsul013, at: [827.52, -1608.45, 80.16]}
       - {bone: lsul014, at: [852.26, -1598.37, 107.64]}
       - {bone: lsul015, at: [824.07, -1575.99, 108.90]}
+  # fourth dorsal interosseous (ring, ulnar): path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): ulnar side of the base of the ring finger's proximal phalanx; ulnar side of the ring metacarpal's head; ulnar side of the ring metacarpal shaft; radial side of the little metacarpal shaft
+  - id: di4
+    peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB4
+    pcsa: 0.549 # peak force / 140 N/cm^2
+    points:
+      - {bone: lsul021, at: [874.37, -1543.22, 109.06]}
+      - {bone: lsul016, at: [854.02, -1546.12, 115.95]}
+      - {bone: lsul016, at: [833.79, -1553.47, 115.59]}
+      - {bone: lsul017, at: [808.95, -1564.27, 109.34]}
   # abductor digiti minimi: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): ulnar side of the base of the little finger's proximal phalanx; ulnar side of the little metacarpal's head; ulnar-palmar little metacarpal shaft; distal surface of the pisiform
   - id: adm
     peak_force: 124.6 # PCSA x 140 N/cm^2

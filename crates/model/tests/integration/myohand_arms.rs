@@ -68,13 +68,17 @@ enum Cause {
     /// rest pose that is not MyoHand's zero; OP and APL are carried from MyoHand's sites
     /// without the wraps that hold them on the trapezium.
     ThumbCmc,
+    /// The fourth dorsal interosseous, placed on landmarks (carried from MyoHand's sites
+    /// without their wrap it barely abducted), ends on the base of the proximal phalanx, where
+    /// MyoHand's continues into the extensor hood over the PIP.
+    NoExtensorHood,
     /// MyoHand's sites carried without MyoHand's wrapping geometry (the path cuts the chord
     /// across the joint that the wrap would hold it off).
     NoWrap,
 }
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's at rest, and why.
-const OUTSIDE_AT_REST: [(&str, &str, Cause); 56] = {
+const OUTSIDE_AT_REST: [(&str, &str, Cause); 54] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -112,9 +116,7 @@ const OUTSIDE_AT_REST: [(&str, &str, Cause); 56] = {
         ("di2", "middle.mcp", NoWrap),
         ("di3", "middle.mcp", NoWrap),
         ("lu2", "middle.mcp", NoWrap),
-        ("di4", "ring.mcp", NoWrap),
-        ("di4", "ring.mcp_abduction", NoWrap),
-        ("di4", "ring.pip", NoWrap),
+        ("di4", "ring.pip", NoExtensorHood),
         ("mha003", "thumb.cmc_abduction", ThumbCmc),
         ("mla013", "thumb.cmc_abduction", ThumbCmc),
         ("apl", "thumb.cmc_flexion", ThumbCmc),

@@ -43,12 +43,11 @@ pub struct NewMuscle {
 }
 
 /// The MyoHand muscles taken over: our id, its name, MyoHand's actuator.
-const FROM_MYOHAND: [(&str, &str, &str); 14] = [
+const FROM_MYOHAND: [(&str, &str, &str); 13] = [
     ("apl", "abductor pollicis longus", "APL"),
     ("di1", "first dorsal interosseous (index, radial)", "RI2"),
     ("di2", "second dorsal interosseous (middle, radial)", "RI3"),
     ("di3", "third dorsal interosseous (middle, ulnar)", "UI_UB3"),
-    ("di4", "fourth dorsal interosseous (ring, ulnar)", "UI_UB4"),
     ("pi1", "first palmar interosseous (index, ulnar)", "UI_UB2"),
     ("pi2", "second palmar interosseous (ring, radial)", "RI4"),
     ("pi3", "third palmar interosseous (little, radial)", "RI5"),
@@ -91,19 +90,25 @@ enum Strength {
 
 /// A muscle placed on landmarks: id, name, strength, landmarks from insertion to origin
 /// (Gray's Anatomy's attachments).
-type LandmarkMuscle = (&'static str, &'static str, Strength, [Landmark; 4]);
+type LandmarkMuscle = (&'static str, &'static str, Strength, &'static [Landmark]);
 
-/// The muscles placed on landmarks: those MyoHand lacks, and two whose MyoHand path needs
+/// The muscles placed on landmarks: those MyoHand lacks, and three whose MyoHand path needs
 /// its wrapping surface to act as anatomy says (carried without it, opponens pollicis adducts
-/// the CMC by 0.6 mm/rad and the supinator pronates by 4.3). Their PCSA is Jacobson et
-/// al.'s but the supinator's, which that study of the hand's muscles lacks: its strength is
-/// MyoHand's.
-const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
+/// the CMC by 0.6 mm/rad, the supinator pronates by 4.3 and the fourth dorsal interosseous
+/// abducts the ring finger by 0.6, where MyoHand's abducts it by 4.5). Their PCSA is
+/// Jacobson et al.'s but the supinator's and the fourth dorsal interosseous's, whose
+/// strengths are MyoHand's (that study of the hand's muscles lacks the supinator; the
+/// interosseous keeps the strength its MyoHand path had). The supinator wraps the radius's
+/// neck through five points from its anterior shaft to its posterior neck: with three (the
+/// anterolateral shaft and the lateral and posterolateral neck), its
+/// supinating arm fell from 6.6 mm at 40 degrees of supination to -1.8 (pronating) at 40 of
+/// pronation; with five it is 10.1 to 3.2.
+const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
     (
         "op",
         "opponens pollicis",
         Strength::Pcsa(1.02),
-        [
+        &[
             on(
                 "radial border of the thumb metacarpal, distal",
                 "lsul013",
@@ -129,11 +134,17 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "sup",
         "supinator",
         Strength::MyoHand("SUP"),
-        [
+        &[
+            on(
+                "anterior surface of the radius shaft, proximal third",
+                "lsul003",
+                [0.72, 0.80],
+                [0.0, -1.0, 0.2],
+            ),
             on(
                 "anterolateral radius shaft, proximal third",
                 "lsul003",
-                [0.72, 0.82],
+                [0.76, 0.84],
                 [0.0, -1.0, 1.0],
             ),
             on(
@@ -149,6 +160,12 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
                 [0.0, 1.0, 1.0],
             ),
             on(
+                "posterior surface of the radius neck",
+                "lsul003",
+                [0.86, 0.94],
+                [0.0, 1.0, 0.0],
+            ),
+            on(
                 "supinator crest of the ulna",
                 "lsul004",
                 [0.82, 0.92],
@@ -160,7 +177,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "apb",
         "abductor pollicis brevis",
         Strength::Pcsa(0.68),
-        [
+        &[
             on(
                 "radial side of the base of the thumb's proximal phalanx",
                 "lsul018",
@@ -186,7 +203,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "fpb",
         "flexor pollicis brevis",
         Strength::Pcsa(0.74),
-        [
+        &[
             on(
                 "palmar-radial base of the thumb's proximal phalanx (radial sesamoid)",
                 "lsul018",
@@ -212,7 +229,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "adp",
         "adductor pollicis",
         Strength::Pcsa(1.94),
-        [
+        &[
             on(
                 "ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid)",
                 "lsul018",
@@ -240,10 +257,41 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         ],
     ),
     (
+        "di4",
+        "fourth dorsal interosseous (ring, ulnar)",
+        Strength::MyoHand("UI_UB4"),
+        &[
+            on(
+                "ulnar side of the base of the ring finger's proximal phalanx",
+                "lsul021",
+                [0.0, 0.25],
+                [0.0, 0.0, -1.0],
+            ),
+            on(
+                "ulnar side of the ring metacarpal's head",
+                "lsul016",
+                [0.75, 1.0],
+                [0.0, -0.3, -1.0],
+            ),
+            on(
+                "ulnar side of the ring metacarpal shaft",
+                "lsul016",
+                [0.3, 0.6],
+                [0.0, 0.0, -1.0],
+            ),
+            on(
+                "radial side of the little metacarpal shaft",
+                "lsul017",
+                [0.2, 0.5],
+                [0.0, 0.0, 1.0],
+            ),
+        ],
+    ),
+    (
         "adm",
         "abductor digiti minimi",
         Strength::Pcsa(0.89),
-        [
+        &[
             on(
                 "ulnar side of the base of the little finger's proximal phalanx",
                 "lsul022",
@@ -273,7 +321,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "fdm",
         "flexor digiti minimi brevis",
         Strength::Pcsa(0.33),
-        [
+        &[
             on(
                 "ulnar-palmar base of the little finger's proximal phalanx",
                 "lsul022",
@@ -299,7 +347,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 8] = [
         "odm",
         "opponens digiti minimi",
         Strength::Pcsa(0.77),
-        [
+        &[
             on(
                 "ulnar-palmar border of the little metacarpal, distal",
                 "lsul017",
