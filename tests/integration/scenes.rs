@@ -93,6 +93,72 @@ fn bad_duration_and_fps() {
     rejected("missing", "fps: 24\n", 1);
 }
 
+#[test]
+fn telemetry_gives_each_fingertip_where_the_model_has_them() {
+    let dir = Scratch::new("telemetry-tips");
+    let scene = dir.file("scene.yaml", SCENE);
+    let csv = dir.0.join("t.csv");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--no-render"),
+        Path::new("--quiet"),
+        Path::new("--model"),
+        Path::new("hand25"),
+        Path::new("--telemetry"),
+        &csv,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+    let header = &rows[0];
+    let tips: Vec<&str> = header
+        .iter()
+        .copied()
+        .filter(|h| h.starts_with("tip."))
+        .collect();
+    let digits = ["thumb", "index", "middle", "ring", "little"];
+    let expected: Vec<String> = digits
+        .iter()
+        .flat_map(|d| ["x", "y", "z"].map(|a| format!("tip.{d}.{a}")))
+        .collect();
+    assert_eq!(tips, expected);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let at = |row: &[&str], digit: &str| -> glam::Vec3 {
+        let c = |a: &str| {
+            row[col(&format!("tip.{digit}.{a}"))]
+                .parse::<f32>()
+                .unwrap()
+        };
+        glam::Vec3::new(c("x"), c("y"), c("z"))
+    };
+    // At rest each tip is the model's pulp; the flexing index's moves tens of mm, the
+    // middle finger's (not driven) hardly at all.
+    let model = hand_model::hand25_model().unwrap();
+    let pulp = model.bodies[model.body("index.distal").unwrap()]
+        .tip
+        .unwrap();
+    let (first, last) = (&rows[1], rows.last().unwrap());
+    assert!(
+        at(first, "index").distance(pulp) < 0.01,
+        "{} vs {pulp}",
+        at(first, "index")
+    );
+    assert!(at(last, "index").distance(at(first, "index")) > 20.0);
+    assert!(at(last, "middle").distance(at(first, "middle")) < 5.0);
+    // The thesis hand's model file gives no tips: its telemetry keeps its columns.
+    assert!(
+        !hand_model::default_model()
+            .unwrap()
+            .bodies
+            .iter()
+            .any(|b| b.tip.is_some())
+    );
+}
+
 const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
 
 #[test]

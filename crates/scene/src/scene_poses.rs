@@ -230,7 +230,7 @@ fn keyframed(
 /// Telemetry columns that a captured track may carry and that are not targets.
 fn is_other_telemetry_column(name: &str) -> bool {
     name == "frame"
-        || ["target.", "l.", "a.", "f."]
+        || ["target.", "l.", "a.", "f.", "tip."]
             .iter()
             .any(|p| name.starts_with(p))
 }
