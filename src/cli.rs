@@ -23,7 +23,7 @@ pub struct Cli {
 pub struct ModelArgs {
     /// A model file to use instead of the built-in thesis hand; `thesis` names the built-in
     /// one, `hand25` the built-in 25-degree hand (files of those names are `./thesis`,
-    /// `./hand25`).
+    /// `./hand25`). It overrides a scene's own `model` key.
     #[arg(long, value_name = "FILE", global = true)]
     pub model: Option<PathBuf>,
 }

@@ -83,7 +83,13 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Some(Command::Adapters) => commands::adapters::run(stdout)?,
         Some(Command::Report { scene, model }) => {
-            commands::report::run(&scene, &model_source::load(&model)?, stdout)?
+            let text = hand_model::diagnostic::read_text(&scene, "scene file")?;
+            let own = model_source::of_scene(&model, &scene, &text)?;
+            let model = match own {
+                Some(loaded) => loaded.model,
+                None => model_source::load(&model)?,
+            };
+            commands::report::run(&scene, &model, stdout)?
         }
         Some(Command::Poses { check, model }) => {
             commands::poses::run(&model_source::load(&model)?, check, stdout)?

@@ -1,8 +1,12 @@
-//! Loading the hand model named on the command line, or the built-in one.
+//! Loading the hand model: the one `--model` names, the one a scene's `model` key names, or
+//! the built-in one.
+
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use hand_model::Model;
-use hand_model::diagnostic::read_text;
+use hand_model::diagnostic::{InputError, quote, read_text};
+use hand_output::manifest::sha256_hex;
 
 use crate::cli::ModelArgs;
 
@@ -14,41 +18,107 @@ pub const THESIS: &str = "thesis";
 /// name is `./hand25`).
 pub const HAND25: &str = "hand25";
 
-/// The file `--model` names, if it names one rather than a built-in model.
-pub fn file(args: &ModelArgs) -> Option<&std::path::Path> {
-    args.model
-        .as_deref()
-        .filter(|p| p.as_os_str() != THESIS && p.as_os_str() != HAND25)
+/// A model ready for a run: parsed, the SHA-256 of its text (for the manifest), and the file
+/// it was read from (`None` for a built-in one).
+pub struct LoadedModel {
+    /// The model.
+    pub model: Model,
+    /// The SHA-256 of its text, in hex.
+    pub sha256: String,
+    /// The model file, which a run must not write over.
+    pub file: Option<PathBuf>,
 }
 
-/// Whether `--model` names the built-in 25-degree hand.
-fn is_hand25(args: &ModelArgs) -> bool {
-    args.model
-        .as_deref()
-        .is_some_and(|p| p.as_os_str() == HAND25)
+/// A model by name or file.
+enum Source<'a> {
+    Thesis,
+    Hand25,
+    File(&'a Path),
+}
+
+impl<'a> Source<'a> {
+    /// A built-in name, or a file.
+    fn named(path: &'a Path) -> Self {
+        match path.to_str() {
+            Some(THESIS) => Self::Thesis,
+            Some(HAND25) => Self::Hand25,
+            _ => Self::File(path),
+        }
+    }
+
+    /// What `--model` names (the thesis hand without it).
+    fn of(args: &'a ModelArgs) -> Self {
+        args.model.as_deref().map_or(Self::Thesis, Self::named)
+    }
+
+    /// The model's text (read once: a run hashes it for its manifest).
+    fn text(&self) -> Result<String> {
+        Ok(match self {
+            Self::Thesis => hand_model::default_model_yaml().to_string(),
+            Self::Hand25 => hand_model::hand25_model_yaml().to_string(),
+            Self::File(path) => read_text(path, "model file")?,
+        })
+    }
+
+    fn load(&self) -> Result<LoadedModel> {
+        let text = self.text()?;
+        let (model, file) = match self {
+            Self::Thesis => (hand_model::default_model()?, None),
+            Self::Hand25 => (hand_model::hand25_model()?, None),
+            Self::File(path) => (Model::from_yaml(path, &text)?, Some(path.to_path_buf())),
+        };
+        Ok(LoadedModel {
+            model,
+            sha256: sha256_hex(text.as_bytes()),
+            file,
+        })
+    }
 }
 
 /// The model from `--model FILE`, or a built-in one (the thesis hand unless `hand25`).
 pub fn load(args: &ModelArgs) -> Result<Model> {
-    Ok(load_with_text(args)?.0)
+    Ok(Source::of(args).load()?.model)
 }
 
-/// The model and the text it was read from (read once: a run hashes it for its manifest).
-pub fn load_with_text(args: &ModelArgs) -> Result<(Model, String)> {
-    let text = text(args)?;
-    let model = match file(args) {
-        Some(path) => Model::from_yaml(path, &text)?,
-        None if is_hand25(args) => hand_model::hand25_model()?,
-        None => hand_model::default_model()?,
-    };
-    Ok((model, text))
+/// The model `--model` names, or the thesis hand, ready for a run.
+pub fn load_for_run(args: &ModelArgs) -> Result<LoadedModel> {
+    Source::of(args).load()
 }
 
 /// The text of the model file from `--model FILE`, or of the built-in one.
 pub fn text(args: &ModelArgs) -> Result<String> {
-    Ok(match file(args) {
-        Some(path) => read_text(path, "model file")?,
-        None if is_hand25(args) => hand_model::hand25_model_yaml().to_string(),
-        None => hand_model::default_model_yaml().to_string(),
-    })
+    Source::of(args).text()
+}
+
+/// The model a scene names with its `model` key, when it names one and `--model` does not
+/// override it: a built-in name, or a file relative to the scene's directory.
+pub fn of_scene(args: &ModelArgs, scene: &Path, scene_text: &str) -> Result<Option<LoadedModel>> {
+    if args.model.is_some() {
+        return Ok(None);
+    }
+    let Some(key) = hand_scene::scene::model_key(scene, scene_text) else {
+        return Ok(None);
+    };
+    let name = Path::new(&key.name);
+    let source = match Source::named(name) {
+        Source::File(_) => {
+            let path = scene.parent().unwrap_or(Path::new(".")).join(name);
+            if !path.is_file() {
+                return Err(InputError::new(
+                    scene,
+                    key.at,
+                    "model",
+                    format!(
+                        "`{}` is neither a built-in model (`{THESIS}`, the thesis's 16-degree hand; `{HAND25}`, the 25-degree hand) nor a model file ({} is not a file; a path is relative to the scene's directory)",
+                        quote(&key.name),
+                        path.display()
+                    ),
+                )
+                .into());
+            }
+            return Source::File(&path).load().map(Some);
+        }
+        builtin => builtin,
+    };
+    source.load().map(Some)
 }

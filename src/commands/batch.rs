@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Result, bail};
-use hand_model::Model;
 
 use crate::cli::RunArgs;
+use crate::model_source::LoadedModel;
 use crate::pipeline::execute::Outcome;
 use crate::pipeline::scene_job::{SceneJob, run_scene};
 use crate::pipeline::signals::StopRequest;
@@ -146,8 +146,7 @@ fn output_dir(args: &RunArgs) -> Result<Option<&Path>> {
 /// Runs one scene of the batch into `out/<name>`, and how it ended.
 fn run_one(
     args: &RunArgs,
-    model: &Model,
-    model_sha256: &str,
+    model: &LoadedModel,
     (name, path): (&str, &Path),
     out: Option<&Path>,
     bars: Option<&indicatif::MultiProgress>,
@@ -164,7 +163,7 @@ fn run_one(
         bars,
     };
     let t0 = Instant::now();
-    match run_scene(args, model, model_sha256, &job, stop) {
+    match run_scene(args, model, &job, stop) {
         Ok((Outcome::Complete(t), _)) => SceneEnd::Done {
             frames: t.frames,
             seconds: t0.elapsed().as_secs_f64(),
@@ -178,8 +177,7 @@ fn run_one(
 /// 143 when a signal stopped it.
 pub fn run(
     args: &RunArgs,
-    model: &Model,
-    model_sha256: &str,
+    model: &LoadedModel,
     stop: &StopRequest,
 ) -> Result<std::process::ExitCode> {
     let scenes = collect(&args.scenes)?;
@@ -213,7 +211,7 @@ pub fn run(
                     }
                     let (name, path) = &scenes[i];
                     let scene = (name.as_str(), path.as_path());
-                    let end = run_one(args, model, model_sha256, scene, out, bars.as_ref(), stop);
+                    let end = run_one(args, model, scene, out, bars.as_ref(), stop);
                     ends.lock().unwrap_or_else(|p| p.into_inner())[i] = end;
                     let done = finished.fetch_add(1, Ordering::SeqCst) + 1;
                     if let Some(bar) = &overall {

@@ -8,7 +8,6 @@ use crate::model_source;
 use crate::pipeline::execute::Outcome;
 use crate::pipeline::scene_job::{SceneJob, run_scene};
 use crate::pipeline::signals::StopRequest;
-use hand_output::manifest::sha256_hex;
 
 /// Runs the scene, or the batch of scenes, the arguments name; returns the exit code.
 pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
@@ -25,11 +24,12 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
             "--plots, --contact-sheet, --preview and --mp4 write beside the frames: give -o DIR (and render)"
         );
     }
-    let (model, model_text) = model_source::load_with_text(&args.model)?;
-    let model_sha256 = sha256_hex(model_text.as_bytes());
+    // Loaded (and so checked) before any work; a scene's own `model` key replaces it for
+    // that scene, unless `--model` was given.
+    let model = model_source::load_for_run(&args.model)?;
     let stop = StopRequest::listen()?;
     if args.scenes.len() > 1 || args.scenes[0].is_dir() {
-        return crate::commands::batch::run(args, &model, &model_sha256, &stop);
+        return crate::commands::batch::run(args, &model, &stop);
     }
     for (flag, path) in args.file_outputs() {
         if let Some(path) = path {
@@ -54,7 +54,7 @@ pub fn run(args: &RunArgs) -> Result<std::process::ExitCode> {
         plots: args.output.as_deref().filter(|_| args.plots),
         bars: None,
     };
-    let (outcome, clip_frames) = run_scene(args, &model, &model_sha256, &job, &stop)?;
+    let (outcome, clip_frames) = run_scene(args, &model, &job, &stop)?;
     match outcome {
         Outcome::Complete(_) => Ok(std::process::ExitCode::SUCCESS),
         Outcome::Interrupted { signal, frames } => {

@@ -7,6 +7,7 @@ use anyhow::{Result, bail};
 use hand_model::diagnostic::read_text;
 
 use crate::cli::RunArgs;
+use crate::model_source::{self, LoadedModel};
 use crate::pipeline::execute::{Outcome, execute};
 use crate::pipeline::outputs::Outputs;
 use crate::pipeline::overwrite_guard::FramesDir;
@@ -32,19 +33,22 @@ pub struct SceneJob<'a> {
     pub bars: Option<&'a indicatif::MultiProgress>,
 }
 
-/// Loads and runs one scene with the run's settings; returns how it ended and the clip's
-/// frame count.
+/// Loads and runs one scene with the run's settings and `given` model (`--model`'s, or the
+/// built-in one), or the model the scene's `model` key names where `--model` is not given;
+/// returns how it ended and the clip's frame count.
 pub fn run_scene(
     args: &RunArgs,
-    model: &hand_model::Model,
-    model_sha256: &str,
+    given: &LoadedModel,
     job: &SceneJob,
     stop: &StopRequest,
 ) -> Result<(Outcome, usize)> {
     // Read once: parsed, and hashed for the manifest.
     let scene_text = read_text(job.scene, "scene file")?;
+    let own = model_source::of_scene(&args.model, job.scene, &scene_text)?;
+    let loaded = own.as_ref().unwrap_or(given);
+    let model = &loaded.model;
     let mut scene = Scene::parse(job.scene, &scene_text, model)?;
-    check_outputs_spare_inputs(args, model, job, &scene)?;
+    check_outputs_spare_inputs(args, loaded, job, &scene)?;
     if let Some([width, height]) = args.resolution {
         scene.render.settings.width = width;
         scene.render.settings.height = height;
@@ -59,7 +63,7 @@ pub fn run_scene(
         pattern: args.pattern.clone(),
         frames: args.frames.as_deref(),
         skip_existing: args.skip_existing,
-        digests: [sha256_hex(scene_text.as_bytes()), model_sha256.to_owned()],
+        digests: [sha256_hex(scene_text.as_bytes()), loaded.sha256.clone()],
         label: job.label,
         exports: job.exports,
         plots: job.plots,
@@ -79,15 +83,15 @@ pub fn run_scene(
 /// the render writes into its frames directory.
 fn check_outputs_spare_inputs(
     args: &RunArgs,
-    model: &hand_model::Model,
+    model: &LoadedModel,
     job: &SceneJob,
     scene: &Scene,
 ) -> Result<()> {
     let mut inputs = vec![("the scene file".to_string(), job.scene.to_path_buf())];
-    if let Some(path) = crate::model_source::file(&args.model) {
-        inputs.push(("the model file".to_string(), path.to_path_buf()));
+    if let Some(path) = &model.file {
+        inputs.push(("the model file".to_string(), path.clone()));
     }
-    inputs.extend(hand_model::mesh_files(model));
+    inputs.extend(hand_model::mesh_files(&model.model));
     if let Some(path) = &scene.poses_from {
         inputs.push(("the scene's `poses_from` track".to_string(), path.clone()));
     }

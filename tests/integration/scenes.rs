@@ -159,6 +159,64 @@ fn telemetry_gives_each_fingertip_where_the_model_has_them() {
     );
 }
 
+#[test]
+fn a_scene_picks_its_model_and_the_flag_overrides_it() {
+    let dir = Scratch::new("scene-model");
+    let columns = |args: &[&Path]| -> usize {
+        let csv = dir.0.join("t.csv");
+        let _ = std::fs::remove_file(&csv);
+        let mut all = args.to_vec();
+        all.extend([
+            Path::new("--no-render"),
+            Path::new("--quiet"),
+            Path::new("--telemetry"),
+            &csv,
+        ]);
+        let out = hand_render(&all);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&csv).unwrap();
+        text.lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .filter(|c| c.starts_with("q."))
+            .count()
+    };
+    let builtin = dir.file("builtin.yaml", &format!("model: hand25\n{SCENE}"));
+    assert_eq!(columns(&[&builtin]), 25);
+    assert_eq!(
+        columns(&[&builtin, Path::new("--model"), Path::new("thesis")]),
+        16
+    );
+    // A file, relative to the scene's directory (here through a link to the assets).
+    let assets = std::path::absolute("assets").unwrap();
+    std::os::unix::fs::symlink(&assets, dir.0.join("assets")).unwrap();
+    let by_file = dir.file(
+        "file.yaml",
+        &format!("model: assets/hand/hand25.yaml\n{SCENE}"),
+    );
+    assert_eq!(columns(&[&by_file]), 25);
+    let thesis = dir.file("thesis.yaml", &format!("model: thesis\n{SCENE}"));
+    assert_eq!(columns(&[&thesis]), 16);
+    // Neither a built-in name nor a file: the scene's line and field, and the choices.
+    let bad = dir.file("bad.yaml", &format!("{SCENE}model: hand26\n"));
+    let out = hand_render(&[&bad, Path::new("--no-render")]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.yaml:6") && err.contains("`model`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("`thesis`") && err.contains("`hand25`"),
+        "{err}"
+    );
+}
+
 const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
 
 #[test]

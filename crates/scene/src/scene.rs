@@ -42,6 +42,10 @@ macro_rules! scene_file {
             activation_dynamics: bool,
             #[serde(default)]
             collisions: bool,
+            /// Read on its own before the rest, by [`model_key`]: the rest is checked against
+            /// the model it names. Here only its type is checked.
+            #[serde(default, rename = "model")]
+            _model: Option<String>,
             // The render keys sit here, so that an unknown key's list of valid ones keeps
             // this order.
             $($(#[$doc])* #[serde(default)] $key: Option<Spanned<$ty>>,)*
@@ -97,6 +101,33 @@ pub struct Scene {
     pub targets: Option<PoseTargets>,
     /// The captured track `poses_from` names, when it names one (a run must not write it).
     pub poses_from: Option<PathBuf>,
+}
+
+/// The model a scene names with its `model` key: a built-in name (`thesis`, `hand25`) or a
+/// model file, relative to the scene's directory; where in the scene it is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelKey {
+    /// The name as written.
+    pub name: String,
+    /// Where it is written.
+    pub at: SourcePos,
+}
+
+/// The scene's `model` key, if it has one: read on its own, before the model that the rest
+/// of the scene is checked against is chosen. A scene this reading cannot make out (not
+/// YAML, or a `model` that is not a string) gives none: [`Scene::parse`] then says what is
+/// wrong, as precisely as it does for every other key.
+pub fn model_key(path: &Path, text: &str) -> Option<ModelKey> {
+    #[derive(Deserialize)]
+    struct OnlyModel {
+        #[serde(default)]
+        model: Option<Spanned<String>>,
+    }
+    let only: OnlyModel = parse_yaml(path, text).ok()?;
+    only.model.map(|m| ModelKey {
+        at: SourcePos::of(&m),
+        name: m.value,
+    })
 }
 
 impl Scene {
