@@ -72,13 +72,16 @@ enum Cause {
     /// without their wrap it barely abducted), ends on the base of the proximal phalanx, where
     /// MyoHand's continues into the extensor hood over the PIP.
     NoExtensorHood,
+    /// Anatomy disagrees with MyoHand: opponens pollicis abducts the CMC (Gray's Anatomy;
+    /// the anatomy test holds that sign), where MyoHand's arm is -0.1 mm.
+    AnatomySaysOtherwise,
     /// MyoHand's sites carried without MyoHand's wrapping geometry (the path cuts the chord
     /// across the joint that the wrap would hold it off).
     NoWrap,
 }
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's at rest, and why.
-const OUTSIDE_AT_REST: [(&str, &str, Cause); 54] = {
+const OUTSIDE_AT_REST: [(&str, &str, Cause); 55] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -117,6 +120,7 @@ const OUTSIDE_AT_REST: [(&str, &str, Cause); 54] = {
         ("di3", "middle.mcp", NoWrap),
         ("lu2", "middle.mcp", NoWrap),
         ("di4", "ring.pip", NoExtensorHood),
+        ("op", "thumb.cmc_abduction", AnatomySaysOtherwise),
         ("mha003", "thumb.cmc_abduction", ThumbCmc),
         ("mla013", "thumb.cmc_abduction", ThumbCmc),
         ("apl", "thumb.cmc_flexion", ThumbCmc),

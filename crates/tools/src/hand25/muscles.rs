@@ -121,13 +121,12 @@ const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
                 [0.4, 0.6],
                 [0.0, -0.7, 1.0],
             ),
-            on(
-                "palmar base of the thumb metacarpal",
-                "lsul013",
-                [0.1, 0.3],
-                [0.0, -1.0, 0.3],
-            ),
             carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
+            carpal(
+                "flexor retinaculum over the trapezoid",
+                "trapezoid_r",
+                [0.0, -1.0, 0.0],
+            ),
         ],
     ),
     (
