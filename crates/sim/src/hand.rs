@@ -72,17 +72,6 @@ struct SharedPoint {
     pivot: Vec3,
 }
 
-impl MuscleDrive {
-    /// The bodies that carry control point `k` and the share of its motion each gives:
-    /// its own body wholly, or a shared point's body and parent in proportion.
-    fn carriers(&self, k: usize) -> [(Option<BodyId>, f32); 2] {
-        match &self.shares[k] {
-            None => [(self.bodies[k], 1.0), (None, 0.0)],
-            Some(s) => [(self.bodies[k], s.fraction), (s.parent, 1.0 - s.fraction)],
-        }
-    }
-}
-
 /// One hinge as the simulator steps it: how the world reads it, and what follows from that.
 struct Hinge {
     readout: HingeReadout,
@@ -423,12 +412,18 @@ impl HandSim {
             g.grad.resize(m.local.len(), Vec3::ZERO);
             g.length = m.path.length_and_gradient(&g.points, &mut g.grad);
             // dL/dt = sum of dL/dP_j . dP_j/dt.
-            g.rate = (0..m.local.len())
-                .flat_map(|k| m.carriers(k).map(|c| (k, c)))
-                .filter_map(|(k, (body, w))| {
-                    rb_of(&body).map(|rb| w * g.grad[k].dot(rb.velocity_at_point(g.points[k])))
-                })
-                .sum();
+            g.rate = 0.0;
+            for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
+                let velocity = |b: &Option<BodyId>| rb_of(b).map(|rb| rb.velocity_at_point(*p));
+                g.rate += match &m.shares[k] {
+                    None => velocity(&m.bodies[k]).map_or(0.0, |v| grad.dot(v)),
+                    Some(s) => {
+                        let own = velocity(&m.bodies[k]).unwrap_or(Vec3::ZERO);
+                        let parent = velocity(&s.parent).unwrap_or(Vec3::ZERO);
+                        grad.dot(own * s.fraction + parent * (1.0 - s.fraction))
+                    }
+                };
+            }
         }
     }
 
@@ -461,13 +456,21 @@ impl HandSim {
             // The tension pulls every control point along -dL/dP: the whole path, not just
             // the insertion, so each body it crosses feels its share.
             for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
-                for (body, share) in m.carriers(k) {
-                    let Some(b) = body else { continue };
+                let force = -t * NEWTON * *grad;
+                let mut push = |body: Option<BodyId>, force: Vec3| {
+                    let Some(b) = body else { return };
                     let rb = &self.world.bodies[self.handles[b.index()]];
-                    let force = -t * NEWTON * share * *grad;
                     let w = &mut scratch.wrench[b.index()];
                     w.0 += force;
                     w.1 += (*p - rb.center_of_mass()).cross(force);
+                };
+                match &m.shares[k] {
+                    None => push(m.bodies[k], force),
+                    // A shared point's pull goes to its body and its parent in proportion.
+                    Some(s) => {
+                        push(m.bodies[k], force * s.fraction);
+                        push(s.parent, force * (1.0 - s.fraction));
+                    }
                 }
             }
         }

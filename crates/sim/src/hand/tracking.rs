@@ -176,11 +176,31 @@ impl HandSim {
         let path = &self.scratch.paths[m.index()];
         let moves = &self.hinges[h.index()].moves;
         let drive = &self.muscles[m.index()];
-        -(0..path.points.len())
-            .flat_map(|k| drive.carriers(k).map(|c| (k, c)))
-            .filter(|(_, (body, _))| body.is_some_and(|b| moves[b.index()]))
-            .map(|(k, (_, share))| share * path.grad[k].dot(axis.cross(path.points[k] - pivot)))
-            .sum::<f32>()
+        let moved = |b: Option<hand_model::BodyId>| b.is_some_and(|b| moves[b.index()]);
+        let mut sum = 0.0;
+        for (k, (p, g)) in path.points.iter().zip(&path.grad).enumerate() {
+            let share = match &drive.shares[k] {
+                None if moved(drive.bodies[k]) => 1.0,
+                None => continue,
+                // The hinge turns the point through the share its moved carriers give it.
+                Some(s) => {
+                    let own = if moved(drive.bodies[k]) {
+                        s.fraction
+                    } else {
+                        0.0
+                    };
+                    let parent = if moved(s.parent) {
+                        1.0 - s.fraction
+                    } else {
+                        0.0
+                    };
+                    own + parent
+                }
+            };
+            let lever = g.dot(axis.cross(*p - pivot));
+            sum += if share == 1.0 { lever } else { share * lever };
+        }
+        -sum
     }
 
     /// Gravity's torque about hinge `h` on everything the hinge moves (rapier units).
