@@ -105,7 +105,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000}
+      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
       # the thesis model's hinge, unchanged
       - {name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999794, -0.011760], range: [-45, 90]}
   - name: index.intermediate
@@ -124,7 +124,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000}
+      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
       # the thesis model's hinge, unchanged
       - {name: middle.mcp, position: [870.099, -1577.880, 118.053], axis: [-0.056102, 0.997952, 0.030736], range: [-45, 90]}
   - name: middle.intermediate
@@ -148,7 +148,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000}
+      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
       # the thesis model's hinge, unchanged
       - {name: ring.mcp, position: [863.620, -1552.250, 114.337], axis: [-0.038956, 0.996718, 0.070966], range: [-45, 90]}
   - name: ring.intermediate
@@ -172,7 +172,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000}
+      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000, tightens_in_flexion: 5}
       # the thesis model's hinge, unchanged
       - {name: little.mcp, position: [844.979, -1534.220, 106.265], axis: [-0.217807, 0.971979, -0.088415], range: [-45, 90]}
   - name: little.intermediate

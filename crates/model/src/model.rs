@@ -67,6 +67,9 @@ pub struct Joint {
     pub range_deg: [f32; 2],
     /// Passive rotational stiffness set in the model file (N mm/rad).
     pub stiffness: Option<f32>,
+    /// For the first of a body's two hinges: how many times stiffer it is when the second is
+    /// flexed 90 degrees, growing as the square of the sine of that flexion (none: constant).
+    pub tightens_in_flexion: Option<f32>,
 }
 
 /// A rigid body: a set of bones moving together.
@@ -433,7 +436,8 @@ impl Builder<'_> {
                         format!("duplicate joint name `{}`", j.name.value),
                     ));
                 }
-                let joint = self.joint(j, BodyId::new(i), &field)?;
+                let mut joint = self.joint(j, BodyId::new(i), &field)?;
+                joint.tightens_in_flexion = self.tightening(j, k, joints.len(), &field)?;
                 if let Some(first) = built.first() {
                     self.check_apart(first, &joint, j, &field)?;
                 }
@@ -598,7 +602,42 @@ impl Builder<'_> {
                 format!("{field}.stiffness"),
                 "stiffness in N mm/rad",
             )?,
+            tightens_in_flexion: None,
         })
+    }
+
+    /// Joint `k` of a body with `count` hinges: its `tightens_in_flexion`, a finite factor of
+    /// at least 1 on the first of two hinges (the one the second's flexion tightens).
+    fn tightening(
+        &self,
+        j: &JointEntry,
+        k: usize,
+        count: usize,
+        field: &str,
+    ) -> Result<Option<f32>, InputError> {
+        let Some(at) = &j.tightens_in_flexion else {
+            return Ok(None);
+        };
+        let field = format!("{field}.tightens_in_flexion");
+        let factor = at.value;
+        if !(factor.is_finite() && factor >= 1.0) {
+            return Err(self.err(
+                at,
+                field,
+                format!("{factor} is not a stiffening factor: give a number >= 1 (1 leaves the hinge as stiff in flexion as in extension)"),
+            ));
+        }
+        if count != 2 || k != 0 {
+            return Err(self.err(
+                at,
+                field,
+                format!(
+                    "`{}` is not the first of two hinges: the factor stiffens a hinge as the hinge after it on the same body flexes",
+                    j.name.value
+                ),
+            ));
+        }
+        Ok(Some(factor))
     }
 
     fn bones(

@@ -84,6 +84,10 @@ pub struct JointEntry {
     /// kind when absent (required for joints the thesis hand does not have).
     #[serde(default)]
     pub stiffness: Option<Spanned<f32>>,
+    /// How many times stiffer the hinge is when its body's other hinge is flexed 90 degrees
+    /// (the MCP's collateral ligaments, taut in flexion); only on the first of two hinges.
+    #[serde(default)]
+    pub tightens_in_flexion: Option<Spanned<f32>>,
 }
 
 /// One muscle.

@@ -83,6 +83,9 @@ struct Hinge {
     moves: Vec<bool>,
     /// The rest-pose inertia about its axis of everything it moves (kg mm^2).
     inertia: f32,
+    /// Its model file's `tightens_in_flexion`: the factor its stiffness reaches when the next
+    /// hinge (the other of its body's two) is flexed 90 degrees.
+    tightens_in_flexion: Option<f32>,
 }
 
 /// One muscle's path as last measured: derived from the pose, kept until the pose changes.
@@ -302,16 +305,27 @@ impl HandSim {
 
     /// Gives each free hinge's implicit spring the stiffness of the side of rest it is on:
     /// the passive spring is bilinear, softer in extension (see [`SimParams`]).
+    ///
+    /// A hinge that `tightens_in_flexion` stiffens further with the next hinge's flexion:
+    /// by `1 + (factor - 1) sin^2(flexion)`, so by the factor at 90 degrees (the MCP's
+    /// collateral ligaments, slack in extension and taut in flexion, which all but stop the
+    /// finger's spread in a fist).
     fn update_springs(&mut self) {
-        for hinge in &mut self.hinges {
+        for i in 0..self.hinges.len() {
+            let next_flexion = self.hinges.get(i + 1).map_or(0.0, |h| h.angle.max(0.0));
+            let hinge = &mut self.hinges[i];
             let (angle, readout) = (hinge.angle, &mut hinge.readout);
             if readout.locked {
                 continue;
             }
-            let k = if angle < 0.0 {
+            let side = if angle < 0.0 {
                 readout.extension_stiffness
             } else {
                 readout.flexion_stiffness
+            };
+            let k = match hinge.tightens_in_flexion {
+                Some(factor) => side * (1.0 + (factor - 1.0) * next_flexion.sin().powi(2)),
+                None => side,
             };
             if k != readout.stiffness {
                 self.world.set_spring_stiffness(readout.child, k);
@@ -577,6 +591,7 @@ fn derive_hinges(model: &Model, readouts: Vec<HingeReadout>, masses: &[BodyMass]
                 outside_since: None,
                 moves,
                 inertia,
+                tightens_in_flexion: joint.tightens_in_flexion,
             }
         })
         .collect()

@@ -244,3 +244,31 @@ fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_one_hinge_body() {
     let whole = hand_model::pose::body_transforms(&model, &q)[p.body.index()].apply(p.rest);
     assert!(half.distance(whole) < 1e-3, "{half} vs {whole}");
 }
+
+#[test]
+fn only_the_first_of_two_hinges_tightens_and_by_a_factor_of_at_least_1() {
+    let wrist = "range: [-70, 80]}";
+    let text = edited(wrist, "range: [-70, 80], tightens_in_flexion: 0.5}");
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[1].joints[0].tightens_in_flexion", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "tightens_in_flexion: 0.5"));
+    assert!(e.message.contains(">= 1"), "{e}");
+    let index = "{name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999795, -0.011760], range: [-45, 90]}";
+    let text = edited(
+        index,
+        &index.replace(
+            "range: [-45, 90]",
+            "range: [-45, 90], tightens_in_flexion: 3",
+        ),
+    );
+    let e = load(&text);
+    assert!(e.field.ends_with(".tightens_in_flexion"), "{e}");
+    assert!(e.message.contains("not the first of two hinges"), "{e}");
+    // On the wrist's first hinge it is accepted.
+    let text = edited(wrist, "range: [-70, 80], tightens_in_flexion: 2}");
+    let model = Model::from_yaml(Path::new("ok.yaml"), &text).unwrap();
+    assert_eq!(
+        model.joint("wrist.flexion").unwrap().1.tightens_in_flexion,
+        Some(2.0)
+    );
+}

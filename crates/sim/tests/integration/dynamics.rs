@@ -297,3 +297,60 @@ fn model_file_hill_parameters_override_the_defaults() {
             < 0.5
     );
 }
+
+/// The 25-degree hand's MCP abduction stiffens as the MCP flexes (`tightens_in_flexion`):
+/// the fourth dorsal interosseous spreads the straight ring finger as far with it as without,
+/// and once the finger's flexors curl it (pulling it towards the middle finger) the finger
+/// stays nearer neutral with it than without.
+#[test]
+fn a_flexed_finger_s_collateral_ligaments_hold_its_spread() {
+    let tight = hand_model::hand25_model().unwrap();
+    let meshes = hand_model::load_meshes(&tight).unwrap();
+    let mut loose = tight.clone();
+    for body in &mut loose.bodies {
+        for j in &mut body.joints {
+            j.tightens_in_flexion = None;
+        }
+    }
+    let spread = |model: &hand_model::Model, flexor: f32| {
+        let drives = [
+            ("di4", vec![(0.0, 0.6)]),
+            ("ring.flexors", vec![(0.0, flexor)]),
+        ];
+        let options = hand_sim::SimOptions {
+            locked: WRIST.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        };
+        let tl = timeline(model, &drives);
+        let params = hand_sim::SimParams::default();
+        let mut sim = hand_sim::HandSim::new(model, &meshes, &params, &options, tl).unwrap();
+        for _ in 0..36 {
+            sim.step_frame().unwrap();
+        }
+        let q = degrees(&sim.snapshot().joint_angles);
+        (
+            q[joint(model, "ring.mcp_abduction")],
+            q[joint(model, "ring.mcp")],
+        )
+    };
+    let (straight_tight, _) = spread(&tight, 0.0);
+    let (straight_loose, _) = spread(&loose, 0.0);
+    assert!(
+        straight_tight > 5.0,
+        "the interosseous spreads: {straight_tight}"
+    );
+    assert!(
+        (straight_tight - straight_loose).abs() < 0.5,
+        "{straight_tight} vs {straight_loose}"
+    );
+    let (curled_tight, mcp) = spread(&tight, 1.0);
+    let (curled_loose, _) = spread(&loose, 1.0);
+    assert!(mcp > 30.0, "the flexor curls the finger: MCP {mcp}");
+    eprintln!(
+        "spread straight {straight_tight:.1}, curled {curled_tight:.1} (untightened {curled_loose:.1})"
+    );
+    assert!(
+        curled_tight.abs() < 0.6 * curled_loose.abs(),
+        "curled: {curled_tight} with the ligaments, {curled_loose} without"
+    );
+}

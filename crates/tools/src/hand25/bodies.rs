@@ -41,6 +41,16 @@ pub const MCP_ABDUCTION_STIFFNESS: f32 = 1000.0;
 /// See [`PRONATION_STIFFNESS`].
 pub const CUPPING_STIFFNESS: f32 = 2000.0;
 
+/// How many times stiffer MCP abduction is at 90 degrees of MCP flexion than in extension
+/// (growing as the square of the sine of the flexion): the collateral ligaments, slack in
+/// extension, are taut in flexion over the metacarpal head's cam, and the finger can hardly
+/// spread in a fist (Kapandji, The Physiology of the Joints, vol. 1: the metacarpophalangeal
+/// joints). 5 is a modelling choice, not a measurement: at 90 degrees the interossei's
+/// two-thirds of the 20-degree spread shrink to a fifth of that. Without it the thesis's
+/// finger flexors, which cross the ring and little MCPs 2-3 mm to the middle finger's side,
+/// pulled those fingers 13-14 degrees into adduction in a fist.
+pub const MCP_ABDUCTION_TIGHTENING: f32 = 5.0;
+
 /// Mass of each light link between two hinges (kg): 1 g, on the hinge axis, with the
 /// inertia of a 5 mm sphere (0.01 kg mm^2), under 1 % of the lightest subtree it turns.
 pub const LINK_MASS_KG: f32 = 1e-3;
@@ -64,6 +74,8 @@ pub struct NewJoint {
     pub range: [f32; 2],
     /// Passive stiffness (N mm/rad) where the simulator has no default.
     pub stiffness: Option<f32>,
+    /// How many times stiffer it is with the next hinge flexed 90 degrees, if it tightens.
+    pub tightens_in_flexion: Option<f32>,
     /// How it was obtained, for the model file.
     pub note: String,
 }
@@ -135,6 +147,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
                 axis: j.axis,
                 range: j.range_deg,
                 stiffness: j.stiffness,
+                tightens_in_flexion: None,
                 note: "the thesis model's hinge, unchanged".into(),
             })
             .collect();
@@ -222,6 +235,7 @@ fn pronation(s: &Sources) -> Result<NewJoint> {
         axis,
         range: [-PRONATION_DEG - rest, PRONATION_DEG - rest],
         stiffness: Some(PRONATION_STIFFNESS),
+        tightens_in_flexion: None,
         note: format!(
             "axis: radial head centre {} to ulnar head centre {} (centroids of the bones' last 6 %); the rest pose is {rest:.1} degrees pronated from neutral (the back of the hand against the elbow axis), so AAOS's 80 pronation and 80 supination are [{:.1}, {:.1}] from rest",
             fmt(radial_head),
@@ -274,6 +288,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             axis: flexion,
             range: CMC_FLEXION_DEG,
             stiffness: Some(CMC_STIFFNESS),
+            tightens_in_flexion: None,
             note: note("flexion"),
         },
         NewJoint {
@@ -282,6 +297,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             axis: abduction,
             range: CMC_ABDUCTION_DEG,
             stiffness: Some(CMC_STIFFNESS),
+            tightens_in_flexion: None,
             note: note("abduction"),
         },
     ])
@@ -314,6 +330,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
         axis: signed(axis, long, away),
         range: MCP_ABDUCTION_DEG[finger - 1],
         stiffness: Some(MCP_ABDUCTION_STIFFNESS),
+        tightens_in_flexion: Some(MCP_ABDUCTION_TIGHTENING),
         note: "axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral".into(),
     })
 }
@@ -339,6 +356,7 @@ fn cupping(s: &Sources, digit: &str) -> Result<NewJoint> {
         axis: signed(mcp.axis, target.end - target.start, -frame.dorsal),
         range: CMC_CUPPING_DEG[usize::from(digit == "little")],
         stiffness: Some(CUPPING_STIFFNESS),
+        tightens_in_flexion: None,
         note: "axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm".into(),
     })
 }

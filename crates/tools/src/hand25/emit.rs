@@ -82,7 +82,9 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
             let _ = writeln!(o, "      # {}", j.note);
             let stiffness = j
                 .stiffness
-                .map_or(String::new(), |k| format!(", stiffness: {k}"));
+                .map_or(String::new(), |k| format!(", stiffness: {k}"))
+                + &j.tightens_in_flexion
+                    .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"));
             let _ = writeln!(
                 o,
                 "      - {{name: {}, position: {}, axis: [{:.6}, {:.6}, {:.6}], range: [{}, {}]{stiffness}}}",
