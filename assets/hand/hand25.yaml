@@ -1078,7 +1078,7 @@ muscles:
       - {bone: lsul004, at: [721.64, -1567.25, 114.45]}
       - {bone: lsul003, at: [722.56, -1579.87, 113.31]}
       - {bone: lsul003, at: [723.48, -1592.49, 112.18]}
-  # opponens pollicis: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial border of the thumb metacarpal, distal; radial-palmar thumb metacarpal shaft; tubercle of the trapezium; flexor retinaculum over the trapezoid
+  # opponens pollicis: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial border of the thumb metacarpal, distal; radial-palmar thumb metacarpal shaft; tubercle of the trapezium; flexor retinaculum over the capitate
   - id: op
     peak_force: 142.8 # PCSA x 140 N/cm^2
     pcsa: 1.020 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
@@ -1086,7 +1086,7 @@ muscles:
       - {bone: lsul013, at: [813.56, -1610.19, 70.86]}
       - {bone: lsul013, at: [799.55, -1599.29, 84.47]}
       - {bone: lsul009, at: [791.36, -1589.82, 94.37]}
-      - {bone: lsul010, at: [793.48, -1579.92, 101.54]}
+      - {bone: lsul011, at: [797.25, -1574.32, 97.33]}
   # supinator: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): anterior surface of the radius shaft, proximal third; anterolateral radius shaft, proximal third; lateral surface of the radius neck; posterolateral surface of the radius neck; posterior surface of the radius neck; supinator crest of the ulna
   - id: sup
     peak_force: 339.1 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator SUP

@@ -34,6 +34,10 @@ pub struct Landmark {
     /// The direction in which it is the extreme point: along, dorsal, radial (the bone's
     /// [`super::frames::BoneFrame`]).
     pub toward: [f32; 3],
+    /// How far beyond the bone's surface the point lies along `toward` (mm):
+    /// [`SURFACE_OFFSET_MM`] for a tendon on the bone, more for a ligament that stands off
+    /// it (the flexor retinaculum roofs the carpal tunnel).
+    pub out_mm: f32,
 }
 
 impl Landmark {
@@ -46,7 +50,7 @@ impl Landmark {
     }
 
     /// Its control point: the bone mesh's extreme vertex in [`Landmark::toward`] within
-    /// [`Landmark::along`], moved [`SURFACE_OFFSET_MM`] further out.
+    /// [`Landmark::along`], moved [`Landmark::out_mm`] further out.
     pub fn locate(&self, s: &Sources) -> Result<(BoneId, Vec3)> {
         let bone = self.bone(s)?;
         let frame = bone_frame(s, bone);
@@ -71,6 +75,6 @@ impl Landmark {
                 s.thesis.bones[bone].name,
                 self.along
             ))?;
-        Ok((bone, best + dir * SURFACE_OFFSET_MM))
+        Ok((bone, best + dir * self.out_mm))
     }
 }

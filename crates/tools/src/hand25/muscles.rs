@@ -8,7 +8,7 @@ use hand_model::BoneId;
 use hand_model::spline::MIN_CONTROL_POINTS;
 
 use super::Sources;
-use super::landmarks::{BoneName, Landmark};
+use super::landmarks::{BoneName, Landmark, SURFACE_OFFSET_MM};
 
 /// Specific tension (N/cm^2) relating peak force and PCSA, as for the thesis's muscles.
 pub const SPECIFIC_TENSION: f32 = 140.0;
@@ -66,6 +66,7 @@ const fn on(name: &'static str, bone: &'static str, along: [f32; 2], toward: [f3
         bone: BoneName::Thesis(bone),
         along,
         toward,
+        out_mm: SURFACE_OFFSET_MM,
     }
 }
 
@@ -76,8 +77,26 @@ const fn carpal(name: &'static str, body: &'static str, toward: [f32; 3]) -> Lan
         bone: BoneName::Carpal(body),
         along: [0.0, 1.0],
         toward,
+        out_mm: SURFACE_OFFSET_MM,
     }
 }
+
+/// A point on the flexor retinaculum, which roofs the carpal tunnel: [`RETINACULUM_DEPTH_MM`]
+/// palmar of the carpal MyoHand's body `body` was registered onto.
+const fn retinaculum(name: &'static str, body: &'static str) -> Landmark {
+    Landmark {
+        name,
+        bone: BoneName::Carpal(body),
+        along: [0.0, 1.0],
+        toward: [0.0, -1.0, 0.0],
+        out_mm: RETINACULUM_DEPTH_MM,
+    }
+}
+
+/// How far palmar of the carpal bones the flexor retinaculum lies (mm): roughly the carpal
+/// tunnel's depth, which holds the nine flexor tendons and the median nerve. An estimate for
+/// this model, not a measured value: no source for it was at hand.
+const RETINACULUM_DEPTH_MM: f32 = 8.0;
 
 /// Where a landmark muscle's strength comes from.
 #[derive(Clone, Copy, Debug)]
@@ -122,11 +141,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
                 [0.0, -0.7, 1.0],
             ),
             carpal("tubercle of the trapezium", "trapezium_r", [0.0, -1.0, 0.3]),
-            carpal(
-                "flexor retinaculum over the trapezoid",
-                "trapezoid_r",
-                [0.0, -1.0, 0.0],
-            ),
+            retinaculum("flexor retinaculum over the capitate", "capitate_r"),
         ],
     ),
     (
