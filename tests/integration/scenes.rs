@@ -97,22 +97,7 @@ fn bad_duration_and_fps() {
 fn telemetry_gives_each_fingertip_where_the_model_has_them() {
     let dir = Scratch::new("telemetry-tips");
     let scene = dir.file("scene.yaml", SCENE);
-    let csv = dir.0.join("t.csv");
-    let out = hand_render(&[
-        &scene,
-        Path::new("--no-render"),
-        Path::new("--quiet"),
-        Path::new("--model"),
-        Path::new("hand25"),
-        Path::new("--telemetry"),
-        &csv,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = std::fs::read_to_string(&csv).unwrap();
+    let text = quiet_telemetry(&dir, &[&scene, Path::new("--model"), Path::new("hand25")]);
     let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
     let header = &rows[0];
     let tips: Vec<&str> = header
@@ -163,22 +148,7 @@ fn telemetry_gives_each_fingertip_where_the_model_has_them() {
 fn a_scene_picks_its_model_and_the_flag_overrides_it() {
     let dir = Scratch::new("scene-model");
     let columns = |args: &[&Path]| -> usize {
-        let csv = dir.0.join("t.csv");
-        let _ = std::fs::remove_file(&csv);
-        let mut all = args.to_vec();
-        all.extend([
-            Path::new("--no-render"),
-            Path::new("--quiet"),
-            Path::new("--telemetry"),
-            &csv,
-        ]);
-        let out = hand_render(&all);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = std::fs::read_to_string(&csv).unwrap();
+        let text = quiet_telemetry(&dir, args);
         text.lines()
             .next()
             .unwrap()
@@ -217,27 +187,37 @@ fn a_scene_picks_its_model_and_the_flag_overrides_it() {
     );
 }
 
-const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
-
-#[test]
-fn telemetry_has_a_row_per_frame_and_the_documented_columns() {
-    let dir = Scratch::new("telemetry");
-    let scene = dir.file("scene.yaml", SCENE);
+/// Runs hand-render with `args`, without rendering and quietly, writing telemetry to
+/// `t.csv` in `dir`; fails unless it succeeds, prints nothing and leaves no partial file.
+/// Returns the CSV's text.
+fn quiet_telemetry(dir: &Scratch, args: &[&Path]) -> String {
     let csv = dir.0.join("t.csv");
-    let out = hand_render(&[
-        &scene,
+    let _ = std::fs::remove_file(&csv);
+    let mut all = args.to_vec();
+    all.extend([
         Path::new("--no-render"),
         Path::new("--quiet"),
         Path::new("--telemetry"),
         &csv,
     ]);
+    let out = hand_render(&all);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(out.stderr.is_empty(), "--quiet prints nothing");
-    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(!dir.0.join("t.csv.partial").exists());
+    std::fs::read_to_string(&csv).unwrap()
+}
+
+const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
+
+#[test]
+fn telemetry_has_a_row_per_frame_and_the_documented_columns() {
+    let dir = Scratch::new("telemetry");
+    let scene = dir.file("scene.yaml", SCENE);
+    let text = quiet_telemetry(&dir, &[&scene]);
     let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
     let header = &rows[0];
     assert_eq!(&header[..3], ["frame", "t", "q.wrist.flexion"]);
@@ -253,7 +233,6 @@ fn telemetry_has_a_row_per_frame_and_the_documented_columns() {
         "a flexor at full activation pulls tens of newtons"
     );
     assert_eq!(last[col("a.mla011d")], "1.0000");
-    assert!(!dir.0.join("t.csv.partial").exists());
 }
 
 #[test]
