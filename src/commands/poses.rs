@@ -13,7 +13,7 @@ const MOVE_END: f64 = 0.8;
 const SETTLED: f64 = 2.0;
 
 /// Prints one line per pose: its name and its joints (degrees), and with `check` the largest
-/// steady-state error and the joint it is at.
+/// steady-state error and the joint it is at, with every other joint 5 degrees or more off.
 pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
     let library = PoseLibrary::built_in(model)?;
     let names: Vec<&str> = model.joints().map(|(_, j)| j.name.as_str()).collect();
@@ -39,25 +39,51 @@ pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
             continue;
         }
         let reached = settle(model, &meshes, &pose.angles_deg)?;
-        let (worst, at) = reached
+        let errors: Vec<(f32, &str)> = reached
             .iter()
             .zip(&pose.angles_deg)
             .zip(&names)
             .map(|((q, goal), n)| ((q - goal).abs(), *n))
-            .fold((0.0f32, ""), |a, b| if b.0 > a.0 { b } else { a });
-        let verdict = if worst < 5.0 { "ok" } else { "OUT OF REACH" };
-        writeln!(
-            out,
-            "{}\tlargest steady-state error {worst:.1} degrees ({})\t{verdict}",
-            pose.name,
-            if at.is_empty() { "-" } else { at }
-        )?;
+            .collect();
+        writeln!(out, "{}", check_line(&pose.name, errors))?;
     }
     for (name, why) in &library.unusable {
         writeln!(out, "{name}\tdoes not fit this model: {why}")?;
     }
     Ok(())
 }
+
+/// The line `poses --check` prints for pose `name` from each joint's steady-state error
+/// (degrees) and name: the largest and its joint, every other joint out of reach (5 degrees
+/// or more), and the verdict.
+fn check_line(name: &str, mut errors: Vec<(f32, &str)>) -> String {
+    // Largest first; equal errors keep the model's joint order.
+    errors.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let (worst, at) = match errors.first() {
+        Some(&(e, joint)) if e > 0.0 => (e, joint),
+        _ => (0.0, "-"),
+    };
+    let others: Vec<String> = errors
+        .iter()
+        .skip(1)
+        .take_while(|(e, _)| *e >= OUT_OF_REACH_DEG)
+        .map(|(e, n)| format!("{n} {e:.1}"))
+        .collect();
+    let others = if others.is_empty() {
+        String::new()
+    } else {
+        format!("; also {}", others.join(", "))
+    };
+    let verdict = if worst < OUT_OF_REACH_DEG {
+        "ok"
+    } else {
+        "OUT OF REACH"
+    };
+    format!("{name}\tlargest steady-state error {worst:.1} degrees ({at}{others})\t{verdict}")
+}
+
+/// The steady-state error at which a joint counts as out of the muscles' reach (degrees).
+const OUT_OF_REACH_DEG: f32 = 5.0;
 
 /// The joint angles (degrees) the controller holds `SETTLED` s after starting a move from
 /// rest to `goal_deg`, wrist free.
@@ -88,4 +114,22 @@ fn settle(model: &Model, meshes: &[hand_model::Mesh], goal_deg: &[f32]) -> Resul
         .iter()
         .map(|q| q.to_degrees())
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::check_line;
+
+    #[test]
+    fn a_check_line_names_the_worst_joint_and_every_other_one_out_of_reach() {
+        let line = check_line("fist", vec![(1.0, "a"), (9.3, "b"), (5.0, "c"), (4.9, "d")]);
+        assert_eq!(
+            line,
+            "fist\tlargest steady-state error 9.3 degrees (b; also c 5.0)\tOUT OF REACH"
+        );
+        let line = check_line("rest", vec![(0.0, "a"), (0.0, "b")]);
+        assert_eq!(line, "rest\tlargest steady-state error 0.0 degrees (-)\tok");
+        let line = check_line("open", vec![(2.5, "a"), (0.4, "b")]);
+        assert_eq!(line, "open\tlargest steady-state error 2.5 degrees (a)\tok");
+    }
 }
