@@ -89,7 +89,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
                 Some(loaded) => loaded.model,
                 None => model_source::load(&model)?,
             };
-            commands::report::run(&scene, &model, stdout)?
+            commands::report::run(&scene, &text, &model, stdout)?
         }
         Some(Command::Poses { check, model }) => {
             commands::poses::run(&model_source::load(&model)?, check, stdout)?

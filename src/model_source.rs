@@ -100,24 +100,22 @@ pub fn of_scene(args: &ModelArgs, scene: &Path, scene_text: &str) -> Result<Opti
         return Ok(None);
     };
     let name = Path::new(&key.name);
+    let path = scene.parent().unwrap_or(Path::new(".")).join(name);
     let source = match Source::named(name) {
-        Source::File(_) => {
-            let path = scene.parent().unwrap_or(Path::new(".")).join(name);
-            if !path.is_file() {
-                return Err(InputError::new(
-                    scene,
-                    key.at,
-                    "model",
-                    format!(
-                        "`{}` is neither a built-in model (`{THESIS}`, the thesis's 16-degree hand; `{HAND25}`, the 25-degree hand) nor a model file ({} is not a file; a path is relative to the scene's directory)",
-                        quote(&key.name),
-                        path.display()
-                    ),
-                )
-                .into());
-            }
-            return Source::File(&path).load().map(Some);
+        Source::File(_) if !path.is_file() => {
+            return Err(InputError::new(
+                scene,
+                key.at,
+                "model",
+                format!(
+                    "`{}` is neither a built-in model (`{THESIS}`, the thesis's 16-degree hand; `{HAND25}`, the 25-degree hand) nor a model file ({} is not a file; a path is relative to the scene's directory)",
+                    quote(&key.name),
+                    path.display()
+                ),
+            )
+            .into());
         }
+        Source::File(_) => Source::File(&path),
         builtin => builtin,
     };
     source.load().map(Some)

@@ -15,9 +15,10 @@ use hand_scene::Scene;
 /// Per frame: time (s), joint angles (radians), muscle lengths (mm).
 type Frames = Vec<(f32, Vec<f32>, Vec<f32>)>;
 
-/// Simulates `scene_path` and prints the tables to `out`.
-pub fn run(scene_path: &Path, model: &Model, out: &mut impl Write) -> Result<()> {
-    let scene = Scene::load(scene_path, model)?;
+/// Simulates the scene `scene_path` (whose text is `scene_text`) and prints the tables to
+/// `out`.
+pub fn run(scene_path: &Path, scene_text: &str, model: &Model, out: &mut impl Write) -> Result<()> {
+    let scene = Scene::parse(scene_path, scene_text, model)?;
     let mut plan = RunPlan::new(&scene, model)?;
     let mut frames: Frames = Vec::new();
     for frame in 0..plan.frames {

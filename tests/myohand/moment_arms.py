@@ -24,6 +24,7 @@ How the numbers are made:
 
 import csv
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -71,18 +72,16 @@ MUSCLES = {
     "lu1": "LU_RB2", "lu2": "LU_RB3", "lu3": "LU_RB4", "lu4": "LU_RB5",
 }
 
-# Our joints' ranges (degrees from rest, assets/hand/hand25.yaml). Each side of the range at
+# Our joints' ranges (degrees from rest), read from the model file. Each side of the range at
 # least 10 degrees wide is sampled at its middle and at 90 % of its end, beside rest.
-RANGES = {
-    "forearm.pronation": (-69.9, 90.1), "wrist.flexion": (-70, 80), "wrist.abduction": (-30, 20),
-    "thumb.cmc_flexion": (-20, 15), "thumb.cmc_abduction": (-10, 50),
-    "thumb.mcp": (-25, 50), "thumb.ip": (-20, 80),
-}
-for digit in ["index", "middle", "ring", "little"]:
-    RANGES[f"{digit}.mcp"] = (-45, 90)
-    RANGES[f"{digit}.pip"] = (-20, 100)
-    RANGES[f"{digit}.dip"] = (-25, 90)
-    RANGES[f"{digit}.mcp_abduction"] = (-20, 30 if digit == "little" else 20)
+MODEL = Path("assets/hand/hand25.yaml")
+
+
+def our_ranges():
+    """Each joint's range as the model file gives it: `{name: J, ..., range: [low, high]...}`."""
+    found = re.findall(r"\{name: ([a-z.0-9_]+), .*?range: \[([-0-9.]+), ([-0-9.]+)\]", MODEL.read_text())
+    return {name: (float(low), float(high)) for name, low, high in found}
+
 
 STEP = 1e-4
 
@@ -108,10 +107,11 @@ def main():
         mujoco.mj_tendon(model, data)
         return data.ten_length.copy()
 
+    ranges = our_ranges()
     rows = []
     for ours, (theirs, sign, reference, action) in JOINTS.items():
         joint = model.joint(theirs + "_r").id
-        for angle in sweep_angles(*RANGES[ours]):
+        for angle in sweep_angles(*ranges[ours]):
             q = sign * math.radians(angle)
             plus, minus = lengths(joint, q + STEP), lengths(joint, q - STEP)
             arms = {}

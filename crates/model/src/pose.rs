@@ -107,8 +107,13 @@ pub fn point_position(p: &ControlPoint, transforms: &[RigidTransform]) -> Vec3 {
     let parent = &transforms[share.parent.index()];
     // The body's motion relative to its parent, a turn about the hinge through the pivot.
     let relative = parent.inverse().then_after(own).rotation;
-    let turned = Quat::IDENTITY.slerp(relative, share.fraction);
-    parent.apply(share.pivot + turned * (p.rest - share.pivot))
+    parent.apply(partial_turn(relative, share.fraction, share.pivot, p.rest))
+}
+
+/// Point `p` turned through `fraction` of the rotation `relative` about `pivot`: where a
+/// shared control point lies in its parent's frame when its body has turned by `relative`.
+pub fn partial_turn(relative: Quat, fraction: f32, pivot: Vec3, p: Vec3) -> Vec3 {
+    pivot + Quat::IDENTITY.slerp(relative, fraction) * (p - pivot)
 }
 
 /// A muscle's length at the given joint angles.

@@ -2,7 +2,7 @@
 
 use glam::{Quat, Vec3};
 use hand_model::mass::{BodyMass, body_masses};
-use hand_model::pose::RigidTransform;
+use hand_model::pose::{RigidTransform, partial_turn};
 use hand_model::{BodyId, JointId, Mesh, Model, Muscle, MuscleId, SplinePath};
 use rapier3d::prelude::*;
 
@@ -312,7 +312,12 @@ impl HandSim {
     /// finger's spread in a fist).
     fn update_springs(&mut self) {
         for i in 0..self.hinges.len() {
-            let next_flexion = self.hinges.get(i + 1).map_or(0.0, |h| h.angle.max(0.0));
+            // The next hinge's flexion, where this one tightens with it (the loader allows
+            // that only on the first of a body's two hinges).
+            let tightening = self.hinges[i].tightens_in_flexion.and_then(|factor| {
+                let next = self.hinges.get(i + 1)?;
+                Some((factor, next.angle.max(0.0)))
+            });
             let hinge = &mut self.hinges[i];
             let (angle, readout) = (hinge.angle, &mut hinge.readout);
             if readout.locked {
@@ -323,8 +328,8 @@ impl HandSim {
             } else {
                 readout.flexion_stiffness
             };
-            let k = match hinge.tightens_in_flexion {
-                Some(factor) => side * (1.0 + (factor - 1.0) * next_flexion.sin().powi(2)),
+            let k = match tightening {
+                Some((factor, flexion)) => side * (1.0 + (factor - 1.0) * flexion.sin().powi(2)),
                 None => side,
             };
             if k != readout.stiffness {
@@ -418,8 +423,8 @@ impl HandSim {
                             rb_of(b).map_or(Quat::IDENTITY, |rb| rb.position().rotation)
                         };
                         let relative = rotation(&s.parent).inverse() * rotation(body);
-                        let turned = Quat::IDENTITY.slerp(relative, s.fraction);
-                        carried(&s.parent, s.pivot + turned * (s.local - s.pivot))
+                        let turned = partial_turn(relative, s.fraction, s.pivot, s.local);
+                        carried(&s.parent, turned)
                     }
                 });
             }

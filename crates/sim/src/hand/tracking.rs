@@ -177,28 +177,17 @@ impl HandSim {
         let moves = &self.hinges[h.index()].moves;
         let drive = &self.muscles[m.index()];
         let moved = |b: Option<hand_model::BodyId>| b.is_some_and(|b| moves[b.index()]);
+        // The share of a point's motion that the hinge gives it through each carrier it moves.
+        let part = |b: Option<hand_model::BodyId>, share: f32| if moved(b) { share } else { 0.0 };
         let mut sum = 0.0;
         for (k, (p, g)) in path.points.iter().zip(&path.grad).enumerate() {
             let share = match &drive.shares[k] {
-                None if moved(drive.bodies[k]) => 1.0,
-                None => continue,
-                // The hinge turns the point through the share its moved carriers give it.
-                Some(s) => {
-                    let own = if moved(drive.bodies[k]) {
-                        s.fraction
-                    } else {
-                        0.0
-                    };
-                    let parent = if moved(s.parent) {
-                        1.0 - s.fraction
-                    } else {
-                        0.0
-                    };
-                    own + parent
-                }
+                None => part(drive.bodies[k], 1.0),
+                Some(s) => part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction),
             };
-            let lever = g.dot(axis.cross(*p - pivot));
-            sum += if share == 1.0 { lever } else { share * lever };
+            if share != 0.0 {
+                sum += share * g.dot(axis.cross(*p - pivot));
+            }
         }
         -sum
     }
