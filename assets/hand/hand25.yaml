@@ -141,8 +141,8 @@ bodies:
   - name: ring.metacarpal
     parent: palm
     joints:
-      # axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm
-      - {name: ring.cmc, position: [799.968, -1567.695, 113.688], axis: [-0.038956, 0.996718, 0.070966], range: [0, 10], stiffness: 2000}
+      # axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm; free unless a pose names it (the palm cups with the grip)
+      - {name: ring.cmc, position: [799.968, -1567.695, 113.688], axis: [-0.038956, 0.996718, 0.070966], range: [0, 10], stiffness: 2000, free_unless_posed: true}
   - name: ring.proximal
     parent: ring.metacarpal
     link_mass: 0.001
@@ -165,8 +165,8 @@ bodies:
   - name: little.metacarpal
     parent: palm
     joints:
-      # axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm
-      - {name: little.cmc, position: [794.376, -1562.286, 111.267], axis: [-0.217807, 0.971979, -0.088415], range: [0, 25], stiffness: 2000}
+      # axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm; free unless a pose names it (the palm cups with the grip)
+      - {name: little.cmc, position: [794.376, -1562.286, 111.267], axis: [-0.217807, 0.971979, -0.088415], range: [0, 25], stiffness: 2000, free_unless_posed: true}
   - name: little.proximal
     parent: little.metacarpal
     link_mass: 0.001

@@ -5,7 +5,7 @@ use std::io::Write;
 
 use anyhow::Result;
 use hand_model::Model;
-use hand_model::poses::PoseLibrary;
+use hand_model::poses::{NamedPose, PoseLibrary};
 use hand_sim::{ControlParams, HandSim, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline};
 
 /// When the move to the pose ends (s from rest) and when the error is read (s).
@@ -38,12 +38,12 @@ pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
             writeln!(out, "{}\t{joints}", pose.name)?;
             continue;
         }
-        let reached = settle(model, &meshes, &pose.angles_deg)?;
+        let reached = settle(model, &meshes, pose)?;
         let errors: Vec<(f32, &str)> = reached
             .iter()
             .zip(&pose.angles_deg)
             .zip(&names)
-            .map(|((q, goal), n)| ((q - goal).abs(), *n))
+            .filter_map(|((q, goal), n)| Some(((q.as_ref()? - goal).abs(), *n)))
             .collect();
         writeln!(out, "{}", check_line(&pose.name, errors))?;
     }
@@ -86,8 +86,13 @@ fn check_line(name: &str, mut errors: Vec<(f32, &str)>) -> String {
 const OUT_OF_REACH_DEG: f32 = 5.0;
 
 /// The joint angles (degrees) the controller holds `SETTLED` s after starting a move from
-/// rest to `goal_deg`, wrist free.
-fn settle(model: &Model, meshes: &[hand_model::Mesh], goal_deg: &[f32]) -> Result<Vec<f32>> {
+/// rest to `pose`, wrist free; `None` for a joint the pose leaves free (a
+/// `free_unless_posed` joint it does not name).
+fn settle(
+    model: &Model,
+    meshes: &[hand_model::Mesh],
+    pose: &NamedPose,
+) -> Result<Vec<Option<f32>>> {
     let mut sim = HandSim::new(
         model,
         meshes,
@@ -95,15 +100,18 @@ fn settle(model: &Model, meshes: &[hand_model::Mesh], goal_deg: &[f32]) -> Resul
         &SimOptions::default(),
         Timeline::new(model.muscles.len()),
     )?;
-    let joints = goal_deg
+    let joints: Vec<Option<TargetTrack>> = pose
+        .angles_deg
         .iter()
-        .map(|q| {
-            Some(TargetTrack::minimum_jerk(vec![
-                (0.0, 0.0),
-                (MOVE_END, q.to_radians()),
-            ]))
+        .zip(&pose.named)
+        .zip(model.joints())
+        .map(|((q, &named), (_, joint))| {
+            joint
+                .is_tracked(named)
+                .then(|| TargetTrack::minimum_jerk(vec![(0.0, 0.0), (MOVE_END, q.to_radians())]))
         })
         .collect();
+    let tracked: Vec<bool> = joints.iter().map(Option::is_some).collect();
     sim.track(PoseTargets { joints }, ControlParams::default())?;
     while sim.time() < SETTLED - 1e-9 {
         sim.step_frame()?;
@@ -112,7 +120,8 @@ fn settle(model: &Model, meshes: &[hand_model::Mesh], goal_deg: &[f32]) -> Resul
         .snapshot()
         .joint_angles
         .iter()
-        .map(|q| q.to_degrees())
+        .zip(tracked)
+        .map(|(q, tracked)| tracked.then(|| q.to_degrees()))
         .collect())
 }
 

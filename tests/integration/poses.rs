@@ -23,9 +23,15 @@ fn telemetry(dir: &Scratch, scene: &Path) -> (Vec<String>, Vec<Vec<f64>>, String
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    // An empty cell (a target the scene leaves free) reads as NaN.
+    let cell = |v: &str| {
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v.parse().unwrap()
+        }
+    };
+    let rows = lines.map(|l| l.split(',').map(cell).collect()).collect();
     (header, rows, stderr(&out))
 }
 
@@ -62,6 +68,38 @@ fn keyed_poses_are_tracked_and_their_targets_written() {
         (value(at(3.0), "q.middle.mcp") - 55.0).abs() < 5.0,
         "the fist is held"
     );
+}
+
+#[test]
+fn the_palm_cups_with_a_fist_unless_a_pose_holds_it() {
+    let dir = Scratch::new("poses-cupping");
+    let keyed = |extra: &str| {
+        format!(
+            "duration: 1.5\nmodel: hand25\nposes:\n  - {{ t: 0.0, pose: rest }}\n  - {{ t: 0.8, pose: fist{extra} }}\n"
+        )
+    };
+    let free = dir.file("free.yaml", &keyed(""));
+    let (header, rows, _) = telemetry(&dir, &free);
+    let last = rows.last().unwrap();
+    // No target for the cupping joints: an empty cell, read back as NaN here.
+    assert!(last[column(&header, "target.little.cmc")].is_nan());
+    let cupped = last[column(&header, "q.little.cmc")];
+    assert!(cupped > 2.0, "the fist cups the palm: little.cmc {cupped}");
+    let text = std::fs::read_to_string(dir.path("t.csv")).unwrap();
+    assert!(
+        text.lines().last().unwrap().contains(",,"),
+        "empty target cells"
+    );
+    // Named, it is held: here flat.
+    let held = dir.file(
+        "held.yaml",
+        &keyed(", joints: { little.cmc: 0, ring.cmc: 0 }"),
+    );
+    let (header, rows, _) = telemetry(&dir, &held);
+    let last = rows.last().unwrap();
+    assert_eq!(last[column(&header, "target.little.cmc")], 0.0);
+    let flat = last[column(&header, "q.little.cmc")];
+    assert!(flat < cupped / 2.0, "held flat: {flat} against {cupped}");
 }
 
 #[test]

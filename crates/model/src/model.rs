@@ -70,6 +70,16 @@ pub struct Joint {
     /// For the first of a body's two hinges: how many times stiffer it is when the second is
     /// flexed 90 degrees, growing as the square of the sine of that flexion (none: constant).
     pub tightens_in_flexion: Option<f32>,
+    /// Whether pose tracking leaves the hinge free unless a pose or track names it.
+    pub free_unless_posed: bool,
+}
+
+impl Joint {
+    /// Whether pose tracking holds the hinge, given whether a scene's poses (or a captured
+    /// track's columns) name it: always, unless it is `free_unless_posed`.
+    pub fn is_tracked(&self, named: bool) -> bool {
+        named || !self.free_unless_posed
+    }
 }
 
 /// A rigid body: a set of bones moving together.
@@ -603,6 +613,7 @@ impl Builder<'_> {
                 "stiffness in N mm/rad",
             )?,
             tightens_in_flexion: None,
+            free_unless_posed: j.free_unless_posed,
         })
     }
 

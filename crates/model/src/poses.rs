@@ -1,7 +1,9 @@
 //! Named poses: target joint angles by name (`fist`, `point` ...), for pose-keyed scenes.
 //!
 //! A pose file maps each pose name to a map of joint name to degrees (the telemetry's signs:
-//! positive flexes or deviates radially). Joints a pose leaves out are at rest (0).
+//! positive flexes or deviates radially). Joints a pose leaves out are at rest (0), except a
+//! model's `free_unless_posed` joints, which a scene's pose tracking leaves free unless one
+//! of its poses names them.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -31,6 +33,9 @@ pub struct NamedPose {
     pub name: String,
     /// Target angle of each joint (degrees).
     pub angles_deg: Vec<f32>,
+    /// Whether the pose names each joint (one it leaves out is at rest, or free where the
+    /// model's joint is `free_unless_posed`).
+    pub named: Vec<bool>,
 }
 
 /// A set of named poses, checked against a model.
@@ -105,6 +110,7 @@ pub fn pose_from_map(
     model: &Model,
 ) -> Result<NamedPose, InputError> {
     let mut angles_deg = vec![0.0; model.dof()];
+    let mut named = vec![false; model.dof()];
     let mut entries: Vec<_> = joints.iter().collect();
     entries.sort_by_key(|(joint, _)| (joint.referenced.line(), joint.referenced.column()));
     for (joint, angle) in entries {
@@ -119,10 +125,12 @@ pub fn pose_from_map(
             model,
         )?;
         angles_deg[i.index()] = angle_deg;
+        named[i.index()] = true;
     }
     Ok(NamedPose {
         name: name.to_string(),
         angles_deg,
+        named,
     })
 }
 

@@ -88,6 +88,11 @@ pub struct JointEntry {
     /// (the MCP's collateral ligaments, taut in flexion); only on the first of two hinges.
     #[serde(default)]
     pub tightens_in_flexion: Option<Spanned<f32>>,
+    /// Whether the pose controller leaves the hinge to its spring and the muscles that cross
+    /// it unless a scene's poses name it (an accessory motion, such as the palm's cupping,
+    /// that follows the grip).
+    #[serde(default)]
+    pub free_unless_posed: bool,
 }
 
 /// One muscle.

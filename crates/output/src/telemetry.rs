@@ -97,8 +97,13 @@ fn write_row(
         let p = snapshot.body(b).apply(tip);
         let _ = write!(out, ",{:.3},{:.3},{:.3}", p.x, p.y, p.z);
     }
+    // A joint the scene leaves free has no target: an empty cell.
     for q in targets.into_iter().flatten() {
-        let _ = write!(out, ",{:.4}", q.to_degrees());
+        if q.is_nan() {
+            out.push(b',');
+        } else {
+            let _ = write!(out, ",{:.4}", q.to_degrees());
+        }
     }
     let _ = writeln!(out);
 }

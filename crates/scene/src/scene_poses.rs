@@ -156,7 +156,8 @@ fn named_pose<'a>(
 }
 
 /// Minimum-jerk tracks through the keyframes: each key's targets are its `pose` (else the
-/// previous key's targets; before the first, rest) with its `joints` on top.
+/// previous key's targets; before the first, rest) with its `joints` on top. A
+/// `free_unless_posed` joint that no key's pose or `joints` names has no track.
 fn keyframed(
     file: &Path,
     keys: &Spanned<Vec<PoseKey>>,
@@ -174,6 +175,7 @@ fn keyframed(
     }
     let mut current = vec![0.0f32; model.dof()];
     let mut tracks: Vec<Vec<(f64, f32)>> = vec![Vec::new(); model.dof()];
+    let mut named = vec![false; model.dof()];
     let mut previous: Option<f64> = None;
     for (i, key) in keys.value.iter().enumerate() {
         let field = format!("poses[{i}]");
@@ -199,7 +201,11 @@ fn keyframed(
         }
         previous = Some(t);
         if let Some(name) = &key.pose {
-            current.clone_from(&named_pose(file, &field, name, library)?.angles_deg);
+            let pose = named_pose(file, &field, name, library)?;
+            current.clone_from(&pose.angles_deg);
+            for (n, &by_pose) in named.iter_mut().zip(&pose.named) {
+                *n |= by_pose;
+            }
         }
         let mut joints: Vec<_> = key.joints.iter().flatten().collect();
         joints.sort_by_key(|(j, _)| (j.referenced.line(), j.referenced.column()));
@@ -214,6 +220,7 @@ fn keyframed(
                 model,
             )?;
             current[at.index()] = angle.value;
+            named[at.index()] = true;
         }
         for (track, q) in tracks.iter_mut().zip(&current) {
             track.push((t, q.to_radians()));
@@ -222,7 +229,13 @@ fn keyframed(
     Ok(PoseTargets {
         joints: tracks
             .into_iter()
-            .map(|keys| Some(TargetTrack::minimum_jerk(keys)))
+            .zip(model.joints())
+            .zip(named)
+            .map(|((keys, (_, joint)), named)| {
+                joint
+                    .is_tracked(named)
+                    .then(|| TargetTrack::minimum_jerk(keys))
+            })
             .collect(),
     })
 }
@@ -339,7 +352,8 @@ impl Header {
 
 /// Monotone-cubic tracks through a CSV of `t` and `q.<joint>` columns (degrees): the
 /// telemetry format, so one run's telemetry, a data glove or a motion-capture export can
-/// drive a scene. Joints without a column stay at rest.
+/// drive a scene. Joints without a column stay at rest (a `free_unless_posed` one is left
+/// free).
 fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
     captured_track(path, &read_text(path, "captured track")?, model)
 }
@@ -366,7 +380,7 @@ pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTarg
     for (row, line) in lines {
         reader.row(row + 1, line)?;
     }
-    reader.finish()
+    reader.finish(model)
 }
 
 /// The cells of a CSV line, each with the 1-based character column it starts at.
@@ -479,8 +493,9 @@ impl<'a> TrackReader<'a> {
         Ok(())
     }
 
-    /// The targets: a monotone cubic through each joint's keys (rest where it has none).
-    fn finish(self) -> Result<PoseTargets, InputError> {
+    /// The targets: a monotone cubic through each joint's keys (rest where it has none, or
+    /// no track for a `free_unless_posed` joint).
+    fn finish(self, model: &Model) -> Result<PoseTargets, InputError> {
         if self.last_time.is_none() {
             return Err(cell_error(
                 self.path,
@@ -494,13 +509,13 @@ impl<'a> TrackReader<'a> {
             joints: self
                 .tracks
                 .into_iter()
-                .map(|keys| {
-                    let keys = if keys.is_empty() {
-                        vec![(0.0, 0.0)]
-                    } else {
-                        keys
-                    };
-                    Some(TargetTrack::monotone_cubic(keys))
+                .zip(model.joints())
+                .map(|(keys, (_, joint))| {
+                    let named = !keys.is_empty();
+                    let keys = if named { keys } else { vec![(0.0, 0.0)] };
+                    joint
+                        .is_tracked(named)
+                        .then(|| TargetTrack::monotone_cubic(keys))
                 })
                 .collect(),
         })

@@ -54,6 +54,14 @@ fn hand25_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
         let change = (n.rest_length / m.rest_length - 1.0).abs();
         assert!(change < 1e-4, "{}: {change}", m.id);
     }
+    // Only the palm's cupping is left free unless a pose names it.
+    let free: Vec<&str> = model
+        .joints()
+        .filter(|(_, j)| j.free_unless_posed)
+        .map(|(_, j)| j.name.as_str())
+        .collect();
+    assert_eq!(free, ["ring.cmc", "little.cmc"]);
+    assert!(thesis.joints().all(|(_, j)| !j.free_unless_posed));
     let root = model.body_ids().find(|&b| model.bodies[b].parent.is_none());
     assert_eq!(root, model.body("ulna"));
     let radius = model.body("radius").unwrap();

@@ -76,6 +76,8 @@ pub struct NewJoint {
     pub stiffness: Option<f32>,
     /// How many times stiffer it is with the next hinge flexed 90 degrees, if it tightens.
     pub tightens_in_flexion: Option<f32>,
+    /// Whether pose tracking leaves it free unless a pose names it.
+    pub free_unless_posed: bool,
     /// How it was obtained, for the model file.
     pub note: String,
 }
@@ -148,6 +150,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
                 range: j.range_deg,
                 stiffness: j.stiffness,
                 tightens_in_flexion: None,
+                free_unless_posed: false,
                 note: "the thesis model's hinge, unchanged".into(),
             })
             .collect();
@@ -236,6 +239,7 @@ fn pronation(s: &Sources) -> Result<NewJoint> {
         range: [-PRONATION_DEG - rest, PRONATION_DEG - rest],
         stiffness: Some(PRONATION_STIFFNESS),
         tightens_in_flexion: None,
+        free_unless_posed: false,
         note: format!(
             "axis: radial head centre {} to ulnar head centre {} (centroids of the bones' last 6 %); the rest pose is {rest:.1} degrees pronated from neutral (the back of the hand against the elbow axis), so AAOS's 80 pronation and 80 supination are [{:.1}, {:.1}] from rest",
             fmt(radial_head),
@@ -289,6 +293,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             range: CMC_FLEXION_DEG,
             stiffness: Some(CMC_STIFFNESS),
             tightens_in_flexion: None,
+            free_unless_posed: false,
             note: note("flexion"),
         },
         NewJoint {
@@ -298,6 +303,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             range: CMC_ABDUCTION_DEG,
             stiffness: Some(CMC_STIFFNESS),
             tightens_in_flexion: None,
+            free_unless_posed: false,
             note: note("abduction"),
         },
     ])
@@ -331,6 +337,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
         range: MCP_ABDUCTION_DEG[finger - 1],
         stiffness: Some(MCP_ABDUCTION_STIFFNESS),
         tightens_in_flexion: Some(MCP_ABDUCTION_TIGHTENING),
+        free_unless_posed: false,
         note: "axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral".into(),
     })
 }
@@ -357,7 +364,8 @@ fn cupping(s: &Sources, digit: &str) -> Result<NewJoint> {
         range: CMC_CUPPING_DEG[usize::from(digit == "little")],
         stiffness: Some(CUPPING_STIFFNESS),
         tightens_in_flexion: None,
-        note: "axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm".into(),
+        free_unless_posed: true,
+        note: "axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm; free unless a pose names it (the palm cups with the grip)".into(),
     })
 }
 

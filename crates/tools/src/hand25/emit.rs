@@ -84,7 +84,12 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
                 .stiffness
                 .map_or(String::new(), |k| format!(", stiffness: {k}"))
                 + &j.tightens_in_flexion
-                    .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"));
+                    .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"))
+                + if j.free_unless_posed {
+                    ", free_unless_posed: true"
+                } else {
+                    ""
+                };
             let _ = writeln!(
                 o,
                 "      - {{name: {}, position: {}, axis: [{:.6}, {:.6}, {:.6}], range: [{}, {}]{stiffness}}}",
