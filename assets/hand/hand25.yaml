@@ -26,7 +26,9 @@
 #   direction, 1.5 mm outside it). Peak forces: MyoHand's actuators, or PCSA x 140 N/cm^2
 #   (the thesis muscles' `pcsa` is their peak force over the same specific tension). The
 #   simulator's Hill model takes a peak force and the rest length; it has no fibre length,
-#   tendon slack length or pennation to set.
+#   tendon slack length or pennation to set. The new muscles' passive curve is the thesis's
+#   stretched from 10 % to 26 % strain of the path (`hill.k_c`), since fibres take about half
+#   of a short muscle's path.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 
@@ -952,6 +954,7 @@ muscles:
   - id: apl
     peak_force: 116.7 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator APL
     pcsa: 0.834 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul013, at: [797.96, -1601.21, 87.88]}
       - {bone: lsul013, at: [787.70, -1597.46, 89.91]}
@@ -965,6 +968,7 @@ muscles:
   - id: di1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul019, at: [878.61, -1610.40, 108.43]}
       - {bone: lsul014, at: [857.17, -1607.24, 102.70]}
@@ -974,6 +978,7 @@ muscles:
   - id: di2
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI3
     pcsa: 0.437 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul020, at: [885.49, -1585.25, 110.69]}
       - {bone: lsul020, at: [864.05, -1586.29, 109.67]}
@@ -983,6 +988,7 @@ muscles:
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.36, -1567.74, 100.75]}
       - {bone: lsul020, at: [927.01, -1567.28, 104.40]}
@@ -993,6 +999,7 @@ muscles:
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul023, at: [950.64, -1597.99, 98.53]}
       - {bone: lsul023, at: [933.58, -1597.11, 106.67]}
@@ -1004,6 +1011,7 @@ muscles:
   - id: pi2
     peak_force: 97.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI4
     pcsa: 0.693 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul021, at: [896.43, -1556.31, 101.18]}
       - {bone: lsul021, at: [875.51, -1560.90, 106.48]}
@@ -1013,6 +1021,7 @@ muscles:
   - id: pi3
     peak_force: 59.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI5
     pcsa: 0.428 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul022, at: [864.69, -1539.47, 103.08]}
       - {bone: lsul022, at: [852.71, -1541.95, 100.63]}
@@ -1022,6 +1031,7 @@ muscles:
   - id: lu1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul023, at: [949.25, -1604.24, 96.64]}
       - {bone: lsul023, at: [935.86, -1607.95, 100.08]}
@@ -1033,6 +1043,7 @@ muscles:
   - id: lu2
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB3
     pcsa: 0.700 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.25, -1579.16, 93.17]}
       - {bone: lsul020, at: [930.39, -1579.24, 101.76]}
@@ -1043,6 +1054,7 @@ muscles:
   - id: lu3
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB4
     pcsa: 0.549 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul025, at: [926.32, -1554.29, 92.76]}
       - {bone: lsul021, at: [920.23, -1555.09, 97.57]}
@@ -1053,6 +1065,7 @@ muscles:
   - id: lu4
     peak_force: 47.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB5
     pcsa: 0.342 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul026, at: [907.01, -1526.97, 83.38]}
       - {bone: lsul022, at: [896.00, -1528.57, 97.41]}
@@ -1063,6 +1076,7 @@ muscles:
   - id: pt
     peak_force: 557.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator PT
     pcsa: 3.980 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul003, at: [618.88, -1588.49, 132.30]}
       - {bone: lsul003, at: [599.18, -1584.77, 123.44]}
@@ -1073,6 +1087,7 @@ muscles:
   - id: pq
     peak_force: 284.7 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator PQ
     pcsa: 2.034 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul004, at: [720.71, -1554.62, 115.58]}
       - {bone: lsul004, at: [721.64, -1567.25, 114.45]}
@@ -1082,6 +1097,7 @@ muscles:
   - id: op
     peak_force: 142.8 # PCSA x 140 N/cm^2
     pcsa: 1.020 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul013, at: [813.56, -1610.19, 70.86]}
       - {bone: lsul013, at: [799.55, -1599.29, 84.47]}
@@ -1091,6 +1107,7 @@ muscles:
   - id: sup
     peak_force: 339.1 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator SUP
     pcsa: 2.422 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul003, at: [556.48, -1566.16, 122.49]}
       - {bone: lsul003, at: [544.19, -1570.82, 125.05]}
@@ -1102,6 +1119,7 @@ muscles:
   - id: apb
     peak_force: 95.2 # PCSA x 140 N/cm^2
     pcsa: 0.680 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul018, at: [826.48, -1612.67, 63.27]}
       - {bone: lsul013, at: [819.63, -1608.90, 67.74]}
@@ -1111,6 +1129,7 @@ muscles:
   - id: fpb
     peak_force: 103.6 # PCSA x 140 N/cm^2
     pcsa: 0.740 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul018, at: [829.26, -1607.72, 64.13]}
       - {bone: lsul013, at: [822.61, -1605.64, 70.65]}
@@ -1120,6 +1139,7 @@ muscles:
   - id: adp
     peak_force: 271.6 # PCSA x 140 N/cm^2
     pcsa: 1.940 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul018, at: [835.40, -1609.84, 76.42]}
       - {bone: lsul013, at: [827.52, -1608.45, 80.16]}
@@ -1129,6 +1149,7 @@ muscles:
   - id: di4
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB4
     pcsa: 0.549 # peak force / 140 N/cm^2
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul021, at: [874.37, -1543.22, 109.06]}
       - {bone: lsul016, at: [854.02, -1546.12, 115.95]}
@@ -1138,6 +1159,7 @@ muscles:
   - id: adm
     peak_force: 124.6 # PCSA x 140 N/cm^2
     pcsa: 0.890 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul022, at: [853.42, -1523.95, 100.91]}
       - {bone: lsul017, at: [836.65, -1529.81, 104.50]}
@@ -1147,6 +1169,7 @@ muscles:
   - id: fdm
     peak_force: 46.2 # PCSA x 140 N/cm^2
     pcsa: 0.330 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul022, at: [853.40, -1527.81, 94.99]}
       - {bone: lsul017, at: [839.74, -1533.48, 98.20]}
@@ -1156,6 +1179,7 @@ muscles:
   - id: odm
     peak_force: 107.8 # PCSA x 140 N/cm^2
     pcsa: 0.770 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)
+    hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul017, at: [836.74, -1533.36, 100.55]}
       - {bone: lsul017, at: [812.17, -1547.11, 106.49]}

@@ -36,7 +36,9 @@ const HEADER: &str =
 #   direction, 1.5 mm outside it). Peak forces: MyoHand's actuators, or PCSA x 140 N/cm^2
 #   (the thesis muscles' `pcsa` is their peak force over the same specific tension). The
 #   simulator's Hill model takes a peak force and the rest length; it has no fibre length,
-#   tendon slack length or pennation to set.
+#   tendon slack length or pennation to set. The new muscles' passive curve is the thesis's
+#   stretched from 10 % to 26 % strain of the path (`hill.k_c`), since fibres take about half
+#   of a short muscle's path.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 ";
@@ -116,6 +118,13 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
         }
         if let Some((area, source)) = &m.pcsa {
             let _ = writeln!(o, "    pcsa: {area:.3} # {source}");
+        }
+        if let Some(k_c) = m.passive_k_c {
+            let _ = writeln!(
+                o,
+                "    hill: {{k_c: {k_c:.3}}} # passive tension reaches the peak force at {:.0} % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)",
+                200.0 / k_c
+            );
         }
         let _ = writeln!(o, "    points:");
         for (k, (bone, at)) in m.points.iter().enumerate() {

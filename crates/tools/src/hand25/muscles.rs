@@ -13,6 +13,23 @@ use super::landmarks::{BoneName, Landmark, SURFACE_OFFSET_MM};
 /// Specific tension (N/cm^2) relating peak force and PCSA, as for the thesis's muscles.
 pub const SPECIFIC_TENSION: f32 = 140.0;
 
+/// How much of a new muscle's path its fibres take: the median, over MyoHand's 13 hand
+/// intrinsic muscles (its radial and ulnar interossei, lumbricals and bands, and opponens),
+/// of the optimal fibre length its muscle model implies (MuJoCo: the `lengthrange` over the
+/// operating range 0.75-1.05) over the tendon's length at MyoHand's zero pose, each capped at
+/// 1 (`tests/myohand/fibre_fractions.py` prints them: from 0.12, the fourth lumbrical, to 1).
+pub const NEW_MUSCLE_FIBRE_FRACTION: f32 = 0.52;
+
+/// The passive curve's shape for the new muscles. The thesis's curve,
+/// `k_s (exp(k_c e) - 1)` over the path's strain `e` with `k_c = 20`, reaches the peak force
+/// at 10 % strain, fitting its long forearm muscles, whose fibres are a fraction of a path
+/// mostly tendon. Normalised passive curves reach peak force at roughly 1.5 optimal fibre
+/// lengths (Zajac 1989), a path strain of 0.5 x [`NEW_MUSCLE_FIBRE_FRACTION`] = 26 % for the
+/// new, short muscles; at the thesis's 10 % their passive tension alone (flexor pollicis
+/// brevis: 16 N at 3.5 % strain, the thumb's MCP 20 degrees extended) held the thumb out of
+/// `open`. The same curve stretched to 26 %: `k_c = 20 x 0.1 / 0.26`.
+pub const NEW_MUSCLE_PASSIVE_K_C: f32 = 2.0 / (0.5 * NEW_MUSCLE_FIBRE_FRACTION);
+
 /// Where the new muscles' paths and forces come from.
 pub const MYOHAND_SOURCE: &str = "MyoHand (myo-sim 0.2.3, Apache-2.0)";
 /// The anatomy text the landmark muscles follow.
@@ -38,6 +55,9 @@ pub struct NewMuscle {
     pub peak_force: Option<(f32, String)>,
     /// PCSA (cm^2) and its source.
     pub pcsa: Option<(f32, String)>,
+    /// The passive curve's shape `k_c` where it is not the thesis's (see
+    /// [`NEW_MUSCLE_PASSIVE_K_C`]).
+    pub passive_k_c: Option<f32>,
     /// Where the path came from, and for a thesis muscle how its forearm points were split.
     pub note: String,
 }
@@ -404,6 +424,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
             shares: Vec::new(),
             peak_force: Some(peak_force(s, *strength)?),
             pcsa: Some(pcsa(s, *strength)?),
+            passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),
             note: format!(
                 "path on landmarks of the registered bones ({ANATOMY_SOURCE}): {}",
                 names.join("; ")
@@ -502,6 +523,7 @@ fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
                 shares,
                 peak_force: None,
                 pcsa,
+                passive_k_c: None,
                 note: format!(
                     "the thesis's path; forearm points: {on_ulna} on the ulna (proximal of the radial head), {turning} turning with the radius by their share of the way to its distal end, {on_radius} on the radius"
                 ),
@@ -542,6 +564,7 @@ fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<New
         shares: Vec::new(),
         pcsa: Some(myohand_pcsa(force.0)),
         peak_force: Some(force),
+        passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),
         note: format!(
             "{MYOHAND_SOURCE} tendon {actuator}_tendon: {sites} sites carried by the per-bone registration{}",
             if sites < MIN_CONTROL_POINTS {
