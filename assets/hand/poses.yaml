@@ -57,7 +57,9 @@ hook:
   middle.pip: 27
   middle.dip: 48
   ring.mcp: 25
-  ring.pip: 45
+  # 40, not 45: the 25-degree hand's thesis ring flexors pull the finger towards the middle
+  # one, and at 45 the fourth dorsal interosseous holds its spread only 5.3 degrees off.
+  ring.pip: 40
   ring.dip: 45
   little.mcp: 21
   little.pip: 31

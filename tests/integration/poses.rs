@@ -303,36 +303,20 @@ fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
             "{name} missing: {list}"
         );
     }
-    let out = hand_render(&[Path::new("poses"), Path::new("--check")]);
-    assert!(out.status.success());
-    let check = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert_eq!(check.lines().count(), 11, "{check}");
-    assert!(check.lines().all(|l| l.ends_with("\tok")), "{check}");
-}
-
-/// The library poses the muscles of the 25-degree hand reach from rest today (the README's
-/// Status says what holds the others back).
-const HAND25_REACHES: [&str; 8] = [
-    "rest", "point", "open", "count1", "count2", "count3", "count4", "count5",
-];
-
-#[test]
-fn the_25_degree_hand_reaches_the_poses_it_can() {
-    let out = hand_render(&[
-        Path::new("poses"),
-        Path::new("--check"),
-        Path::new("--model"),
-        Path::new("hand25"),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let check = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert_eq!(check.lines().count(), 11, "{check}");
-    for pose in HAND25_REACHES {
-        let line = check
-            .lines()
-            .find(|l| l.starts_with(&format!("{pose}\t")))
-            .unwrap_or_else(|| panic!("{pose} missing: {check}"));
-        assert!(line.ends_with("\tok"), "{line}");
+    for model in ["thesis", "hand25"] {
+        let out = hand_render(&[
+            Path::new("poses"),
+            Path::new("--check"),
+            Path::new("--model"),
+            Path::new(model),
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let check = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert_eq!(check.lines().count(), 11, "{model}: {check}");
+        assert!(
+            check.lines().all(|l| l.ends_with("\tok")),
+            "{model}: {check}"
+        );
     }
 }
 

@@ -34,7 +34,7 @@ pub fn default_model_yaml() -> &'static str {
 }
 
 /// The 25-degree hand: the thesis hand with forearm rotation, thumb CMC, finger spread and
-/// palm cupping, and 47 muscles.
+/// palm cupping, and 48 muscles.
 pub fn hand25_model() -> Result<Model, InputError> {
     Model::from_yaml(Path::new(HAND25_MODEL_LABEL), HAND25_MODEL_YAML)
 }

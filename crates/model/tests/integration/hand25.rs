@@ -19,12 +19,12 @@ const NEW_JOINTS: [&str; 9] = [
 ];
 
 #[test]
-fn hand25_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
+fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
     let (model, thesis) = (hand25_model().unwrap(), default_model().unwrap());
     assert_eq!(model.bones.len(), 30);
     assert_eq!(model.bodies.len(), 20);
     assert_eq!(model.dof(), 25);
-    assert_eq!(model.muscles.len(), 47);
+    assert_eq!(model.muscles.len(), 48);
     for name in NEW_JOINTS {
         assert!(model.joint(name).is_some(), "joint {name}");
     }
@@ -83,7 +83,7 @@ fn hand25_has_25_hinges_and_47_muscles_around_the_thesis_hand() {
 }
 
 /// `(muscle, joint, sign)` of every moment arm at rest that anatomy texts state.
-const ANATOMY: [(&str, &str, f32); 27] = [
+const ANATOMY: [(&str, &str, f32); 28] = [
     ("di1", "index.mcp_abduction", 1.0),
     ("di2", "middle.mcp_abduction", 1.0),
     ("di3", "middle.mcp_abduction", -1.0),
@@ -107,6 +107,7 @@ const ANATOMY: [(&str, &str, f32); 27] = [
     ("pt", "forearm.pronation", 1.0),
     ("pq", "forearm.pronation", 1.0),
     ("sup", "forearm.pronation", -1.0),
+    ("bic", "forearm.pronation", -1.0),
     ("fdm", "little.mcp", 1.0),
     ("odm", "little.cmc", 1.0),
     ("apl", "thumb.cmc_abduction", 1.0),

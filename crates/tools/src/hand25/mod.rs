@@ -1,7 +1,7 @@
 //! The 25-degree hand (`--model hand25`), built from the thesis's 16-degree model: the forearm split into
 //! ulna and radius, the thumb's, ring and little fingers' metacarpals freed from the palm, nine
-//! new hinges, and 22 muscles more (intrinsics, the thumb's long abductor, the forearm's
-//! rotators). MyoHand's sites and axes come over through the per-bone registration that
+//! new hinges, and 23 muscles more (intrinsics, the thumb's long abductor, the forearm's
+//! rotators, the biceps's tendon to the radius). MyoHand's sites and axes come over through the per-bone registration that
 //! places its meshes; the muscles MyoHand lacks are placed on landmarks of the registered
 //! bone meshes.
 

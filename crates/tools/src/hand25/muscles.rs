@@ -1,5 +1,5 @@
-//! The 25-degree hand's 47 muscles: the thesis's 25, their forearm points split between
-//! radius and ulna, and 22 new ones, from MyoHand's sites where it has the muscle and from
+//! The 25-degree hand's 48 muscles: the thesis's 25, their forearm points split between
+//! radius and ulna, and 23 new ones, from MyoHand's sites where it has the muscle and from
 //! named landmarks of the registered bones where it does not.
 
 use anyhow::{Result, anyhow};
@@ -118,13 +118,22 @@ const fn retinaculum(name: &'static str, body: &'static str) -> Landmark {
 /// this model, not a measured value: no source for it was at hand.
 const RETINACULUM_DEPTH_MM: f32 = 8.0;
 
+/// How far in front of the ulna's coronoid process, and proximal of it, the biceps's last
+/// control point stands (mm): its tendon crosses the elbow about that far in front of the
+/// joint (its elbow-flexion moment arm near full extension, roughly 15-25 mm). The model has
+/// no humerus; the point stands in for the muscle's line of pull up the arm, and since the
+/// forearm is fixed, only the tendon's winding about the radius counts. An estimate for this
+/// model.
+const BICEPS_STAND_OFF_MM: f32 = 20.0;
+
 /// Where a landmark muscle's strength comes from.
 #[derive(Clone, Copy, Debug)]
 enum Strength {
     /// Jacobson et al.'s PCSA (cm^2); the peak force is that times [`SPECIFIC_TENSION`].
     Pcsa(f32),
-    /// The peak force of this MyoHand actuator; the PCSA is that over [`SPECIFIC_TENSION`].
-    MyoHand(&'static str),
+    /// The peak force of these MyoHand actuators together (a muscle's heads); the PCSA is
+    /// that over [`SPECIFIC_TENSION`].
+    MyoHand(&'static [&'static str]),
 }
 
 /// A muscle placed on landmarks: id, name, strength, landmarks from insertion to origin
@@ -142,7 +151,17 @@ type LandmarkMuscle = (&'static str, &'static str, Strength, &'static [Landmark]
 /// anterolateral shaft and the lateral and posterolateral neck), its
 /// supinating arm fell from 6.6 mm at 40 degrees of supination to -1.8 (pronating) at 40 of
 /// pronation; with five it is 10.1 to 3.2.
-const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
+///
+/// The biceps brachii, which MyoHand's hand model lacks (its arm model's biceps arises on the
+/// scapula), is here for its supination: without it the supinator alone had to hold the
+/// forearm against the thesis's forearm muscles, which all pronate a little about the new
+/// axis, and saturated in a fist. Its tendon winds from the radial tuberosity round the
+/// radius's ulnar side to a point standing for its line of pull in front of the elbow
+/// ([`BICEPS_STAND_OFF_MM`]); its supinating arm is 5.6 mm at rest, 1.6 at 60 degrees of
+/// supination and 2.2 at 80 of pronation (a tendon wrapped on a cylinder would keep about
+/// the tuberosity's distance from the axis through pronation: the control points only
+/// approximate the wrap). Its strength is MyoHand's arm model's two heads together.
+const FROM_LANDMARKS: [LandmarkMuscle; 10] = [
     (
         "op",
         "opponens pollicis",
@@ -167,7 +186,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
     (
         "sup",
         "supinator",
-        Strength::MyoHand("SUP"),
+        Strength::MyoHand(&["SUP"]),
         &[
             on(
                 "anterior surface of the radius shaft, proximal third",
@@ -205,6 +224,38 @@ const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
                 [0.82, 0.92],
                 [0.0, 1.0, 0.3],
             ),
+        ],
+    ),
+    (
+        "bic",
+        "biceps brachii (its tendon to the radius)",
+        Strength::MyoHand(&["BIClong", "BICshort"]),
+        &[
+            on(
+                "radial tuberosity, its dorsal-ulnar face",
+                "lsul003",
+                [0.80, 0.86],
+                [0.0, 1.0, -0.5],
+            ),
+            on(
+                "dorsal-ulnar surface of the radius below the neck",
+                "lsul003",
+                [0.81, 0.87],
+                [0.0, 0.5, -1.0],
+            ),
+            on(
+                "ulnar surface of the radius below the neck",
+                "lsul003",
+                [0.82, 0.88],
+                [0.0, 0.0, -1.0],
+            ),
+            Landmark {
+                name: "the line of pull in front of the elbow",
+                bone: BoneName::Thesis("lsul004"),
+                along: [0.90, 1.0],
+                toward: [-1.0, -1.0, 0.0],
+                out_mm: BICEPS_STAND_OFF_MM,
+            },
         ],
     ),
     (
@@ -293,7 +344,7 @@ const FROM_LANDMARKS: [LandmarkMuscle; 9] = [
     (
         "di4",
         "fourth dorsal interosseous (ring, ulnar)",
-        Strength::MyoHand("UI_UB4"),
+        Strength::MyoHand(&["UI_UB4"]),
         &[
             on(
                 "ulnar side of the base of the ring finger's proximal phalanx",
@@ -441,7 +492,7 @@ fn peak_force(s: &Sources, strength: Strength) -> Result<(f32, String)> {
             area * SPECIFIC_TENSION,
             format!("PCSA x {SPECIFIC_TENSION} N/cm^2"),
         ),
-        Strength::MyoHand(actuator) => myohand_force(s, actuator)?,
+        Strength::MyoHand(heads) => heads_force(s, heads)?,
     })
 }
 
@@ -449,8 +500,23 @@ fn peak_force(s: &Sources, strength: Strength) -> Result<(f32, String)> {
 fn pcsa(s: &Sources, strength: Strength) -> Result<(f32, String)> {
     Ok(match strength {
         Strength::Pcsa(area) => (area, PCSA_SOURCE.into()),
-        Strength::MyoHand(actuator) => myohand_pcsa(s.myo.force(actuator)?),
+        Strength::MyoHand(heads) => myohand_pcsa(heads_force(s, heads)?.0),
     })
+}
+
+/// The summed peak force (N) of the MyoHand actuators `heads`, and its source.
+fn heads_force(s: &Sources, heads: &[&str]) -> Result<(f32, String)> {
+    if let [actuator] = heads {
+        return myohand_force(s, actuator);
+    }
+    let forces = heads
+        .iter()
+        .map(|a| s.myo.force(a))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((
+        forces.iter().sum(),
+        format!("{MYOHAND_SOURCE}, actuators {}", heads.join(" + ")),
+    ))
 }
 
 /// MyoHand actuator `actuator`'s peak force (N) and its source.
@@ -635,7 +701,7 @@ pub fn groups(thesis: &hand_model::Model) -> Vec<(String, Vec<String>)> {
             ],
         ),
         ("forearm.pronators", &["pt", "pq"]),
-        ("forearm.supinators", &["sup"]),
+        ("forearm.supinators", &["sup", "bic"]),
         ("thumb.cmc", &["apl", "op", "apb", "fpb", "adp"]),
         ("palm.cuppers", &["odm"]),
     ];
