@@ -19,6 +19,11 @@ pub(super) struct Tracking {
     controlled: Vec<MuscleId>,
     /// The hinges with a target that are free to move.
     tracked: Vec<JointId>,
+    /// Per tracked hinge, the muscles whose path it bends (some control points moved by it,
+    /// some not): every other muscle's moment arm about it is zero.
+    crossing: Vec<Vec<MuscleId>>,
+    /// Scratch: each muscle's active and passive force at full activation this step.
+    capacity: Vec<(f32, f32)>,
     /// The activation chosen for each controlled muscle in the current step.
     pub(super) command: Vec<f32>,
     /// The excitation that moves each controlled muscle's activation towards its command
@@ -55,17 +60,20 @@ impl HandSim {
         let controlled: Vec<MuscleId> = MuscleId::all(self.muscles.len())
             .filter(|&m| !self.timeline.drives(m))
             .collect();
-        let tracked = JointId::all(self.hinges.len())
+        let tracked: Vec<JointId> = JointId::all(self.hinges.len())
             .filter(|&h| {
                 targets.joints[h.index()].is_some() && !self.hinges[h.index()].readout.locked
             })
             .collect();
+        let crossing = tracked.iter().map(|&h| self.crossing(h)).collect();
         let count = controlled.len();
         self.tracking = Some(Tracking {
             targets,
             params,
             controlled,
             tracked,
+            crossing,
+            capacity: Vec::new(),
             command: vec![0.0; count],
             excitation: vec![0.0; count],
             a: Vec::new(),
@@ -107,8 +115,18 @@ impl HandSim {
         let n = t.controlled.len();
         t.a.clear();
         t.b.clear();
+        t.capacity.clear();
+        t.capacity.extend(
+            self.muscles
+                .iter()
+                .zip(&self.scratch.paths)
+                .map(|(drive, path)| {
+                    let c = drive.hill.tension(1.0, path.length, path.rate);
+                    (c.active, c.passive)
+                }),
+        );
         let w = t.params.frequency;
-        for &h in &t.tracked {
+        for (&h, crossing) in t.tracked.iter().zip(&t.crossing) {
             let hinge = &self.hinges[h.index()].readout;
             let parent = &self.world.bodies[hinge.parent];
             let child = &self.world.bodies[hinge.child];
@@ -138,17 +156,15 @@ impl HandSim {
             let mut fixed = 0.0;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
-            let mut k_controlled = 0;
-            for (m, drive) in MuscleId::all(self.muscles.len()).zip(&self.muscles) {
+            for &m in crossing {
                 let arm = self.moment_arm(m, h, pivot, axis);
-                let path = &self.scratch.paths[m.index()];
-                if t.controlled.get(k_controlled) == Some(&m) {
-                    let capacity = drive.hill.tension(1.0, path.length, path.rate);
-                    fixed += arm * capacity.passive;
-                    t.a[row_start + k_controlled] = arm * capacity.active / scale;
-                    k_controlled += 1;
-                } else {
-                    fixed += arm * drive.state.tension;
+                match t.controlled.binary_search(&m) {
+                    Ok(k) => {
+                        let (active, passive) = t.capacity[m.index()];
+                        fixed += arm * passive;
+                        t.a[row_start + k] = arm * active / scale;
+                    }
+                    Err(_) => fixed += arm * self.muscles[m.index()].state.tension,
                 }
             }
             t.b.push((torque - fixed) / scale);
@@ -171,20 +187,44 @@ impl HandSim {
         self.tracking = Some(t);
     }
 
+    /// The muscles whose path hinge `h` bends: its control points do not all turn through the
+    /// same share of the hinge's angle (a path it turns rigidly, or not at all, keeps its
+    /// length).
+    fn crossing(&self, h: JointId) -> Vec<MuscleId> {
+        MuscleId::all(self.muscles.len())
+            .filter(|&m| {
+                let mut shares =
+                    (0..self.muscles[m.index()].bodies.len()).map(|k| self.share_of_turn(m, k, h));
+                let first = shares.next();
+                shares.any(|s| Some(s) != first)
+            })
+            .collect()
+    }
+
+    /// The share of hinge `h`'s turn that muscle `m`'s control point `k` turns through: the
+    /// share its carriers give it, for each carrier the hinge moves.
+    fn share_of_turn(&self, m: MuscleId, k: usize, h: JointId) -> f32 {
+        let moves = &self.hinges[h.index()].moves;
+        let drive = &self.muscles[m.index()];
+        let part = |b: Option<hand_model::BodyId>, share: f32| {
+            if b.is_some_and(|b| moves[b.index()]) {
+                share
+            } else {
+                0.0
+            }
+        };
+        match &drive.shares[k] {
+            None => part(drive.bodies[k], 1.0),
+            Some(s) => part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction),
+        }
+    }
+
     /// Muscle `m`'s moment arm about hinge `h` at the measured pose (mm, `-dL/dq`).
     fn moment_arm(&self, m: MuscleId, h: JointId, pivot: Vec3, axis: Vec3) -> f32 {
         let path = &self.scratch.paths[m.index()];
-        let moves = &self.hinges[h.index()].moves;
-        let drive = &self.muscles[m.index()];
-        let moved = |b: Option<hand_model::BodyId>| b.is_some_and(|b| moves[b.index()]);
-        // The share of a point's motion that the hinge gives it through each carrier it moves.
-        let part = |b: Option<hand_model::BodyId>, share: f32| if moved(b) { share } else { 0.0 };
         let mut sum = 0.0;
         for (k, (p, g)) in path.points.iter().zip(&path.grad).enumerate() {
-            let share = match &drive.shares[k] {
-                None => part(drive.bodies[k], 1.0),
-                Some(s) => part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction),
-            };
+            let share = self.share_of_turn(m, k, h);
             if share != 0.0 {
                 sum += share * g.dot(axis.cross(*p - pivot));
             }
