@@ -61,6 +61,9 @@ pub struct BoxQp {
     step: Vec<f64>,
     trial: Vec<f32>,
     free: Vec<usize>,
+    /// Scratch: the gradient at the current point, and one row's nonzero entries.
+    current: Vec<f64>,
+    nonzero: Vec<(usize, f32)>,
 }
 
 impl BoxQp {
@@ -73,14 +76,16 @@ impl BoxQp {
         self.hessian.resize(n * n, 0.0);
         self.gradient.clear();
         self.gradient.resize(n, 0.0);
+        // Rows are sparse (a hinge is crossed by a few muscles); a zero entry adds nothing.
         for (row, &target) in a.chunks_exact(n).zip(b) {
-            for (i, &ai) in row.iter().enumerate() {
-                if ai == 0.0 {
-                    continue;
-                }
+            self.nonzero.clear();
+            self.nonzero
+                .extend(row.iter().copied().enumerate().filter(|&(_, v)| v != 0.0));
+            for &(i, ai) in &self.nonzero {
                 self.gradient[i] += ai * target;
-                for (h, &aj) in self.hessian[i * n..(i + 1) * n].iter_mut().zip(row) {
-                    *h += ai * aj;
+                let h = &mut self.hessian[i * n..(i + 1) * n];
+                for &(j, aj) in &self.nonzero {
+                    h[j] += ai * aj;
                 }
             }
         }
@@ -91,14 +96,18 @@ impl BoxQp {
             *xi = xi.clamp(0.0, 1.0);
         }
         for _ in 0..iterations {
-            let grad: Vec<f64> = (0..n).map(|i| self.grad(x, i)).collect();
+            let mut grad = std::mem::take(&mut self.current);
+            grad.clear();
+            grad.extend((0..n).map(|i| self.grad(x, i)));
             self.free.clear();
             self.free.extend(
                 (0..n).filter(|&i| {
                     !((x[i] <= 0.0 && grad[i] > 0.0) || (x[i] >= 1.0 && grad[i] < 0.0))
                 }),
             );
-            if self.free.is_empty() || !self.newton_step(&grad) {
+            let stepped = !self.free.is_empty() && self.newton_step(&grad);
+            self.current = grad;
+            if !stepped {
                 break;
             }
             // Backtrack along the projected step until the objective falls.
