@@ -26,6 +26,9 @@ struct JointRow<'a> {
     position: [f32; 3],
     axis: [f32; 3],
     range: [f32; 2],
+    /// Pose tracking leaves it free unless a pose names it (written only when true).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    free_unless_posed: bool,
 }
 
 #[derive(Serialize)]
@@ -71,6 +74,7 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
                 position: j.position.to_array(),
                 axis: j.axis.to_array(),
                 range: j.range_deg,
+                free_unless_posed: j.free_unless_posed,
             })
             .collect(),
     };
@@ -99,7 +103,7 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
     for j in &row.joints {
         writeln!(
             out,
-            "joint {:<16} {:<20} at [{:8.2} {:9.2} {:7.2}] axis [{:6.3} {:6.3} {:6.3}] range [{}, {}] deg",
+            "joint {:<16} {:<20} at [{:8.2} {:9.2} {:7.2}] axis [{:6.3} {:6.3} {:6.3}] range [{}, {}] deg{}",
             j.name,
             j.body,
             j.position[0],
@@ -109,7 +113,12 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
             j.axis[1],
             j.axis[2],
             j.range[0],
-            j.range[1]
+            j.range[1],
+            if j.free_unless_posed {
+                ", free unless posed"
+            } else {
+                ""
+            }
         )?;
     }
     Ok(())

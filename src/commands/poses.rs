@@ -112,7 +112,13 @@ fn settle(
         })
         .collect();
     let tracked: Vec<bool> = joints.iter().map(Option::is_some).collect();
-    sim.track(PoseTargets { joints }, ControlParams::default())?;
+    sim.track(
+        PoseTargets {
+            joints,
+            ..PoseTargets::default()
+        },
+        ControlParams::default(),
+    )?;
     while sim.time() < SETTLED - 1e-9 {
         sim.step_frame()?;
     }

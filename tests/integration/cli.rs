@@ -83,6 +83,18 @@ fn model_json_has_bodies_and_joints() {
     let mcp = joints.iter().find(|j| j["name"] == "index.mcp").unwrap();
     assert_eq!(mcp["parent"], "palm");
     assert_eq!(mcp["range"], serde_json::json!([-45.0, 90.0]));
+    assert!(joints.iter().all(|j| j.get("free_unless_posed").is_none()));
+    // The 25-degree hand's cupping joints say that pose tracking leaves them free.
+    let out = hand_render(&["model", "--json", "--model", "hand25"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let free: Vec<&str> = v["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|j| j["free_unless_posed"] == true)
+        .map(|j| j["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(free, ["ring.cmc", "little.cmc"]);
 }
 
 #[test]

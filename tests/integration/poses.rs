@@ -234,6 +234,82 @@ fn bad_pose_keys_are_named() {
             ),
         "{err}"
     );
+    // `hold` names joints of the model, only in scenes keyed by activations.
+    let err = rejected(
+        &dir,
+        "duration: 1
+hold: [wrist.flex]
+",
+    );
+    assert!(
+        err.contains("scene.yaml:2:") && err.contains("hold[0]") && err.contains("wrist.flexion"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1
+hold: [wrist.flexion]
+poses: [{t: 0, pose: fist}]
+",
+    );
+    assert!(
+        err.contains("scene.yaml:2:") && err.contains("scenes keyed by activations"),
+        "{err}"
+    );
+    let err = rejected(
+        &dir,
+        "duration: 1
+locked: [wrist.flexion]
+hold: [wrist.abduction, wrist.flexion]
+",
+    );
+    assert!(
+        err.contains("hold[1]") && err.contains("also `locked`"),
+        "{err}"
+    );
+}
+
+/// The demo's activations (a loose fist and back), on the 25-degree hand.
+const DEMO_ON_HAND25: &str = "duration: 2.0\nmodel: hand25\nactivations:\n  index.flexors: [[0.0, 0.0], [0.5, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  middle.flexors: [[0.1, 0.0], [0.6, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  ring.flexors: [[0.2, 0.0], [0.7, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  little.flexors: [[0.3, 0.0], [0.8, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  thumb.flexors: [[0.4, 0.0], [0.9, 0.7], [1.3, 0.7], [1.9, 0.0]]\n  wrist.extensors: [[0.0, 0.15]]\n";
+
+#[test]
+fn an_activation_scene_holds_the_joints_it_names_and_keeps_off_the_rest() {
+    let dir = Scratch::new("poses-hold");
+    let extremes = |text: &str, name: &str| {
+        let (header, rows, _) = telemetry(&dir, &dir.file(name, text));
+        let range = |joint: &str| {
+            let c = column(&header, &format!("q.{joint}"));
+            let v: Vec<f64> = rows.iter().map(|r| r[c]).collect();
+            (
+                v.iter().copied().fold(f64::MAX, f64::min),
+                v.iter().copied().fold(f64::MIN, f64::max),
+            )
+        };
+        (
+            range("forearm.pronation"),
+            range("little.mcp_abduction"),
+            range("middle.mcp"),
+        )
+    };
+    // Left alone, the keyed flexors turn the forearm and pull the little finger sideways.
+    let (pronation, little, middle) = extremes(DEMO_ON_HAND25, "free.yaml");
+    assert!(
+        pronation.1 > 15.0 && little.0 < -15.0,
+        "{pronation:?} {little:?}"
+    );
+    let held = format!(
+        "{DEMO_ON_HAND25}hold: [forearm.pronation, ring.mcp_abduction, little.mcp_abduction, thumb.cmc_abduction]\n"
+    );
+    let (held_pronation, held_little, held_middle) = extremes(&held, "held.yaml");
+    assert!(
+        held_pronation.0 > -6.0 && held_pronation.1 < 6.0 && held_little.0 > little.0 + 5.0,
+        "{held_pronation:?} {held_little:?}"
+    );
+    // The keyed fist still closes much as before.
+    assert!(
+        (held_middle.1 - middle.1).abs() < 10.0,
+        "{held_middle:?} against {middle:?}"
+    );
 }
 
 #[test]

@@ -11,7 +11,7 @@ use hand_model::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use hand_model::poses::JointAngles;
-use hand_sim::{PoseTargets, SimOptions, Timeline, Track};
+use hand_sim::{PoseTargets, SimOptions, TargetTrack, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
 
@@ -36,6 +36,8 @@ macro_rules! scene_file {
             activations: Option<HashMap<Spanned<String>, Keyframes>>,
             #[serde(default)]
             locked: Option<Vec<Spanned<String>>>,
+            #[serde(default)]
+            hold: Option<Spanned<Vec<Spanned<String>>>>,
             #[serde(default)]
             gravity: Option<Spanned<[f32; 3]>>,
             #[serde(default)]
@@ -96,8 +98,8 @@ pub struct Scene {
     pub options: SimOptions,
     /// How it is drawn.
     pub render: RenderPlan,
-    /// Target joint angles over time, when the scene keys poses: the controller then drives
-    /// every muscle `activations` leaves alone.
+    /// Target joint angles over time, when the scene keys poses or holds joints (`hold`):
+    /// the controller then drives every muscle `activations` leaves alone.
     pub targets: Option<PoseTargets>,
     /// The captured track `poses_from` names, when it names one (a run must not write it).
     pub poses_from: Option<PathBuf>,
@@ -150,7 +152,23 @@ impl Scene {
         let (duration, fps) = clip_timing(&raw, &err)?;
         let duration_f32 = duration as f32;
         let timeline = timeline(path, raw.activations.as_ref(), duration_f32, model)?;
-        let locked = locked_joints(raw.locked.as_deref(), model, &err)?;
+        let locked = joint_list(raw.locked.as_deref(), "locked", model, &err)?;
+        let held = joint_list(raw.hold.as_ref().map(|h| &h.value[..]), "hold", model, &err)?;
+        if let Some((i, joint)) = raw
+            .hold
+            .iter()
+            .flat_map(|h| h.value.iter().enumerate())
+            .find(|(_, j)| locked.contains(&j.value))
+        {
+            return Err(err(
+                SourcePos::of(joint),
+                &format!("hold[{i}]"),
+                format!(
+                    "`{}` is also `locked`: a locked joint does not move, so there is nothing to hold; keep it in one list",
+                    quote(&joint.value)
+                ),
+            ));
+        }
         let gravity = gravity(raw.gravity.as_ref(), &err)?;
         let render = raw
             .take_render_entries()
@@ -176,6 +194,17 @@ impl Scene {
             named_poses: raw.named_poses,
         }
         .targets(path, duration, model)?;
+        let targets = match (targets, &raw.hold) {
+            (Some(_), Some(hold)) => {
+                return Err(err(
+                    SourcePos::of(hold),
+                    "hold",
+                    "`hold` is for scenes keyed by activations: with `poses` or `poses_from`, the controller already holds at rest every joint the poses leave out".into(),
+                ));
+            }
+            (None, Some(_)) if !held.is_empty() => Some(holding(&held, model)),
+            (targets, _) => targets,
+        };
         Ok(Scene {
             render,
             targets,
@@ -286,9 +315,25 @@ fn timeline(
     Ok(timeline)
 }
 
-/// The joints `locked` names, each checked against the model.
-fn locked_joints(
+/// The targets of a scene keyed by activations that holds `held` (joint names): each held at
+/// rest, and the controller keeps off the others.
+fn holding(held: &[String], model: &Model) -> PoseTargets {
+    PoseTargets {
+        joints: model
+            .joints()
+            .map(|(_, j)| {
+                held.contains(&j.name)
+                    .then(|| TargetTrack::minimum_jerk(vec![(0.0, 0.0)]))
+            })
+            .collect(),
+        undisturbed: true,
+    }
+}
+
+/// The joints a list key (`locked`, `hold`) names, each checked against the model.
+fn joint_list(
     names: Option<&[Spanned<String>]>,
+    key: &str,
     model: &Model,
     err: &ErrorAt,
 ) -> Result<Vec<String>, InputError> {
@@ -298,7 +343,7 @@ fn locked_joints(
             let names = model.joints().map(|(_, j)| j.name.as_str());
             return Err(err(
                 SourcePos::of(joint),
-                &format!("locked[{i}]"),
+                &format!("{key}[{i}]"),
                 format!(
                     "unknown joint `{}`{}",
                     quote(&joint.value),

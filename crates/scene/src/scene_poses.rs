@@ -237,6 +237,7 @@ fn keyframed(
                     .then(|| TargetTrack::minimum_jerk(keys))
             })
             .collect(),
+        ..PoseTargets::default()
     })
 }
 
@@ -518,6 +519,7 @@ impl<'a> TrackReader<'a> {
                         .then(|| TargetTrack::monotone_cubic(keys))
                 })
                 .collect(),
+            ..PoseTargets::default()
         })
     }
 }

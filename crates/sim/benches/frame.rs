@@ -71,8 +71,14 @@ fn bench(label: &str, model: hand_model::Model) {
         Timeline::new(model.muscles.len()),
     )
     .expect("sim");
-    sim.track(PoseTargets { joints }, ControlParams::default())
-        .expect("targets");
+    sim.track(
+        PoseTargets {
+            joints,
+            ..PoseTargets::default()
+        },
+        ControlParams::default(),
+    )
+    .expect("targets");
     let tracked = per_frame(&mut sim, 120);
     println!(
         "{label}: with the pose controller {tracked:.3} ms per frame; the controller {:.3} ms per frame, {:.1} us per physics step",

@@ -154,6 +154,10 @@ fn fritsch_carlson(keys: &[(f64, f32)]) -> Vec<f32> {
 pub struct PoseTargets {
     /// One entry per joint.
     pub joints: Vec<Option<TargetTrack>>,
+    /// Whether the controller keeps off the free joints without a target: it then also asks
+    /// its muscles for no torque about each of them (a scene keyed by activations that holds
+    /// a few joints, and leaves the others to the muscles it keys).
+    pub undisturbed: bool,
 }
 
 #[cfg(test)]

@@ -22,6 +22,9 @@ pub(super) struct Tracking {
     /// Per tracked hinge, the muscles whose path it bends (some control points moved by it,
     /// some not): every other muscle's moment arm about it is zero.
     crossing: Vec<Vec<MuscleId>>,
+    /// The free hinges without a target about which the controller's muscles are to add no
+    /// torque ([`PoseTargets::undisturbed`]), with the muscles whose path each bends.
+    undisturbed: Vec<(JointId, Vec<MuscleId>)>,
     /// Scratch: each muscle's active and passive force at full activation this step.
     capacity: Vec<(f32, f32)>,
     /// The activation chosen for each controlled muscle in the current step.
@@ -66,6 +69,14 @@ impl HandSim {
             })
             .collect();
         let crossing = tracked.iter().map(|&h| self.crossing(h)).collect();
+        let undisturbed = JointId::all(self.hinges.len())
+            .filter(|&h| {
+                targets.undisturbed
+                    && targets.joints[h.index()].is_none()
+                    && !self.hinges[h.index()].readout.locked
+            })
+            .map(|h| (h, self.crossing(h)))
+            .collect();
         let count = controlled.len();
         self.tracking = Some(Tracking {
             targets,
@@ -73,6 +84,7 @@ impl HandSim {
             controlled,
             tracked,
             crossing,
+            undisturbed,
             capacity: Vec::new(),
             command: vec![0.0; count],
             excitation: vec![0.0; count],
@@ -128,11 +140,11 @@ impl HandSim {
         let w = t.params.frequency;
         for (&h, crossing) in t.tracked.iter().zip(&t.crossing) {
             let hinge = &self.hinges[h.index()].readout;
-            let parent = &self.world.bodies[hinge.parent];
-            let child = &self.world.bodies[hinge.child];
-            let rotation: Quat = parent.position().rotation;
-            let axis = rotation * hinge.axis;
-            let pivot = child.position().transform_point(hinge.anchor);
+            let (pivot, axis) = self.hinge_line(h);
+            let (parent, child) = (
+                &self.world.bodies[hinge.parent],
+                &self.world.bodies[hinge.child],
+            );
             let q = self.hinges[h.index()].angle;
             let rate = (child.angvel() - parent.angvel()).dot(axis);
             let target = t.targets.joints[h.index()]
@@ -168,6 +180,21 @@ impl HandSim {
                 }
             }
             t.b.push((torque - fixed) / scale);
+        }
+        // Rows asking the controller's activations for no torque about the undisturbed hinges,
+        // in the same units: the deflection that torque would give against the joint's spring.
+        for (h, crossing) in &t.undisturbed {
+            let (pivot, axis) = self.hinge_line(*h);
+            let scale = self.hinges[h.index()].readout.stiffness / NEWTON;
+            let row_start = t.a.len();
+            t.a.resize(row_start + n, 0.0);
+            for &m in crossing {
+                if let Ok(k) = t.controlled.binary_search(&m) {
+                    let arm = self.moment_arm(m, *h, pivot, axis);
+                    t.a[row_start + k] = arm * t.capacity[m.index()].0 / scale;
+                }
+            }
+            t.b.push(0.0);
         }
         if !t.tracked.is_empty() {
             t.qp.solve(
@@ -230,6 +257,16 @@ impl HandSim {
             }
         }
         -sum
+    }
+
+    /// A point on hinge `h`'s axis and the axis, at the measured pose (sim frame).
+    fn hinge_line(&self, h: JointId) -> (Vec3, Vec3) {
+        let hinge = &self.hinges[h.index()].readout;
+        let rotation: Quat = self.world.bodies[hinge.parent].position().rotation;
+        let pivot = self.world.bodies[hinge.child]
+            .position()
+            .transform_point(hinge.anchor);
+        (pivot, rotation * hinge.axis)
     }
 
     /// Gravity's torque about hinge `h` on everything the hinge moves (rapier units).

@@ -40,6 +40,7 @@ fn move_to(angles_deg: &[f32], at: f64) -> PoseTargets {
                 ]))
             })
             .collect(),
+        ..PoseTargets::default()
     }
 }
 
@@ -208,7 +209,14 @@ fn captured_motion_is_tracked_back() {
                 ))
             })
             .collect();
-        let tracked = run(PoseTargets { joints }, idle(), 2.0);
+        let tracked = run(
+            PoseTargets {
+                joints,
+                ..PoseTargets::default()
+            },
+            idle(),
+            2.0,
+        );
         let (mut sum, mut count) = (0.0f64, 0usize);
         for (a, b) in tracked.iter().zip(&captured).filter(|(a, _)| a.time >= 0.2) {
             for (x, y) in a.joint_angles.iter().zip(&b.joint_angles) {
