@@ -31,6 +31,9 @@
 #   of a short muscle's path.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
+# Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations
+# holds them at rest with the muscles it does not key, unless its `hold:` lists others (the
+# thesis's muscles move them too, which its scenes never meant).
 
 name: left-hand-25dof
 bone_density: 1.9e-6
@@ -74,7 +77,7 @@ bodies:
     parent: ulna
     joints:
       # axis: radial head centre [494.095, -1558.999, 135.833] to ulnar head centre [757.930, -1558.799, 123.582] (centroids of the bones' last 6 %); the rest pose is -10.1 degrees pronated from neutral (the back of the hand against the elbow axis), so AAOS's 80 pronation and 80 supination are [-69.9, 90.1] from rest
-      - {name: forearm.pronation, position: [494.095, -1558.999, 135.833], axis: [0.998923, 0.000758, -0.046385], range: [-69.9, 90.1], stiffness: 1600}
+      - {name: forearm.pronation, position: [494.095, -1558.999, 135.833], axis: [0.998923, 0.000758, -0.046385], range: [-69.9, 90.1], stiffness: 1600, held_in_activation_scenes: true}
   - name: palm
     parent: radius
     link_mass: 0.001
@@ -88,9 +91,9 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: MyoHand's cmc_flexion carried by the first metacarpal's registration (the two axes 81.3 degrees apart), signed so that positive carries the metacarpal head towards the little finger; rest taken as neutral (the thesis's relaxed thumb)
-      - {name: thumb.cmc_flexion, position: [793.910, -1591.151, 96.868], axis: [0.769099, -0.118884, 0.627975], range: [-20, 15], stiffness: 1200}
+      - {name: thumb.cmc_flexion, position: [793.910, -1591.151, 96.868], axis: [0.769099, -0.118884, 0.627975], range: [-20, 15], stiffness: 1200, held_in_activation_scenes: true}
       # axis: MyoHand's cmc_abduction carried by the first metacarpal's registration (the two axes 81.3 degrees apart), signed so that positive lifts it palmarly off the palm's plane; rest taken as neutral (the thesis's relaxed thumb)
-      - {name: thumb.cmc_abduction, position: [793.910, -1591.151, 96.868], axis: [0.710016, 0.447886, -0.543393], range: [-10, 50], stiffness: 1200}
+      - {name: thumb.cmc_abduction, position: [793.910, -1591.151, 96.868], axis: [0.710016, 0.447886, -0.543393], range: [-10, 50], stiffness: 1200, held_in_activation_scenes: true}
   - name: thumb.proximal
     parent: thumb.metacarpal
     joints:
@@ -107,7 +110,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
+      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999794, -0.011760], range: [-45, 90]}
   - name: index.intermediate
@@ -126,7 +129,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
+      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: middle.mcp, position: [870.099, -1577.880, 118.053], axis: [-0.056102, 0.997952, 0.030736], range: [-45, 90]}
   - name: middle.intermediate
@@ -150,7 +153,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5}
+      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: ring.mcp, position: [863.620, -1552.250, 114.337], axis: [-0.038956, 0.996718, 0.070966], range: [-45, 90]}
   - name: ring.intermediate
@@ -174,7 +177,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000, tightens_in_flexion: 5}
+      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: little.mcp, position: [844.979, -1534.220, 106.265], axis: [-0.217807, 0.971979, -0.088415], range: [-45, 90]}
   - name: little.intermediate

@@ -273,7 +273,7 @@ hold: [wrist.abduction, wrist.flexion]
 const DEMO_ON_HAND25: &str = "duration: 2.0\nmodel: hand25\nactivations:\n  index.flexors: [[0.0, 0.0], [0.5, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  middle.flexors: [[0.1, 0.0], [0.6, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  ring.flexors: [[0.2, 0.0], [0.7, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  little.flexors: [[0.3, 0.0], [0.8, 0.9], [1.3, 0.9], [1.9, 0.0]]\n  thumb.flexors: [[0.4, 0.0], [0.9, 0.7], [1.3, 0.7], [1.9, 0.0]]\n  wrist.extensors: [[0.0, 0.15]]\n";
 
 #[test]
-fn an_activation_scene_holds_the_joints_it_names_and_keeps_off_the_rest() {
+fn an_activation_scene_holds_the_joints_it_names_or_its_models_and_keeps_off_the_rest() {
     let dir = Scratch::new("poses-hold");
     let extremes = |text: &str, name: &str| {
         let (header, rows, _) = telemetry(&dir, &dir.file(name, text));
@@ -291,8 +291,10 @@ fn an_activation_scene_holds_the_joints_it_names_and_keeps_off_the_rest() {
             range("middle.mcp"),
         )
     };
-    // Left alone, the keyed flexors turn the forearm and pull the little finger sideways.
-    let (pronation, little, middle) = extremes(DEMO_ON_HAND25, "free.yaml");
+    // Left alone (`hold: []`), the keyed flexors turn the forearm and pull the little finger
+    // sideways.
+    let free = format!("{DEMO_ON_HAND25}hold: []\n");
+    let (pronation, little, middle) = extremes(&free, "free.yaml");
     assert!(
         pronation.1 > 15.0 && little.0 < -15.0,
         "{pronation:?} {little:?}"
@@ -309,6 +311,12 @@ fn an_activation_scene_holds_the_joints_it_names_and_keeps_off_the_rest() {
     assert!(
         (held_middle.1 - middle.1).abs() < 10.0,
         "{held_middle:?} against {middle:?}"
+    );
+    // Without a `hold` key, the model's own list holds them (the forearm and the spread).
+    let (own_pronation, own_little, _) = extremes(DEMO_ON_HAND25, "own.yaml");
+    assert!(
+        own_pronation.1 < 6.0 && own_little.0 > little.0 + 5.0,
+        "{own_pronation:?} {own_little:?}"
     );
 }
 

@@ -178,7 +178,7 @@ fn a_scene_picks_its_model_and_the_flag_overrides_it() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("bad.yaml:6") && err.contains("`model`"),
+        err.contains("bad.yaml:7") && err.contains("`model`"),
         "{err}"
     );
     assert!(
@@ -211,7 +211,9 @@ fn quiet_telemetry(dir: &Scratch, args: &[&Path]) -> String {
     std::fs::read_to_string(&csv).unwrap()
 }
 
-const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
+/// A scene keyed by activations; `hold: []` so that the 25-degree hand, which would hold its
+/// new joints (and warn where it cannot), runs it as written too.
+const SCENE: &str = "duration: 1.0\nfps: 12\nactivations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\nhold: []\n";
 
 #[test]
 fn telemetry_has_a_row_per_frame_and_the_documented_columns() {

@@ -72,6 +72,8 @@ pub struct Joint {
     pub tightens_in_flexion: Option<f32>,
     /// Whether pose tracking leaves the hinge free unless a pose or track names it.
     pub free_unless_posed: bool,
+    /// Whether a scene keyed by activations without a `hold` list holds it at rest.
+    pub held_in_activation_scenes: bool,
 }
 
 impl Joint {
@@ -614,6 +616,7 @@ impl Builder<'_> {
             )?,
             tightens_in_flexion: None,
             free_unless_posed: j.free_unless_posed,
+            held_in_activation_scenes: j.held_in_activation_scenes,
         })
     }
 

@@ -93,6 +93,11 @@ pub struct JointEntry {
     /// that follows the grip).
     #[serde(default)]
     pub free_unless_posed: bool,
+    /// Whether a scene keyed by activations that gives no `hold` list holds the hinge at rest
+    /// with the muscles it does not key (a joint the thesis's muscles also move, which its
+    /// scenes never meant to).
+    #[serde(default)]
+    pub held_in_activation_scenes: bool,
 }
 
 /// One muscle.

@@ -203,6 +203,15 @@ impl Scene {
                 ));
             }
             (None, Some(_)) if !held.is_empty() => Some(holding(&held, model)),
+            (None, None) => {
+                // The model's own: what its activation scenes hold unless they say.
+                let held: Vec<String> = model
+                    .joints()
+                    .filter(|(_, j)| j.held_in_activation_scenes && !locked.contains(&j.name))
+                    .map(|(_, j)| j.name.clone())
+                    .collect();
+                (!held.is_empty()).then(|| holding(&held, model))
+            }
             (targets, _) => targets,
         };
         Ok(Scene {

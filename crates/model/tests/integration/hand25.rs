@@ -62,6 +62,24 @@ fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
         .collect();
     assert_eq!(free, ["ring.cmc", "little.cmc"]);
     assert!(thesis.joints().all(|(_, j)| !j.free_unless_posed));
+    // Scenes keyed by activations hold the other new joints unless they say otherwise.
+    let held: Vec<&str> = model
+        .joints()
+        .filter(|(_, j)| j.held_in_activation_scenes)
+        .map(|(_, j)| j.name.as_str())
+        .collect();
+    let unheld = ["ring.cmc", "little.cmc"];
+    let expected: Vec<&str> = NEW_JOINTS
+        .iter()
+        .copied()
+        .filter(|j| !unheld.contains(j))
+        .collect();
+    let mut sorted = held.clone();
+    sorted.sort_unstable();
+    let mut expected_sorted = expected.clone();
+    expected_sorted.sort_unstable();
+    assert_eq!(sorted, expected_sorted);
+    assert!(thesis.joints().all(|(_, j)| !j.held_in_activation_scenes));
     let root = model.body_ids().find(|&b| model.bodies[b].parent.is_none());
     assert_eq!(root, model.body("ulna"));
     let radius = model.body("radius").unwrap();

@@ -78,6 +78,8 @@ pub struct NewJoint {
     pub tightens_in_flexion: Option<f32>,
     /// Whether pose tracking leaves it free unless a pose names it.
     pub free_unless_posed: bool,
+    /// Whether scenes keyed by activations hold it at rest unless they say otherwise.
+    pub held_in_activation_scenes: bool,
     /// How it was obtained, for the model file.
     pub note: String,
 }
@@ -151,6 +153,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
                 stiffness: j.stiffness,
                 tightens_in_flexion: None,
                 free_unless_posed: false,
+                held_in_activation_scenes: false,
                 note: "the thesis model's hinge, unchanged".into(),
             })
             .collect();
@@ -240,6 +243,7 @@ fn pronation(s: &Sources) -> Result<NewJoint> {
         stiffness: Some(PRONATION_STIFFNESS),
         tightens_in_flexion: None,
         free_unless_posed: false,
+        held_in_activation_scenes: true,
         note: format!(
             "axis: radial head centre {} to ulnar head centre {} (centroids of the bones' last 6 %); the rest pose is {rest:.1} degrees pronated from neutral (the back of the hand against the elbow axis), so AAOS's 80 pronation and 80 supination are [{:.1}, {:.1}] from rest",
             fmt(radial_head),
@@ -294,6 +298,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             stiffness: Some(CMC_STIFFNESS),
             tightens_in_flexion: None,
             free_unless_posed: false,
+            held_in_activation_scenes: true,
             note: note("flexion"),
         },
         NewJoint {
@@ -304,6 +309,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             stiffness: Some(CMC_STIFFNESS),
             tightens_in_flexion: None,
             free_unless_posed: false,
+            held_in_activation_scenes: true,
             note: note("abduction"),
         },
     ])
@@ -338,6 +344,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
         stiffness: Some(MCP_ABDUCTION_STIFFNESS),
         tightens_in_flexion: Some(MCP_ABDUCTION_TIGHTENING),
         free_unless_posed: false,
+        held_in_activation_scenes: true,
         note: "axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral".into(),
     })
 }
@@ -365,6 +372,7 @@ fn cupping(s: &Sources, digit: &str) -> Result<NewJoint> {
         stiffness: Some(CUPPING_STIFFNESS),
         tightens_in_flexion: None,
         free_unless_posed: true,
+        held_in_activation_scenes: false,
         note: "axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm; free unless a pose names it (the palm cups with the grip)".into(),
     })
 }

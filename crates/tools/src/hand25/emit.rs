@@ -41,6 +41,9 @@ const HEADER: &str =
 #   of a short muscle's path.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
+# Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations
+# holds them at rest with the muscles it does not key, unless its `hold:` lists others (the
+# thesis's muscles move them too, which its scenes never meant).
 ";
 
 /// The model file text.
@@ -89,6 +92,11 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
                     .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"))
                 + if j.free_unless_posed {
                     ", free_unless_posed: true"
+                } else {
+                    ""
+                }
+                + if j.held_in_activation_scenes {
+                    ", held_in_activation_scenes: true"
                 } else {
                     ""
                 };
