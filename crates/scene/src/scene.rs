@@ -153,22 +153,6 @@ impl Scene {
         let duration_f32 = duration as f32;
         let timeline = timeline(path, raw.activations.as_ref(), duration_f32, model)?;
         let locked = joint_list(raw.locked.as_deref(), "locked", model, &err)?;
-        let held = joint_list(raw.hold.as_ref().map(|h| &h.value[..]), "hold", model, &err)?;
-        if let Some((i, joint)) = raw
-            .hold
-            .iter()
-            .flat_map(|h| h.value.iter().enumerate())
-            .find(|(_, j)| locked.contains(&j.value))
-        {
-            return Err(err(
-                SourcePos::of(joint),
-                &format!("hold[{i}]"),
-                format!(
-                    "`{}` is also `locked`: a locked joint does not move, so there is nothing to hold; keep it in one list",
-                    quote(&joint.value)
-                ),
-            ));
-        }
         let gravity = gravity(raw.gravity.as_ref(), &err)?;
         let render = raw
             .take_render_entries()
@@ -194,25 +178,18 @@ impl Scene {
             named_poses: raw.named_poses,
         }
         .targets(path, duration, model)?;
-        let targets = match (targets, &raw.hold) {
-            (Some(_), Some(hold)) => {
-                return Err(err(
-                    SourcePos::of(hold),
-                    "hold",
-                    "`hold` is for scenes keyed by activations: with `poses` or `poses_from`, the controller already holds at rest every joint the poses leave out".into(),
-                ));
-            }
-            (None, Some(_)) if !held.is_empty() => Some(holding(&held, model)),
-            (None, None) => {
-                // The model's own: what its activation scenes hold unless they say.
-                let held: Vec<String> = model
-                    .joints()
-                    .filter(|(_, j)| j.held_in_activation_scenes && !locked.contains(&j.name))
-                    .map(|(_, j)| j.name.clone())
-                    .collect();
-                (!held.is_empty()).then(|| holding(&held, model))
-            }
-            (targets, _) => targets,
+        let targets = match targets {
+            Some(posed) => match &raw.hold {
+                Some(hold) => {
+                    return Err(err(
+                        SourcePos::of(hold),
+                        "hold",
+                        "`hold` is for scenes keyed by activations: with `poses` or `poses_from`, the controller already holds at rest every joint the poses leave out".into(),
+                    ));
+                }
+                None => Some(posed),
+            },
+            None => held_joints(raw.hold.as_ref(), &locked, model, &err)?,
         };
         Ok(Scene {
             render,
@@ -322,6 +299,42 @@ fn timeline(
         }
     }
     Ok(timeline)
+}
+
+/// The targets of a scene keyed by activations: the joints its `hold` lists (else those its
+/// model marks `held_in_activation_scenes` and the scene does not lock), or none.
+fn held_joints(
+    hold: Option<&Spanned<Vec<Spanned<String>>>>,
+    locked: &[String],
+    model: &Model,
+    err: &ErrorAt,
+) -> Result<Option<PoseTargets>, InputError> {
+    let held = match hold {
+        Some(hold) => {
+            if let Some((i, joint)) = hold
+                .value
+                .iter()
+                .enumerate()
+                .find(|(_, j)| locked.contains(&j.value))
+            {
+                return Err(err(
+                    SourcePos::of(joint),
+                    &format!("hold[{i}]"),
+                    format!(
+                        "`{}` is also `locked`: a locked joint does not move, so there is nothing to hold; keep it in one list",
+                        quote(&joint.value)
+                    ),
+                ));
+            }
+            joint_list(Some(&hold.value), "hold", model, err)?
+        }
+        None => model
+            .joints()
+            .filter(|(_, j)| j.held_in_activation_scenes && !locked.contains(&j.name))
+            .map(|(_, j)| j.name.clone())
+            .collect(),
+    };
+    Ok((!held.is_empty()).then(|| holding(&held, model)))
 }
 
 /// The targets of a scene keyed by activations that holds `held` (joint names): each held at
