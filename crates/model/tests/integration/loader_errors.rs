@@ -15,6 +15,12 @@ fn edited(from: &str, to: &str) -> String {
     text.replacen(from, to, 1)
 }
 
+/// The default model with `share: <share>` added to its control point written `point`.
+fn with_share(point: &str, share: &str) -> String {
+    let shared = format!("{}, share: {share}}}", point.trim_end_matches('}'));
+    edited(point, &shared)
+}
+
 fn line_of(text: &str, needle: &str) -> u64 {
     text.lines().position(|l| l.contains(needle)).unwrap() as u64 + 1
 }
@@ -206,30 +212,19 @@ fn a_fingertip_must_lie_within_bounds() {
 
 #[test]
 fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_one_hinge_body() {
-    let point = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
-    let text = edited(
-        point,
-        "{bone: lsul027, at: [866.56, -1617.04, 49.32], share: 1.5}",
-    );
+    let thumb_tip = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
+    let text = with_share(thumb_tip, "1.5");
     let e = load(&text);
     assert_eq!(e.field, "muscles[0].points[0].share", "{e}");
     assert_eq!(e.pos.line, line_of(&text, "share: 1.5"));
     assert!(e.message.contains("strictly between 0 and 1"), "{e}");
     // The palm turns on the wrist's two hinges: a share of which?
-    let point = "{bone: lsul015, at: [876.65, -1578.60, 126.73]}";
-    let text = edited(
-        point,
-        "{bone: lsul015, at: [876.65, -1578.60, 126.73], share: 0.5}",
-    );
+    let text = with_share("{bone: lsul015, at: [876.65, -1578.60, 126.73]}", "0.5");
     let e = load(&text);
     assert!(e.field.ends_with(".share"), "{e}");
     assert!(e.message.contains("has 2 hinge(s)"), "{e}");
     // A share the model accepts turns the point through that share of the hinge angle.
-    let point = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
-    let text = edited(
-        point,
-        "{bone: lsul027, at: [866.56, -1617.04, 49.32], share: 0.5}",
-    );
+    let text = with_share(thumb_tip, "0.5");
     let model = Model::from_yaml(Path::new("ok.yaml"), &text).unwrap();
     let p = model.muscles[0].points[0];
     let ip = model

@@ -19,12 +19,12 @@ pub(super) struct Tracking {
     controlled: Vec<MuscleId>,
     /// The hinges with a target that are free to move.
     tracked: Vec<JointId>,
-    /// Per tracked hinge, the muscles whose path it bends (some control points moved by it,
-    /// some not): every other muscle's moment arm about it is zero.
-    crossing: Vec<Vec<MuscleId>>,
+    /// Per tracked hinge, the muscles whose path it bends: every other muscle's moment arm
+    /// about it is zero.
+    crossing: Vec<Vec<Crossing>>,
     /// The free hinges without a target about which the controller's muscles are to add no
     /// torque ([`PoseTargets::undisturbed`]), with the muscles whose path each bends.
-    undisturbed: Vec<(JointId, Vec<MuscleId>)>,
+    undisturbed: Vec<(JointId, Vec<Crossing>)>,
     /// Scratch: each muscle's active and passive force at full activation this step.
     capacity: Vec<(f32, f32)>,
     /// The activation chosen for each controlled muscle in the current step.
@@ -36,6 +36,13 @@ pub(super) struct Tracking {
     a: Vec<f32>,
     b: Vec<f32>,
     qp: BoxQp,
+}
+
+/// A muscle whose path a hinge bends, with the share of the hinge's turn each of its control
+/// points turns through (fixed by the model: found once, when tracking starts).
+struct Crossing {
+    muscle: MuscleId,
+    shares: Vec<f32>,
 }
 
 impl Tracking {
@@ -168,8 +175,8 @@ impl HandSim {
             let mut fixed = 0.0;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
-            for &m in crossing {
-                let arm = self.moment_arm(m, h, pivot, axis);
+            for c in crossing {
+                let (m, arm) = (c.muscle, self.moment_arm(c, pivot, axis));
                 match t.controlled.binary_search(&m) {
                     Ok(k) => {
                         let (active, passive) = t.capacity[m.index()];
@@ -188,10 +195,10 @@ impl HandSim {
             let scale = self.hinges[h.index()].readout.stiffness / NEWTON;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
-            for &m in crossing {
-                if let Ok(k) = t.controlled.binary_search(&m) {
-                    let arm = self.moment_arm(m, *h, pivot, axis);
-                    t.a[row_start + k] = arm * t.capacity[m.index()].0 / scale;
+            for c in crossing {
+                if let Ok(k) = t.controlled.binary_search(&c.muscle) {
+                    let arm = self.moment_arm(c, pivot, axis);
+                    t.a[row_start + k] = arm * t.capacity[c.muscle.index()].0 / scale;
                 }
             }
             t.b.push(0.0);
@@ -217,14 +224,15 @@ impl HandSim {
     /// The muscles whose path hinge `h` bends: its control points do not all turn through the
     /// same share of the hinge's angle (a path it turns rigidly, or not at all, keeps its
     /// length).
-    fn crossing(&self, h: JointId) -> Vec<MuscleId> {
+    fn crossing(&self, h: JointId) -> Vec<Crossing> {
         MuscleId::all(self.muscles.len())
-            .filter(|&m| {
-                let mut shares =
-                    (0..self.muscles[m.index()].bodies.len()).map(|k| self.share_of_turn(m, k, h));
-                let first = shares.next();
-                shares.any(|s| Some(s) != first)
+            .map(|m| Crossing {
+                muscle: m,
+                shares: (0..self.muscles[m.index()].bodies.len())
+                    .map(|k| self.share_of_turn(m, k, h))
+                    .collect(),
             })
+            .filter(|c| c.shares.iter().any(|&s| s != c.shares[0]))
             .collect()
     }
 
@@ -246,12 +254,12 @@ impl HandSim {
         }
     }
 
-    /// Muscle `m`'s moment arm about hinge `h` at the measured pose (mm, `-dL/dq`).
-    fn moment_arm(&self, m: MuscleId, h: JointId, pivot: Vec3, axis: Vec3) -> f32 {
-        let path = &self.scratch.paths[m.index()];
+    /// The crossing muscle's moment arm about the hinge through `pivot` along `axis` at the
+    /// measured pose (mm, `-dL/dq`).
+    fn moment_arm(&self, c: &Crossing, pivot: Vec3, axis: Vec3) -> f32 {
+        let path = &self.scratch.paths[c.muscle.index()];
         let mut sum = 0.0;
-        for (k, (p, g)) in path.points.iter().zip(&path.grad).enumerate() {
-            let share = self.share_of_turn(m, k, h);
+        for ((p, g), &share) in path.points.iter().zip(&path.grad).zip(&c.shares) {
             if share != 0.0 {
                 sum += share * g.dot(axis.cross(*p - pivot));
             }

@@ -85,24 +85,23 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
         let _ = writeln!(o, "    joints:");
         for j in &body.joints {
             let _ = writeln!(o, "      # {}", j.note);
-            let stiffness = j
+            let flag = |on: bool, key: &str| {
+                if on {
+                    format!(", {key}: true")
+                } else {
+                    String::new()
+                }
+            };
+            let extras = j
                 .stiffness
                 .map_or(String::new(), |k| format!(", stiffness: {k}"))
                 + &j.tightens_in_flexion
                     .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"))
-                + if j.free_unless_posed {
-                    ", free_unless_posed: true"
-                } else {
-                    ""
-                }
-                + if j.held_in_activation_scenes {
-                    ", held_in_activation_scenes: true"
-                } else {
-                    ""
-                };
+                + &flag(j.free_unless_posed, "free_unless_posed")
+                + &flag(j.held_in_activation_scenes, "held_in_activation_scenes");
             let _ = writeln!(
                 o,
-                "      - {{name: {}, position: {}, axis: [{:.6}, {:.6}, {:.6}], range: [{}, {}]{stiffness}}}",
+                "      - {{name: {}, position: {}, axis: [{:.6}, {:.6}, {:.6}], range: [{}, {}]{extras}}}",
                 j.name,
                 fmt(j.position),
                 j.axis.x,
