@@ -37,6 +37,11 @@ pub fn within_bounds(p: Vec3) -> bool {
 /// above the largest human muscle's (the soleus, about 230 cm^2 by Fukunaga et al. 1992).
 pub const MAX_PCSA_CM2: f32 = 500.0;
 
+/// How far apart (mm) a body's hinges may pass and still count as turning about one point,
+/// for a control point's `share` of their turn (the wrist's and the MCPs' two hinges share
+/// their position exactly).
+pub const SHARED_PIVOT_TOLERANCE_MM: f32 = 0.01;
+
 /// One bone: part of exactly one rigid body, drawn with one mesh.
 #[derive(Clone, Debug)]
 pub struct Bone {
@@ -110,7 +115,7 @@ pub struct ControlPoint {
     pub body: BodyId,
     /// Rest-pose position (mm).
     pub rest: Vec3,
-    /// Where the point follows only part of its body's turn about the body's one hinge.
+    /// Where the point follows only part of its body's turn about the body's hinges (one, or two through one point).
     pub share: Option<Share>,
 }
 
@@ -830,7 +835,8 @@ impl Builder<'_> {
     }
 
     /// A control point's `share`: strictly between 0 and 1 (at 0 the point belongs on the
-    /// parent's bone, at 1 it rides its own rigidly), on a body with exactly one hinge.
+    /// parent's bone, at 1 it rides its own rigidly), on a body whose hinges to its parent
+    /// (one, or two through a light link) pass through one point.
     fn share(
         &self,
         p: &PointEntry,
@@ -852,19 +858,26 @@ impl Builder<'_> {
             ));
         }
         let b = &bodies[body.index()];
-        match (b.parent, b.joints.as_slice()) {
-            (Some(parent), [joint]) => Ok(Some(Share {
+        let pivot = b.joints.first().map(|j| j.position);
+        let one_pivot = pivot.is_some_and(|p| {
+            b.joints
+                .iter()
+                .all(|j| j.position.distance(p) <= SHARED_PIVOT_TOLERANCE_MM)
+        });
+        match (b.parent, pivot) {
+            (Some(parent), Some(pivot)) if one_pivot => Ok(Some(Share {
                 fraction,
                 parent,
-                pivot: joint.position,
+                pivot,
             })),
             _ => Err(self.err(
                 at,
                 field,
                 format!(
-                    "body `{}` has {} hinge(s); a share of the turn needs a body with one hinge to its parent",
+                    "body `{}` has {} hinge(s){}; a share of the turn needs a body whose hinges to its parent pass through one point",
                     b.name,
-                    b.joints.len()
+                    b.joints.len(),
+                    if b.joints.len() > 1 { " through different points" } else { "" }
                 ),
             )),
         }

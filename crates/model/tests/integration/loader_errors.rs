@@ -211,18 +211,32 @@ fn a_fingertip_must_lie_within_bounds() {
 }
 
 #[test]
-fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_one_hinge_body() {
+fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_body_turning_about_one_point() {
     let thumb_tip = "{bone: lsul027, at: [866.56, -1617.04, 49.32]}";
     let text = with_share(thumb_tip, "1.5");
     let e = load(&text);
     assert_eq!(e.field, "muscles[0].points[0].share", "{e}");
     assert_eq!(e.pos.line, line_of(&text, "share: 1.5"));
     assert!(e.message.contains("strictly between 0 and 1"), "{e}");
-    // The palm turns on the wrist's two hinges: a share of which?
-    let text = with_share("{bone: lsul015, at: [876.65, -1578.60, 126.73]}", "0.5");
-    let e = load(&text);
+    // The palm turns on the wrist's two hinges, through one point: a share of their turn is
+    // accepted; moved apart, a share of which turn about which point?
+    let palm = "{bone: lsul015, at: [876.65, -1578.60, 126.73]}";
+    let model = Model::from_yaml(Path::new("ok.yaml"), &with_share(palm, "0.5")).unwrap();
+    let wrist = model.joint("wrist.flexion").unwrap().1.position;
+    assert!(model.muscles.iter().any(|m| m.points.iter().any(|p| p
+        .share
+        .is_some_and(|s| s.pivot == wrist && s.fraction == 0.5))));
+    let apart = with_share(palm, "0.5").replacen(
+        "{name: wrist.abduction, position: [772.689,",
+        "{name: wrist.abduction, position: [773.689,",
+        1,
+    );
+    let e = load(&apart);
     assert!(e.field.ends_with(".share"), "{e}");
-    assert!(e.message.contains("has 2 hinge(s)"), "{e}");
+    assert!(
+        e.message.contains("has 2 hinge(s) through different points"),
+        "{e}"
+    );
     // A share the model accepts turns the point through that share of the hinge angle.
     let text = with_share(thumb_tip, "0.5");
     let model = Model::from_yaml(Path::new("ok.yaml"), &text).unwrap();
