@@ -29,6 +29,13 @@
 #   tendon slack length or pennation to set. The new muscles' passive curve is the thesis's
 #   stretched from 10 % to 26 % strain of the path (`hill.k_c`), since fibres take about half
 #   of a short muscle's path.
+# - sheaths hold the tendons where they cross a joint: the wrist's retinacula (the carpal
+#   tunnel's flexor retinaculum and the extensor retinaculum) and an extensor hood over each
+#   finger and thumb joint's head. A control point inside one turns through its share of the
+#   joint's turn (`share`, 0 at the sheath's proximal end to 1 at its distal end), so the
+#   tendon bends round the joint at its rest distance instead of cutting the chord; rest
+#   positions, and so rest lengths, are the thesis's (crates/tools/src/hand25/sheaths.rs has
+#   the lengths and their sources; each muscle's comment says how many points each holds).
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 # Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations
@@ -193,20 +200,20 @@ bodies:
       - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-25, 90]}
 
 muscles:
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 1 in the extensor hood over thumb.mcp, 2 in the extensor hood over thumb.ip
   - id: mla007
     pcsa: 0.279 # extensor pollicis longus: 39 N / 140 N/cm^2
     points:
       - {bone: lsul027, at: [866.56, -1617.04, 49.32]}
-      - {bone: lsul027, at: [864.58, -1618.53, 50.52]}
-      - {bone: lsul018, at: [859.83, -1619.98, 52.84]}
+      - {bone: lsul027, at: [864.58, -1618.53, 50.52], share: 0.658}
+      - {bone: lsul027, at: [859.83, -1619.98, 52.84], share: 0.316}
       - {bone: lsul018, at: [846.96, -1622.02, 61.19]}
       - {bone: lsul018, at: [833.76, -1623.29, 70.86]}
-      - {bone: lsul013, at: [825.59, -1622.45, 76.74]}
+      - {bone: lsul018, at: [825.59, -1622.45, 76.74], share: 0.754}
       - {bone: lsul013, at: [807.86, -1614.36, 91.77]}
-      - {bone: lsul013, at: [792.14, -1606.73, 107.35]}
+      - {bone: lsul013, at: [792.14, -1606.73, 107.35], share: 0.601}
       - {bone: lsul013, at: [775.65, -1601.57, 122.80]}
-      - {bone: lsul013, at: [762.48, -1597.13, 130.63]}
+      - {bone: lsul005, at: [762.48, -1597.13, 130.63], share: 0.281}
       - {bone: lsul003, at: [750.74, -1593.47, 134.27], share: 0.918}
       - {bone: lsul003, at: [740.96, -1590.51, 134.62], share: 0.884}
       - {bone: lsul003, at: [726.32, -1584.81, 131.91], share: 0.832}
@@ -218,18 +225,18 @@ muscles:
       - {bone: lsul003, at: [620.94, -1564.57, 125.34], share: 0.463}
       - {bone: lsul003, at: [605.73, -1564.02, 124.18], share: 0.411}
       - {bone: lsul003, at: [596.71, -1563.90, 123.15], share: 0.379}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 2 in the extensor hood over thumb.mcp
   - id: mla008_thumb
     pcsa: 0.336 # extensor pollicis brevis: 47 N / 140 N/cm^2
     points:
       - {bone: lsul018, at: [832.42, -1620.96, 66.79]}
       - {bone: lsul018, at: [829.10, -1623.37, 68.46]}
-      - {bone: lsul013, at: [824.02, -1623.15, 72.57]}
-      - {bone: lsul013, at: [816.41, -1619.96, 78.37]}
+      - {bone: lsul018, at: [824.02, -1623.15, 72.57], share: 0.822}
+      - {bone: lsul018, at: [816.41, -1619.96, 78.37], share: 0.194}
       - {bone: lsul013, at: [804.63, -1613.21, 86.94]}
-      - {bone: lsul013, at: [787.32, -1605.18, 98.29]}
+      - {bone: lsul013, at: [787.32, -1605.18, 98.29], share: 0.643}
       - {bone: lsul013, at: [773.39, -1601.06, 109.65]}
-      - {bone: lsul013, at: [755.42, -1601.68, 121.90]}
+      - {bone: lsul005, at: [755.42, -1601.68, 121.90], share: 0.113}
       - {bone: lsul003, at: [741.12, -1601.85, 125.80], share: 0.887}
       - {bone: lsul003, at: [727.36, -1597.38, 129.12], share: 0.838}
       - {bone: lsul003, at: [712.86, -1589.50, 131.48], share: 0.786}
@@ -237,7 +244,7 @@ muscles:
       - {bone: lsul003, at: [685.33, -1582.07, 128.29], share: 0.690}
       - {bone: lsul003, at: [667.14, -1582.92, 125.32], share: 0.627}
       - {bone: lsul003, at: [650.02, -1585.93, 122.45], share: 0.569}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla013
     pcsa: 0.557 # flexor pollicis longus: 78 N / 140 N/cm^2
     points:
@@ -252,7 +259,7 @@ muscles:
       - {bone: lsul013, at: [798.70, -1581.59, 97.17]}
       - {bone: lsul013, at: [789.05, -1578.24, 100.93]}
       - {bone: lsul013, at: [774.57, -1578.43, 100.07]}
-      - {bone: lsul013, at: [760.19, -1580.49, 98.84]}
+      - {bone: lsul006, at: [760.19, -1580.49, 98.84], share: 0.352}
       - {bone: lsul003, at: [743.31, -1582.92, 101.39], share: 0.891}
       - {bone: lsul003, at: [728.57, -1584.93, 104.16], share: 0.840}
       - {bone: lsul003, at: [711.84, -1586.84, 105.25], share: 0.783}
@@ -264,27 +271,27 @@ muscles:
       - {bone: lsul003, at: [564.67, -1572.59, 109.41], share: 0.271}
       - {bone: lsul003, at: [548.37, -1571.23, 110.36], share: 0.214}
       - {bone: lsul003, at: [537.20, -1570.81, 111.95], share: 0.176}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 1 in the extensor hood over index.pip, 3 in the extensor hood over index.dip
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
     points:
       - {bone: lsul028, at: [957.03, -1599.70, 92.55]}
-      - {bone: lsul028, at: [956.33, -1600.57, 95.47]}
-      - {bone: lsul023, at: [953.49, -1601.47, 98.81]}
-      - {bone: lsul023, at: [948.82, -1601.93, 101.81]}
+      - {bone: lsul028, at: [956.33, -1600.57, 95.47], share: 0.693}
+      - {bone: lsul028, at: [953.49, -1601.47, 98.81], share: 0.427}
+      - {bone: lsul028, at: [948.82, -1601.93, 101.81], share: 0.083}
       - {bone: lsul023, at: [940.45, -1603.52, 105.05]}
-      - {bone: lsul019, at: [928.93, -1605.04, 110.86]}
+      - {bone: lsul023, at: [928.93, -1605.04, 110.86], share: 0.551}
       - {bone: lsul019, at: [915.22, -1606.26, 113.46]}
       - {bone: lsul019, at: [900.77, -1606.95, 115.89]}
       - {bone: lsul019, at: [889.00, -1606.61, 118.62]}
-      - {bone: lsul019, at: [876.27, -1605.48, 120.58]}
-      - {bone: lsul014, at: [864.67, -1603.71, 121.78]}
+      - {bone: lsul019, at: [876.27, -1605.48, 120.58], share: 0.949}
+      - {bone: lsul019, at: [864.67, -1603.71, 121.78], share: 0.212}
       - {bone: lsul014, at: [845.79, -1599.27, 123.29]}
       - {bone: lsul014, at: [830.90, -1594.72, 124.35]}
       - {bone: lsul014, at: [806.36, -1588.55, 129.00]}
-      - {bone: lsul014, at: [789.94, -1584.18, 133.23]}
-      - {bone: lsul003, at: [769.16, -1579.19, 134.03], share: 0.978}
-      - {bone: lsul003, at: [752.69, -1575.38, 135.27], share: 0.921}
+      - {bone: lsul005, at: [789.94, -1584.18, 133.23], share: 0.944}
+      - {bone: lsul006, at: [769.16, -1579.19, 134.03], share: 0.417}
+      - {bone: lsul006, at: [752.69, -1575.38, 135.27], share: 0.001}
       - {bone: lsul003, at: [737.08, -1572.94, 135.25], share: 0.866}
       - {bone: lsul003, at: [725.66, -1572.87, 134.31], share: 0.827}
       - {bone: lsul003, at: [711.50, -1574.68, 133.01], share: 0.778}
@@ -302,24 +309,24 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 2 in the extensor hood over index.pip
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
     points:
       - {bone: lsul023, at: [935.11, -1602.70, 104.37]}
-      - {bone: lsul023, at: [931.94, -1603.26, 106.65]}
-      - {bone: lsul019, at: [928.06, -1604.35, 109.04]}
+      - {bone: lsul023, at: [931.94, -1603.26, 106.65], share: 0.802}
+      - {bone: lsul023, at: [928.06, -1604.35, 109.04], share: 0.528}
       - {bone: lsul019, at: [914.24, -1605.43, 111.23]}
       - {bone: lsul019, at: [900.19, -1606.24, 114.56]}
       - {bone: lsul019, at: [888.45, -1605.95, 117.35]}
-      - {bone: lsul019, at: [876.27, -1605.48, 120.58]}
-      - {bone: lsul014, at: [864.67, -1603.71, 121.78]}
+      - {bone: lsul019, at: [876.27, -1605.48, 120.58], share: 0.949}
+      - {bone: lsul019, at: [864.67, -1603.71, 121.78], share: 0.212}
       - {bone: lsul014, at: [845.79, -1599.27, 123.29]}
       - {bone: lsul014, at: [830.90, -1594.72, 124.35]}
       - {bone: lsul014, at: [806.36, -1588.55, 129.00]}
-      - {bone: lsul014, at: [789.94, -1584.18, 133.23]}
-      - {bone: lsul003, at: [769.16, -1579.19, 134.03], share: 0.978}
-      - {bone: lsul003, at: [752.69, -1575.38, 135.27], share: 0.921}
+      - {bone: lsul005, at: [789.94, -1584.18, 133.23], share: 0.944}
+      - {bone: lsul006, at: [769.16, -1579.19, 134.03], share: 0.417}
+      - {bone: lsul006, at: [752.69, -1575.38, 135.27], share: 0.001}
       - {bone: lsul003, at: [737.08, -1572.94, 135.25], share: 0.866}
       - {bone: lsul003, at: [725.66, -1572.87, 134.31], share: 0.827}
       - {bone: lsul003, at: [711.50, -1574.68, 133.01], share: 0.778}
@@ -337,7 +344,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
     points:
@@ -356,9 +363,9 @@ muscles:
       - {bone: lsul014, at: [822.25, -1587.73, 108.34]}
       - {bone: lsul014, at: [808.21, -1579.33, 106.18]}
       - {bone: lsul014, at: [792.68, -1573.68, 104.00]}
-      - {bone: lsul014, at: [776.71, -1574.36, 101.98]}
-      - {bone: lsul003, at: [762.72, -1574.67, 100.02], share: 0.956}
-      - {bone: lsul003, at: [749.61, -1575.40, 100.42], share: 0.911}
+      - {bone: lsul006, at: [776.71, -1574.36, 101.98], share: 0.786}
+      - {bone: lsul006, at: [762.72, -1574.67, 100.02], share: 0.409}
+      - {bone: lsul006, at: [749.61, -1575.40, 100.42], share: 0.057}
       - {bone: lsul003, at: [733.63, -1575.46, 103.26], share: 0.855}
       - {bone: lsul003, at: [714.39, -1575.65, 107.00], share: 0.789}
       - {bone: lsul003, at: [693.99, -1574.39, 107.77], share: 0.718}
@@ -370,7 +377,7 @@ muscles:
       - {bone: lsul003, at: [571.28, -1564.49, 114.38], share: 0.292}
       - {bone: lsul003, at: [559.59, -1563.45, 119.71], share: 0.251}
       - {bone: lsul003, at: [550.76, -1562.58, 125.18], share: 0.220}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
     points:
@@ -387,8 +394,8 @@ muscles:
       - {bone: lsul014, at: [820.47, -1586.46, 105.06]}
       - {bone: lsul014, at: [804.99, -1577.03, 102.34]}
       - {bone: lsul014, at: [794.60, -1573.75, 100.37]}
-      - {bone: lsul014, at: [779.39, -1574.17, 99.65]}
-      - {bone: lsul014, at: [761.02, -1572.92, 96.56]}
+      - {bone: lsul006, at: [779.39, -1574.17, 99.65], share: 0.858}
+      - {bone: lsul006, at: [761.02, -1572.92, 96.56], share: 0.361}
       - {bone: lsul003, at: [742.59, -1577.04, 96.83], share: 0.887}
       - {bone: lsul003, at: [724.53, -1577.82, 97.81], share: 0.825}
       - {bone: lsul003, at: [709.69, -1578.74, 99.03], share: 0.774}
@@ -399,27 +406,27 @@ muscles:
       - {bone: lsul003, at: [635.86, -1582.99, 102.20], share: 0.519}
       - {bone: lsul003, at: [627.72, -1585.60, 104.75], share: 0.492}
       - {bone: lsul003, at: [622.17, -1589.30, 108.88], share: 0.473}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 2 in the extensor hood over middle.pip, 4 in the extensor hood over middle.dip
   - id: mla005c
     pcsa: 0.393 # extensor digitorum, middle (terminal slip): 55 N / 140 N/cm^2
     points:
       - {bone: lsul029, at: [957.00, -1572.20, 73.00]}
-      - {bone: lsul029, at: [958.01, -1572.53, 76.44]}
-      - {bone: lsul024, at: [957.77, -1572.57, 78.88]}
-      - {bone: lsul024, at: [955.69, -1572.34, 81.28]}
-      - {bone: lsul024, at: [950.56, -1572.76, 85.60]}
+      - {bone: lsul029, at: [958.01, -1572.53, 76.44], share: 0.777}
+      - {bone: lsul029, at: [957.77, -1572.57, 78.88], share: 0.640}
+      - {bone: lsul029, at: [955.69, -1572.34, 81.28], share: 0.444}
+      - {bone: lsul029, at: [950.56, -1572.76, 85.60], share: 0.043}
       - {bone: lsul024, at: [943.26, -1573.75, 92.79]}
-      - {bone: lsul024, at: [939.23, -1576.17, 103.95]}
-      - {bone: lsul020, at: [935.24, -1577.07, 108.65]}
+      - {bone: lsul024, at: [939.23, -1576.17, 103.95], share: 0.973}
+      - {bone: lsul024, at: [935.24, -1577.07, 108.65], share: 0.605}
       - {bone: lsul020, at: [924.68, -1577.35, 112.01]}
       - {bone: lsul020, at: [897.27, -1578.23, 121.06]}
       - {bone: lsul020, at: [883.60, -1578.77, 125.23]}
-      - {bone: lsul015, at: [876.65, -1578.60, 126.73]}
-      - {bone: lsul015, at: [869.63, -1578.49, 127.62]}
+      - {bone: lsul020, at: [876.65, -1578.60, 126.73], share: 0.845}
+      - {bone: lsul020, at: [869.63, -1578.49, 127.62], share: 0.403}
       - {bone: lsul015, at: [827.11, -1575.26, 127.45]}
       - {bone: lsul015, at: [799.23, -1574.78, 131.45]}
-      - {bone: lsul003, at: [777.92, -1573.83, 133.51]}
-      - {bone: lsul003, at: [763.86, -1572.91, 135.23], share: 0.959}
+      - {bone: lsul006, at: [777.92, -1573.83, 133.51], share: 0.627}
+      - {bone: lsul006, at: [763.86, -1572.91, 135.23], share: 0.275}
       - {bone: lsul003, at: [749.00, -1571.44, 135.37], share: 0.907}
       - {bone: lsul003, at: [737.06, -1570.97, 134.54], share: 0.866}
       - {bone: lsul003, at: [725.67, -1570.96, 133.66], share: 0.826}
@@ -437,24 +444,24 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 3 in the extensor hood over middle.pip
   - id: mla005g
     pcsa: 0.393 # extensor digitorum, middle (central slip): 55 N / 140 N/cm^2
     points:
       - {bone: lsul024, at: [938.54, -1573.92, 98.32]}
-      - {bone: lsul024, at: [937.04, -1576.00, 104.28]}
-      - {bone: lsul020, at: [932.91, -1576.60, 107.14]}
-      - {bone: lsul020, at: [927.98, -1576.75, 109.05]}
+      - {bone: lsul024, at: [937.04, -1576.00, 104.28], share: 0.845}
+      - {bone: lsul024, at: [932.91, -1576.60, 107.14], share: 0.530}
+      - {bone: lsul024, at: [927.98, -1576.75, 109.05], share: 0.205}
       - {bone: lsul020, at: [917.60, -1576.37, 110.37]}
       - {bone: lsul020, at: [908.39, -1576.85, 114.62]}
       - {bone: lsul020, at: [897.27, -1578.23, 121.06]}
       - {bone: lsul020, at: [883.60, -1578.77, 125.23]}
-      - {bone: lsul015, at: [876.65, -1578.60, 126.73]}
-      - {bone: lsul015, at: [869.63, -1578.49, 127.62]}
+      - {bone: lsul020, at: [876.65, -1578.60, 126.73], share: 0.845}
+      - {bone: lsul020, at: [869.63, -1578.49, 127.62], share: 0.403}
       - {bone: lsul015, at: [827.11, -1575.26, 127.45]}
       - {bone: lsul015, at: [799.23, -1574.78, 131.45]}
-      - {bone: lsul003, at: [777.92, -1573.83, 133.51]}
-      - {bone: lsul003, at: [763.86, -1572.91, 135.23], share: 0.959}
+      - {bone: lsul006, at: [777.92, -1573.83, 133.51], share: 0.627}
+      - {bone: lsul006, at: [763.86, -1572.91, 135.23], share: 0.275}
       - {bone: lsul003, at: [749.00, -1571.44, 135.37], share: 0.907}
       - {bone: lsul003, at: [737.06, -1570.97, 134.54], share: 0.866}
       - {bone: lsul003, at: [725.67, -1570.96, 133.66], share: 0.826}
@@ -472,7 +479,7 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla011a
     pcsa: 1.229 # flexor digitorum profundus, middle: 172 N / 140 N/cm^2
     points:
@@ -490,9 +497,9 @@ muscles:
       - {bone: lsul015, at: [829.62, -1574.69, 104.96]}
       - {bone: lsul015, at: [814.62, -1571.58, 105.48]}
       - {bone: lsul015, at: [803.79, -1569.73, 104.82]}
-      - {bone: lsul003, at: [784.37, -1569.40, 102.21]}
-      - {bone: lsul003, at: [767.13, -1569.76, 100.40], share: 0.970}
-      - {bone: lsul003, at: [755.42, -1570.32, 100.94], share: 0.930}
+      - {bone: lsul008, at: [784.37, -1569.40, 102.21], share: 0.983}
+      - {bone: lsul008, at: [767.13, -1569.76, 100.40], share: 0.519}
+      - {bone: lsul006, at: [755.42, -1570.32, 100.94], share: 0.205}
       - {bone: lsul003, at: [744.07, -1569.89, 102.61], share: 0.890}
       - {bone: lsul003, at: [727.72, -1568.49, 105.90], share: 0.833}
       - {bone: lsul003, at: [710.70, -1567.32, 108.95], share: 0.774}
@@ -506,7 +513,7 @@ muscles:
       - {bone: lsul003, at: [546.05, -1553.76, 119.25], share: 0.202}
       - {bone: lsul003, at: [532.28, -1554.40, 123.87], share: 0.155}
       - {bone: lsul003, at: [522.08, -1556.34, 130.12], share: 0.120}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla012a
     pcsa: 1.850 # flexor digitorum superficialis, middle: 259 N / 140 N/cm^2
     points:
@@ -522,9 +529,9 @@ muscles:
       - {bone: lsul015, at: [854.40, -1577.66, 104.21]}
       - {bone: lsul015, at: [835.28, -1575.99, 102.42]}
       - {bone: lsul015, at: [814.94, -1571.53, 103.44]}
-      - {bone: lsul003, at: [797.65, -1569.61, 100.60]}
-      - {bone: lsul003, at: [779.21, -1570.24, 98.10]}
-      - {bone: lsul003, at: [761.91, -1571.33, 96.94], share: 0.952}
+      - {bone: lsul012, at: [797.65, -1569.61, 100.60]}
+      - {bone: lsul008, at: [779.21, -1570.24, 98.10], share: 0.846}
+      - {bone: lsul006, at: [761.91, -1571.33, 96.94], share: 0.382}
       - {bone: lsul003, at: [745.56, -1571.90, 97.36], share: 0.896}
       - {bone: lsul003, at: [723.33, -1571.75, 97.70], share: 0.819}
       - {bone: lsul003, at: [703.95, -1571.80, 98.89], share: 0.752}
@@ -536,27 +543,27 @@ muscles:
       - {bone: lsul003, at: [585.93, -1573.33, 101.51], share: 0.345}
       - {bone: lsul003, at: [572.26, -1575.49, 105.18], share: 0.298}
       - {bone: lsul003, at: [562.86, -1578.02, 108.13], share: 0.266}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 3 in the extensor hood over ring.pip, 3 in the extensor hood over ring.dip
   - id: mla005n
     pcsa: 0.229 # extensor digitorum, ring (terminal slip): 32 N / 140 N/cm^2
     points:
       - {bone: lsul030, at: [936.35, -1547.20, 64.42]}
-      - {bone: lsul030, at: [938.14, -1546.92, 67.92]}
-      - {bone: lsul025, at: [937.28, -1546.90, 70.64]}
-      - {bone: lsul025, at: [934.92, -1546.90, 77.75]}
+      - {bone: lsul030, at: [938.14, -1546.92, 67.92], share: 0.654}
+      - {bone: lsul030, at: [937.28, -1546.90, 70.64], share: 0.477}
+      - {bone: lsul030, at: [934.92, -1546.90, 77.75], share: 0.014}
       - {bone: lsul025, at: [932.70, -1548.18, 87.04]}
-      - {bone: lsul025, at: [929.55, -1548.91, 95.89]}
-      - {bone: lsul021, at: [925.52, -1549.85, 100.31]}
-      - {bone: lsul021, at: [919.27, -1549.88, 103.34]}
+      - {bone: lsul025, at: [929.55, -1548.91, 95.89], share: 0.954}
+      - {bone: lsul025, at: [925.52, -1549.85, 100.31], share: 0.580}
+      - {bone: lsul025, at: [919.27, -1549.88, 103.34], share: 0.160}
       - {bone: lsul021, at: [909.45, -1550.45, 106.22]}
       - {bone: lsul021, at: [896.72, -1551.38, 110.77]}
       - {bone: lsul021, at: [882.15, -1553.22, 118.34]}
       - {bone: lsul021, at: [875.03, -1553.82, 120.31]}
-      - {bone: lsul016, at: [868.29, -1555.09, 121.57]}
+      - {bone: lsul021, at: [868.29, -1555.09, 121.57], share: 0.686}
       - {bone: lsul016, at: [831.08, -1558.55, 124.59]}
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}
-      - {bone: lsul016, at: [762.16, -1568.38, 134.99]}
+      - {bone: lsul006, at: [762.16, -1568.38, 134.99], share: 0.225}
       - {bone: lsul003, at: [748.92, -1568.32, 134.90], share: 0.906}
       - {bone: lsul003, at: [736.99, -1567.97, 134.35], share: 0.865}
       - {bone: lsul003, at: [725.92, -1568.12, 133.64], share: 0.827}
@@ -575,23 +582,23 @@ muscles:
       - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 2 in the extensor hood over ring.pip
   - id: mla005p
     pcsa: 0.229 # extensor digitorum, ring (central slip): 32 N / 140 N/cm^2
     points:
       - {bone: lsul025, at: [927.96, -1548.92, 91.15]}
-      - {bone: lsul025, at: [927.40, -1549.44, 95.25]}
-      - {bone: lsul021, at: [924.80, -1549.91, 98.25]}
+      - {bone: lsul025, at: [927.40, -1549.44, 95.25], share: 0.875}
+      - {bone: lsul025, at: [924.80, -1549.91, 98.25], share: 0.628}
       - {bone: lsul021, at: [914.95, -1550.03, 103.23]}
       - {bone: lsul021, at: [902.70, -1550.31, 107.00]}
       - {bone: lsul021, at: [890.99, -1551.65, 113.12]}
       - {bone: lsul021, at: [882.15, -1553.22, 118.34]}
       - {bone: lsul021, at: [875.03, -1553.82, 120.31]}
-      - {bone: lsul016, at: [868.29, -1555.09, 121.57]}
+      - {bone: lsul021, at: [868.29, -1555.09, 121.57], share: 0.686}
       - {bone: lsul016, at: [831.08, -1558.55, 124.59]}
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}
-      - {bone: lsul016, at: [762.16, -1568.38, 134.99]}
+      - {bone: lsul006, at: [762.16, -1568.38, 134.99], share: 0.225}
       - {bone: lsul003, at: [748.92, -1568.32, 134.90], share: 0.906}
       - {bone: lsul003, at: [736.99, -1567.97, 134.35], share: 0.865}
       - {bone: lsul003, at: [725.92, -1568.12, 133.64], share: 0.827}
@@ -610,7 +617,7 @@ muscles:
       - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla011c
     pcsa: 1.071 # flexor digitorum profundus, ring: 150 N / 140 N/cm^2
     points:
@@ -627,8 +634,8 @@ muscles:
       - {bone: lsul016, at: [823.83, -1561.26, 108.34]}
       - {bone: lsul016, at: [801.41, -1564.03, 106.12]}
       - {bone: lsul016, at: [778.64, -1564.82, 103.83]}
-      - {bone: lsul016, at: [764.02, -1564.37, 101.75]}
-      - {bone: lsul003, at: [751.99, -1563.82, 103.06], share: 0.916}
+      - {bone: lsul008, at: [764.02, -1564.37, 101.75], share: 0.426}
+      - {bone: lsul006, at: [751.99, -1563.82, 103.06], share: 0.100}
       - {bone: lsul003, at: [738.65, -1563.01, 105.41], share: 0.870}
       - {bone: lsul003, at: [725.33, -1561.38, 108.31], share: 0.823}
       - {bone: lsul003, at: [710.72, -1560.04, 110.37], share: 0.773}
@@ -642,7 +649,7 @@ muscles:
       - {bone: lsul003, at: [590.02, -1546.07, 123.45], share: 0.352}
       - {bone: lsul003, at: [578.54, -1550.19, 127.73], share: 0.313}
       - {bone: lsul003, at: [572.17, -1557.70, 131.90], share: 0.293}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla012k
     pcsa: 1.214 # flexor digitorum superficialis, ring: 170 N / 140 N/cm^2
     points:
@@ -659,7 +666,7 @@ muscles:
       - {bone: lsul016, at: [816.98, -1562.47, 105.70]}
       - {bone: lsul016, at: [796.35, -1565.36, 101.94]}
       - {bone: lsul016, at: [777.27, -1564.60, 99.60]}
-      - {bone: lsul016, at: [760.00, -1564.78, 98.56]}
+      - {bone: lsul008, at: [760.00, -1564.78, 98.56], share: 0.318}
       - {bone: lsul003, at: [742.54, -1564.75, 98.90], share: 0.884}
       - {bone: lsul003, at: [720.89, -1563.84, 99.99], share: 0.809}
       - {bone: lsul003, at: [700.57, -1562.69, 100.05], share: 0.738}
@@ -674,27 +681,27 @@ muscles:
       - {bone: lsul003, at: [512.81, -1541.67, 114.50], share: 0.085}
       - {bone: lsul003, at: [501.51, -1543.64, 118.38], share: 0.046}
       - {bone: lsul003, at: [491.77, -1545.83, 122.45], share: 0.013}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip, 2 in the extensor hood over little.dip
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
     points:
       - {bone: lsul031, at: [912.20, -1524.39, 75.52]}
-      - {bone: lsul031, at: [912.40, -1524.25, 77.46]}
-      - {bone: lsul026, at: [909.11, -1524.00, 82.57]}
+      - {bone: lsul031, at: [912.40, -1524.25, 77.46], share: 0.619}
+      - {bone: lsul031, at: [909.11, -1524.00, 82.57], share: 0.246}
       - {bone: lsul026, at: [904.42, -1523.64, 88.61]}
-      - {bone: lsul026, at: [900.37, -1523.56, 93.92]}
-      - {bone: lsul022, at: [896.43, -1524.14, 97.75]}
-      - {bone: lsul022, at: [889.40, -1525.26, 100.96]}
+      - {bone: lsul026, at: [900.37, -1523.56, 93.92], share: 0.873}
+      - {bone: lsul026, at: [896.43, -1524.14, 97.75], share: 0.538}
+      - {bone: lsul026, at: [889.40, -1525.26, 100.96], share: 0.053}
       - {bone: lsul022, at: [873.15, -1528.06, 106.77]}
       - {bone: lsul022, at: [865.53, -1529.79, 109.74]}
       - {bone: lsul022, at: [859.16, -1531.15, 111.34]}
-      - {bone: lsul017, at: [853.41, -1532.64, 112.92]}
-      - {bone: lsul017, at: [840.12, -1536.74, 116.05]}
+      - {bone: lsul022, at: [853.41, -1532.64, 112.92], share: 0.937}
+      - {bone: lsul022, at: [840.12, -1536.74, 116.05], share: 0.048}
       - {bone: lsul017, at: [810.94, -1546.05, 121.02]}
       - {bone: lsul017, at: [799.07, -1549.84, 123.76]}
       - {bone: lsul017, at: [781.03, -1555.40, 127.80]}
-      - {bone: lsul017, at: [768.35, -1557.53, 130.98]}
-      - {bone: lsul017, at: [755.97, -1558.46, 132.59]}
+      - {bone: lsul006, at: [768.35, -1557.53, 130.98], share: 0.362}
+      - {bone: lsul006, at: [755.97, -1558.46, 132.59], share: 0.054}
       - {bone: lsul003, at: [740.43, -1559.58, 132.97], share: 0.875}
       - {bone: lsul003, at: [725.88, -1561.73, 133.12], share: 0.825}
       - {bone: lsul003, at: [713.16, -1563.75, 133.54], share: 0.781}
@@ -708,24 +715,24 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
     points:
       - {bone: lsul026, at: [899.49, -1523.90, 90.73]}
-      - {bone: lsul026, at: [899.18, -1524.31, 92.88]}
-      - {bone: lsul022, at: [896.44, -1524.28, 95.65]}
-      - {bone: lsul022, at: [891.29, -1524.69, 98.05]}
+      - {bone: lsul026, at: [899.18, -1524.31, 92.88], share: 0.836}
+      - {bone: lsul026, at: [896.44, -1524.28, 95.65], share: 0.603}
+      - {bone: lsul026, at: [891.29, -1524.69, 98.05], share: 0.248}
       - {bone: lsul022, at: [872.07, -1527.80, 104.80]}
       - {bone: lsul022, at: [863.07, -1530.07, 109.48]}
       - {bone: lsul022, at: [859.10, -1531.12, 110.51]}
-      - {bone: lsul017, at: [853.41, -1532.64, 112.92]}
-      - {bone: lsul017, at: [840.12, -1536.74, 116.05]}
+      - {bone: lsul022, at: [853.41, -1532.64, 112.92], share: 0.937}
+      - {bone: lsul022, at: [840.12, -1536.74, 116.05], share: 0.048}
       - {bone: lsul017, at: [810.94, -1546.05, 121.02]}
       - {bone: lsul017, at: [799.07, -1549.84, 123.76]}
       - {bone: lsul017, at: [781.03, -1555.40, 127.80]}
-      - {bone: lsul017, at: [768.35, -1557.53, 130.98]}
-      - {bone: lsul017, at: [755.97, -1558.46, 132.59]}
+      - {bone: lsul006, at: [768.35, -1557.53, 130.98], share: 0.362}
+      - {bone: lsul006, at: [755.97, -1558.46, 132.59], share: 0.054}
       - {bone: lsul003, at: [740.43, -1559.58, 132.97], share: 0.875}
       - {bone: lsul003, at: [725.88, -1561.73, 133.12], share: 0.825}
       - {bone: lsul003, at: [713.16, -1563.75, 133.54], share: 0.781}
@@ -739,7 +746,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
     points:
@@ -758,7 +765,7 @@ muscles:
       - {bone: lsul017, at: [802.88, -1558.93, 107.79]}
       - {bone: lsul017, at: [789.49, -1560.24, 107.03]}
       - {bone: lsul017, at: [769.33, -1560.85, 104.14]}
-      - {bone: lsul017, at: [758.26, -1558.83, 104.27]}
+      - {bone: lsul008, at: [758.26, -1558.83, 104.27], share: 0.260}
       - {bone: lsul003, at: [747.72, -1557.61, 104.83], share: 0.900}
       - {bone: lsul003, at: [730.75, -1555.00, 108.18], share: 0.841}
       - {bone: lsul003, at: [714.36, -1552.48, 111.87], share: 0.783}
@@ -769,7 +776,7 @@ muscles:
       - {bone: lsul003, at: [618.26, -1545.68, 132.27], share: 0.449}
       - {bone: lsul003, at: [609.61, -1551.20, 133.81], share: 0.421}
       - {bone: lsul003, at: [606.82, -1559.33, 133.18], share: 0.413}
-  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
     points:
@@ -782,7 +789,7 @@ muscles:
       - {bone: lsul017, at: [822.00, -1549.78, 103.29]}
       - {bone: lsul017, at: [803.47, -1559.27, 102.69]}
       - {bone: lsul017, at: [782.81, -1559.63, 101.68]}
-      - {bone: lsul017, at: [761.35, -1559.87, 98.93]}
+      - {bone: lsul008, at: [761.35, -1559.87, 98.93], share: 0.346}
       - {bone: lsul003, at: [729.59, -1556.54, 101.61], share: 0.837}
       - {bone: lsul003, at: [702.58, -1552.21, 102.11], share: 0.743}
       - {bone: lsul003, at: [669.94, -1545.52, 99.11], share: 0.629}
@@ -795,15 +802,15 @@ muscles:
       - {bone: lsul004, at: [472.36, -1516.54, 121.11]}
       - {bone: lsul004, at: [465.80, -1515.79, 122.30]}
       - {bone: lsul004, at: [458.90, -1516.63, 123.43]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla002
     pcsa: 2.407 # extensor carpi radialis longus: 337 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [802.11, -1580.26, 126.43]}
       - {bone: lsul005, at: [797.42, -1581.81, 127.65]}
-      - {bone: lsul005, at: [788.53, -1584.10, 128.37]}
-      - {bone: lsul005, at: [774.53, -1587.89, 129.54]}
-      - {bone: lsul003, at: [763.05, -1590.20, 129.84], share: 0.960}
+      - {bone: lsul005, at: [788.53, -1584.10, 128.37], share: 0.909}
+      - {bone: lsul005, at: [774.53, -1587.89, 129.54], share: 0.566}
+      - {bone: lsul005, at: [763.05, -1590.20, 129.84], share: 0.284}
       - {bone: lsul003, at: [749.39, -1591.26, 130.34], share: 0.913}
       - {bone: lsul003, at: [735.54, -1592.05, 128.86], share: 0.865}
       - {bone: lsul003, at: [721.17, -1593.83, 126.81], share: 0.816}
@@ -820,17 +827,17 @@ muscles:
       - {bone: lsul003, at: [493.92, -1593.59, 109.29], share: 0.031}
       - {bone: lsul004, at: [482.98, -1591.15, 110.81]}
       - {bone: lsul004, at: [470.35, -1588.72, 113.39]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 18 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 18 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 6 in the wrist's retinacula
   - id: mha003
     pcsa: 0.429 # abductor pollicis longus: 60 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [785.92, -1598.38, 100.54]}
-      - {bone: lsul005, at: [781.68, -1599.18, 99.98]}
-      - {bone: lsul005, at: [777.62, -1599.51, 100.33]}
-      - {bone: lsul005, at: [773.87, -1599.82, 102.56]}
-      - {bone: lsul005, at: [770.04, -1600.41, 106.80]}
-      - {bone: lsul003, at: [764.64, -1602.67, 115.20], share: 0.969}
-      - {bone: lsul003, at: [760.33, -1603.45, 118.57], share: 0.954}
+      - {bone: lsul009, at: [781.68, -1599.18, 99.98], share: 0.965}
+      - {bone: lsul005, at: [777.62, -1599.51, 100.33], share: 0.856}
+      - {bone: lsul005, at: [773.87, -1599.82, 102.56], share: 0.755}
+      - {bone: lsul005, at: [770.04, -1600.41, 106.80], share: 0.652}
+      - {bone: lsul005, at: [764.64, -1602.67, 115.20], share: 0.346}
+      - {bone: lsul005, at: [760.33, -1603.45, 118.57], share: 0.239}
       - {bone: lsul003, at: [747.76, -1603.54, 121.74], share: 0.910}
       - {bone: lsul003, at: [734.69, -1601.87, 124.22], share: 0.865}
       - {bone: lsul003, at: [723.32, -1599.63, 127.40], share: 0.825}
@@ -847,15 +854,15 @@ muscles:
       - {bone: lsul003, at: [555.21, -1576.90, 128.04], share: 0.239}
       - {bone: lsul003, at: [541.91, -1575.87, 129.83], share: 0.193}
       - {bone: lsul003, at: [528.21, -1574.38, 132.19], share: 0.145}
-  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla003
     pcsa: 1.800 # extensor carpi radialis brevis: 252 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [801.47, -1594.98, 120.62]}
       - {bone: lsul005, at: [797.45, -1595.71, 121.64]}
-      - {bone: lsul005, at: [790.83, -1596.44, 122.81]}
-      - {bone: lsul005, at: [776.59, -1595.97, 123.78]}
-      - {bone: lsul003, at: [760.61, -1596.85, 125.28], share: 0.953}
+      - {bone: lsul005, at: [790.83, -1596.44, 122.81], share: 0.988}
+      - {bone: lsul005, at: [776.59, -1595.97, 123.78], share: 0.632}
+      - {bone: lsul005, at: [760.61, -1596.85, 125.28], share: 0.234}
       - {bone: lsul003, at: [746.53, -1597.40, 125.36], share: 0.905}
       - {bone: lsul003, at: [728.14, -1596.31, 123.35], share: 0.841}
       - {bone: lsul003, at: [709.46, -1597.67, 121.07], share: 0.777}
@@ -876,15 +883,15 @@ muscles:
       - {bone: lsul004, at: [443.28, -1592.72, 113.71]}
       - {bone: lsul004, at: [435.32, -1586.09, 114.88]}
       - {bone: lsul004, at: [429.74, -1576.27, 115.13]}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 4 in the wrist's retinacula
   - id: mla004
     pcsa: 1.371 # extensor carpi ulnaris: 192 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [798.30, -1538.42, 119.10]}
-      - {bone: lsul005, at: [791.04, -1540.68, 121.67]}
-      - {bone: lsul005, at: [782.53, -1543.88, 124.65]}
-      - {bone: lsul005, at: [773.09, -1546.99, 127.68]}
-      - {bone: lsul003, at: [759.57, -1550.37, 130.58], share: 0.939}
+      - {bone: lsul012, at: [791.04, -1540.68, 121.67], share: 0.901}
+      - {bone: lsul007, at: [782.53, -1543.88, 124.65], share: 0.694}
+      - {bone: lsul007, at: [773.09, -1546.99, 127.68], share: 0.463}
+      - {bone: lsul007, at: [759.57, -1550.37, 130.58], share: 0.131}
       - {bone: lsul003, at: [744.72, -1552.67, 132.44], share: 0.888}
       - {bone: lsul003, at: [731.28, -1554.78, 133.01], share: 0.842}
       - {bone: lsul003, at: [716.67, -1557.21, 133.57], share: 0.792}
@@ -904,7 +911,7 @@ muscles:
       - {bone: lsul004, at: [480.93, -1586.41, 126.59]}
       - {bone: lsul004, at: [470.37, -1585.36, 124.72]}
       - {bone: lsul004, at: [460.80, -1584.09, 122.78]}
-  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla008_wrist
     pcsa: 0.529 # flexor carpi radialis: 74 N / 140 N/cm^2
     points:
@@ -912,8 +919,8 @@ muscles:
       - {bone: lsul005, at: [804.07, -1579.44, 109.43]}
       - {bone: lsul005, at: [800.94, -1580.60, 107.21]}
       - {bone: lsul005, at: [790.52, -1581.36, 102.91]}
-      - {bone: lsul005, at: [776.89, -1581.40, 99.73]}
-      - {bone: lsul003, at: [759.68, -1583.75, 97.45], share: 0.947}
+      - {bone: lsul005, at: [776.89, -1581.40, 99.73], share: 0.804}
+      - {bone: lsul005, at: [759.68, -1583.75, 97.45], share: 0.344}
       - {bone: lsul003, at: [741.41, -1585.91, 96.64], share: 0.885}
       - {bone: lsul003, at: [718.03, -1586.85, 96.81], share: 0.804}
       - {bone: lsul003, at: [698.54, -1585.74, 96.66], share: 0.737}
@@ -932,13 +939,13 @@ muscles:
       - {bone: lsul004, at: [470.29, -1517.51, 110.79]}
       - {bone: lsul004, at: [464.61, -1517.30, 115.27]}
       - {bone: lsul004, at: [458.32, -1517.76, 121.01]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla010
     pcsa: 0.921 # flexor carpi ulnaris: 129 N / 140 N/cm^2
     points:
       - {bone: lsul005, at: [773.16, -1546.67, 108.11]}
-      - {bone: lsul005, at: [767.19, -1546.61, 108.01]}
-      - {bone: lsul003, at: [756.65, -1546.22, 107.92], share: 0.928}
+      - {bone: lsul008, at: [767.19, -1546.61, 108.01], share: 0.479}
+      - {bone: lsul008, at: [756.65, -1546.22, 107.92], share: 0.194}
       - {bone: lsul003, at: [743.30, -1545.36, 108.22], share: 0.882}
       - {bone: lsul003, at: [726.97, -1544.07, 109.48], share: 0.825}
       - {bone: lsul003, at: [705.11, -1541.77, 111.29], share: 0.749}
@@ -953,16 +960,16 @@ muscles:
       - {bone: lsul003, at: [508.84, -1520.01, 127.66], share: 0.066}
       - {bone: lsul004, at: [487.99, -1521.65, 129.43]}
       - {bone: lsul004, at: [468.33, -1523.63, 130.70]}
-  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration
+  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc
   - id: apl
     peak_force: 116.7 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator APL
     pcsa: 0.834 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul013, at: [797.96, -1601.21, 87.88]}
-      - {bone: lsul013, at: [787.70, -1597.46, 89.91]}
+      - {bone: lsul013, at: [787.70, -1597.46, 89.91], share: 0.676}
       - {bone: lsul013, at: [784.83, -1588.96, 86.05]}
-      - {bone: lsul003, at: [759.66, -1619.15, 105.79]}
+      - {bone: lsul005, at: [759.66, -1619.15, 105.79], share: 0.406}
       - {bone: lsul003, at: [701.00, -1610.08, 127.81]}
       - {bone: lsul003, at: [681.22, -1606.59, 135.50]}
       - {bone: lsul003, at: [657.32, -1596.27, 143.18]}
@@ -987,26 +994,26 @@ muscles:
       - {bone: lsul020, at: [864.05, -1586.29, 109.67]}
       - {bone: lsul015, at: [842.62, -1587.33, 108.64]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration
+  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over middle.pip
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.36, -1567.74, 100.75]}
-      - {bone: lsul020, at: [927.01, -1567.28, 104.40]}
+      - {bone: lsul024, at: [927.01, -1567.28, 104.40], share: 0.336}
       - {bone: lsul020, at: [888.10, -1571.74, 98.63]}
       - {bone: lsul015, at: [868.40, -1572.69, 112.58]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration
+  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; held by sheaths: 2 in the extensor hood over index.pip
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
     pcsa: 0.437 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul023, at: [950.64, -1597.99, 98.53]}
-      - {bone: lsul023, at: [933.58, -1597.11, 106.67]}
-      - {bone: lsul019, at: [924.00, -1596.70, 110.31]}
+      - {bone: lsul023, at: [933.58, -1597.11, 106.67], share: 0.928}
+      - {bone: lsul023, at: [924.00, -1596.70, 110.31], share: 0.295}
       - {bone: lsul019, at: [889.01, -1595.08, 110.87]}
       - {bone: lsul014, at: [871.04, -1595.25, 109.86]}
       - {bone: lsul014, at: [837.46, -1588.20, 108.24]}
@@ -1042,36 +1049,36 @@ muscles:
       - {bone: lsul019, at: [881.00, -1611.64, 107.54]}
       - {bone: lsul014, at: [864.78, -1610.79, 107.49]}
       - {bone: lsul014, at: [837.46, -1588.20, 108.24]}
-  # second lumbrical (middle): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB3_tendon: 5 sites carried by the per-bone registration
+  # second lumbrical (middle): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB3_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over middle.pip
   - id: lu2
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB3
     pcsa: 0.700 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.25, -1579.16, 93.17]}
-      - {bone: lsul020, at: [930.39, -1579.24, 101.76]}
+      - {bone: lsul024, at: [930.39, -1579.24, 101.76], share: 0.558}
       - {bone: lsul020, at: [901.87, -1583.98, 112.99]}
       - {bone: lsul015, at: [866.28, -1589.27, 112.82]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # third lumbrical (ring): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB4_tendon: 5 sites carried by the per-bone registration
+  # third lumbrical (ring): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB4_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over ring.pip
   - id: lu3
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB4
     pcsa: 0.549 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul025, at: [926.32, -1554.29, 92.76]}
-      - {bone: lsul021, at: [920.23, -1555.09, 97.57]}
+      - {bone: lsul025, at: [920.23, -1555.09, 97.57], share: 0.411}
       - {bone: lsul021, at: [883.76, -1552.78, 107.31]}
       - {bone: lsul016, at: [863.06, -1558.30, 112.34]}
       - {bone: lsul015, at: [833.64, -1563.33, 105.73]}
-  # fourth lumbrical (little): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB5_tendon: 5 sites carried by the per-bone registration
+  # fourth lumbrical (little): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB5_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over little.pip
   - id: lu4
     peak_force: 47.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB5
     pcsa: 0.342 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul026, at: [907.01, -1526.97, 83.38]}
-      - {bone: lsul022, at: [896.00, -1528.57, 97.41]}
+      - {bone: lsul026, at: [896.00, -1528.57, 97.41], share: 0.496}
       - {bone: lsul022, at: [863.03, -1538.03, 103.37]}
       - {bone: lsul017, at: [847.19, -1543.67, 105.58]}
       - {bone: lsul015, at: [810.59, -1563.00, 106.22]}

@@ -168,22 +168,95 @@ fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
     );
 }
 
-/// The thesis muscles' signs hold in the 25-degree hand as in the thesis's.
+/// The thesis muscles' moment arms at rest are the thesis's, but where a sheath holds the
+/// muscle at the joint (a point of its path on the joint's body turning through a share of the
+/// joint's turn): there they move a little, and keep their sign wherever they are over 3 mm.
 #[test]
-fn thesis_muscles_keep_their_moment_arms_at_rest() {
+fn thesis_muscles_keep_their_moment_arms_at_rest_but_where_a_sheath_holds_them() {
     let (model, thesis): (Model, Model) = (hand25_model().unwrap(), default_model().unwrap());
+    let mut held = 0;
     for (_, j) in thesis.joints() {
+        let (_, joint) = model.joint(&j.name).unwrap();
         for m in &thesis.muscles {
             let (a, b) = (
                 moment_arm(&thesis, &m.id, &j.name),
                 moment_arm(&model, &m.id, &j.name),
             );
+            if (a - b).abs() < 1e-2 {
+                continue;
+            }
+            let ours = &model.muscles[model.muscle(&m.id).unwrap()];
+            let sheathed = ours
+                .points
+                .iter()
+                .any(|p| p.body == joint.body && p.share.is_some());
             assert!(
-                (a - b).abs() < 1e-2,
+                sheathed,
+                "{} about {}: {a} vs {b}, with no sheath there",
+                m.id, j.name
+            );
+            assert!(
+                a.abs() < 3.0 || a * b > 0.0,
                 "{} about {}: {a} vs {b}",
                 m.id,
                 j.name
             );
+            held += 1;
         }
     }
+    assert!(held >= 20, "only {held} pairs held by sheaths");
+}
+
+/// Held by the wrist's retinacula, every muscle that crosses the wrist with an arm of over 3 mm
+/// at rest keeps that arm's sign through the whole range of the wrist's flexion and deviation,
+/// sampled every 5 degrees: the finger flexors stay wrist flexors to full flexion (with the
+/// thesis's paths they turned extensors past 30-60 degrees) and the extensors stay extensors to
+/// full extension. MyoHand's own superficial flexors turn extensor in full extension and its
+/// finger extensors flexors in full flexion; anatomy texts give them one action throughout.
+#[test]
+fn muscles_crossing_the_wrist_keep_their_action_through_its_range() {
+    let model = hand25_model().unwrap();
+    // Flexor carpi ulnaris ends on the pisiform, which the thesis puts 5 mm palmar of the
+    // wrist's axis: near full flexion the tendon's last stretch passes dorsal of the axis.
+    let exceptions = [("mla010", "wrist.flexion", 70.0)];
+    let mut wrong = Vec::new();
+    let mut checked = 0;
+    for name in ["wrist.flexion", "wrist.abduction"] {
+        let (index, joint) = model
+            .joints()
+            .enumerate()
+            .find(|(_, (_, j))| j.name == name)
+            .map(|(i, (_, j))| (i, j))
+            .unwrap();
+        let [low, high] = joint.range_deg;
+        for m in &model.muscles {
+            let arm_at = |deg: f32| {
+                let mut q = vec![0.0; model.dof()];
+                q[index] = deg.to_radians();
+                hand_model::pose::moment_arm(&model, m, index, &q)
+            };
+            let rest = arm_at(0.0);
+            if rest.abs() <= 3.0 {
+                continue;
+            }
+            checked += 1;
+            let limit = exceptions
+                .iter()
+                .find(|e| e.0 == m.id && e.1 == name)
+                .map_or(high, |e| e.2);
+            let mut deg = low;
+            while deg <= limit {
+                let arm = arm_at(deg);
+                if arm * rest <= 0.0 {
+                    wrong.push(format!(
+                        "{} about {name} at {deg}: {arm:.1} (rest {rest:.1})",
+                        m.id
+                    ));
+                }
+                deg += 5.0;
+            }
+        }
+    }
+    assert!(checked >= 40, "{checked} muscle-joint pairs");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }

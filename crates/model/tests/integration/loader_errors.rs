@@ -223,9 +223,10 @@ fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_body_turning_about_one_p
     let palm = "{bone: lsul015, at: [876.65, -1578.60, 126.73]}";
     let model = Model::from_yaml(Path::new("ok.yaml"), &with_share(palm, "0.5")).unwrap();
     let wrist = model.joint("wrist.flexion").unwrap().1.position;
-    assert!(model.muscles.iter().any(|m| m.points.iter().any(|p| p
-        .share
-        .is_some_and(|s| s.pivot == wrist && s.fraction == 0.5))));
+    assert!(model.muscles.iter().any(|m| m.points.iter().any(|p| {
+        p.share
+            .is_some_and(|s| s.pivot == wrist && s.fraction == 0.5)
+    })));
     let apart = with_share(palm, "0.5").replacen(
         "{name: wrist.abduction, position: [772.689,",
         "{name: wrist.abduction, position: [773.689,",
@@ -234,7 +235,8 @@ fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_body_turning_about_one_p
     let e = load(&apart);
     assert!(e.field.ends_with(".share"), "{e}");
     assert!(
-        e.message.contains("has 2 hinge(s) through different points"),
+        e.message
+            .contains("has 2 hinge(s) through different points"),
         "{e}"
     );
     // A share the model accepts turns the point through that share of the hinge angle.

@@ -81,7 +81,7 @@ enum Cause {
 }
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's at rest, and why.
-const OUTSIDE_AT_REST: [(&str, &str, Cause); 55] = {
+const OUTSIDE_AT_REST: [(&str, &str, Cause); 57] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -99,6 +99,7 @@ const OUTSIDE_AT_REST: [(&str, &str, Cause); 55] = {
         ("mla012a", "forearm.pronation", ThesisForearmPath),
         ("mla012l", "forearm.pronation", ThesisForearmPath),
         ("mla012u", "forearm.pronation", ThesisForearmPath),
+        ("mla011d", "forearm.pronation", ThesisForearmPath),
         ("mla005r", "index.dip", ExtensorSlip),
         ("mla005g", "middle.dip", ExtensorSlip),
         ("mla005p", "ring.dip", ExtensorSlip),
@@ -126,6 +127,7 @@ const OUTSIDE_AT_REST: [(&str, &str, Cause); 55] = {
         ("apl", "thumb.cmc_flexion", ThumbCmc),
         ("mla007", "thumb.cmc_flexion", ThumbCmc),
         ("mla013", "thumb.cmc_flexion", ThumbCmc),
+        ("mla008_thumb", "thumb.cmc_abduction", ThumbCmc),
         ("op", "thumb.cmc_flexion", ThumbCmc),
         ("mla008_wrist", "wrist.abduction", NoCarpalTunnel),
         ("mla010", "wrist.abduction", NoCarpalTunnel),
@@ -169,8 +171,8 @@ fn hand25_moment_arms_at_rest_are_within_a_factor_of_2_of_myohands_but_the_liste
 }
 
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
-/// share of samples within a factor of 2 of MyoHand's: a floor under today's 55 %, so that a
-/// change that loses agreement shows (issue 23's wrapping is to raise it).
+/// share of samples within a factor of 2 of MyoHand's: a floor under today's 60.2 % (55.4 %
+/// before the sheaths held the tendons), so that a change that loses agreement shows.
 #[test]
 fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today() {
     let model = hand25_model().unwrap();
@@ -182,7 +184,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         .count();
     let share = agreeing as f32 / rows.len() as f32;
     assert!(
-        share >= 0.54,
+        share >= 0.595,
         "{agreeing} of {} samples agree ({:.1} %)",
         rows.len(),
         100.0 * share

@@ -39,6 +39,13 @@ const HEADER: &str =
 #   tendon slack length or pennation to set. The new muscles' passive curve is the thesis's
 #   stretched from 10 % to 26 % strain of the path (`hill.k_c`), since fibres take about half
 #   of a short muscle's path.
+# - sheaths hold the tendons where they cross a joint: the wrist's retinacula (the carpal
+#   tunnel's flexor retinaculum and the extensor retinaculum) and an extensor hood over each
+#   finger and thumb joint's head. A control point inside one turns through its share of the
+#   joint's turn (`share`, 0 at the sheath's proximal end to 1 at its distal end), so the
+#   tendon bends round the joint at its rest distance instead of cutting the chord; rest
+#   positions, and so rest lengths, are the thesis's (crates/tools/src/hand25/sheaths.rs has
+#   the lengths and their sources; each muscle's comment says how many points each holds).
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 # Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations

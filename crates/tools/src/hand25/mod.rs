@@ -10,6 +10,7 @@ pub mod emit;
 pub mod frames;
 pub mod landmarks;
 pub mod muscles;
+pub mod sheaths;
 
 use std::path::Path;
 
@@ -126,6 +127,8 @@ impl Sources {
 /// The generated model file's text.
 pub fn generate(sources: &Sources) -> Result<String> {
     let bodies = bodies::bodies(sources)?;
-    let muscles = muscles::muscles(sources)?;
+    let mut muscles = muscles::muscles(sources)?;
+    let sheaths = sheaths::sheaths(sources, &bodies)?;
+    sheaths::hold_tendons(sources, &bodies, &sheaths, &mut muscles)?;
     Ok(emit::model_yaml(sources, &bodies, &muscles))
 }

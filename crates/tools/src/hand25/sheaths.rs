@@ -1,0 +1,321 @@
+//! What holds the 25-degree hand's tendons to the bones where they cross a joint: the wrist's
+//! retinacula, and the extensor hoods over the finger and thumb joints' heads.
+//!
+//! A sheath is a stretch of a tendon's path either side of a joint, a [`Hold`]'s lengths along
+//! the tendon from the joint's pivot. A control point inside it turns with the joint by how far
+//! through the stretch it lies (a [`hand_model::Share`] of the joint's turn, from 0 at the
+//! proximal end to 1 at the distal end), so a flexed joint bends the tendon round an arc about
+//! the pivot at the tendon's rest distance from it, as a retinaculum or a hood holds it, instead
+//! of letting it cut the chord from the last point on one bone to the first on the next. The
+//! points keep their rest positions, so every rest length is the thesis's; a moment arm at rest
+//! moves a little where a sheath holds the muscle (it weighs each point by how far it turns),
+//! by 3 mm at most about the wrist and 0.7 mm about the fingers' and thumb's joints, but for
+//! the thumb's long abductor about radial deviation (15.2 to 21.1 mm, nearer MyoHand's 26.8).
+//!
+//! Without them the thesis's finger flexors lost their wrist flexion arm as the wrist flexed and
+//! turned into wrist extensors past about 27 degrees (the middle finger's superficial flexor
+//! +15.5 mm at rest, -7.7 at 40 degrees, where MyoHand's rises to +26), and the finger extensors
+//! turned into wrist flexors in full extension (+11.7 against MyoHand's -24).
+
+use std::collections::HashMap;
+
+use anyhow::{Result, anyhow};
+use glam::Vec3;
+use hand_model::BoneId;
+
+use super::Sources;
+use super::bodies::{NewBody, body_of_bone};
+use super::muscles::NewMuscle;
+
+/// How far the dorsal tendons crossing the wrist are held either side of its pivot (mm). The
+/// extensor retinaculum is a band about 2-3 cm wide over the distal radius and ulna (Gray's
+/// Anatomy, 41st ed., ch. 50); 20 mm either side agreed best with MyoHand's wrist moment arms
+/// among 12-30 mm (`tests/myohand/moment_arms.py`'s data), and every extensor keeps its sign
+/// to full extension.
+pub const EXTENSOR_RETINACULUM_MM: Hold = Hold {
+    proximal_mm: 20.0,
+    distal_mm: 20.0,
+};
+
+/// How far the palmar tendons crossing the wrist are held either side of its pivot (mm):
+/// proximally by the palmar carpal ligament and the forearm's deep fascia, distally by the
+/// flexor retinaculum, which roofs the carpal tunnel for about 2.5 cm from the distal wrist
+/// crease (Gray's Anatomy, 41st ed., ch. 50). Chosen by measurement: with 25 mm proximal, every
+/// finger flexor keeps its wrist flexion arm through the whole range (12 mm, and the ring and
+/// little fingers' superficial flexors still turned extensor past 50 degrees); distal holds
+/// longer than 12 mm left the library's ring and little finger spreads outside `poses
+/// --check`'s 5 degrees.
+pub const FLEXOR_HOLD_MM: Hold = Hold {
+    proximal_mm: 25.0,
+    distal_mm: 12.0,
+};
+
+/// How far an extensor hood holds the dorsal tendons either side of a finger or thumb joint's
+/// pivot (mm): about the joint head's radius. Palmar tendons at those joints keep the
+/// thesis's paths, whose flexor moment arms grow with flexion as MyoHand's do (held to an arc,
+/// they stayed at their rest value and left the fist out of reach).
+pub const EXTENSOR_HOOD_MM: Hold = Hold {
+    proximal_mm: 8.0,
+    distal_mm: 8.0,
+};
+
+/// Up to how far distal of a joint's pivot (mm) a point the thesis hung on the proximal bone,
+/// beyond the sheath's distal end, is taken onto the distal one: the thesis puts the flexors'
+/// last forearm points up to 25 mm past the wrist's pivot, in the carpal tunnel, riding the
+/// radius.
+pub const CARRY_REACH_MM: f32 = 40.0;
+
+/// A point on a metacarpal that is a body of its own (the thumb's, ring's and little
+/// finger's) joins the wrist's sheaths only this far (mm) or more proximal of the wrist's
+/// pivot. Nearer, it stays on its metacarpal: taken into the carpal tunnel, the tendon crossed
+/// the metacarpal's base joint palmarly, cupped the palm to the end of its range in `point`,
+/// and spread the little finger past `poses --check`'s 5 degrees.
+pub const OWN_METACARPAL_MIN_DEPTH_MM: f32 = 5.0;
+
+/// The resolution of a share (the model file writes three decimals).
+const SHARE_STEP: f32 = 1e-3;
+
+/// How far a sheath holds a tendon along its path, either side of the joint's pivot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hold {
+    /// Proximally (mm).
+    pub proximal_mm: f32,
+    /// Distally (mm).
+    pub distal_mm: f32,
+}
+
+impl Hold {
+    /// The share of the joint's turn at `along` mm distal of the pivot: 0 at the proximal end,
+    /// 1 at the distal end, in a straight ramp.
+    fn share(&self, along: f32) -> f32 {
+        (along + self.proximal_mm) / (self.proximal_mm + self.distal_mm)
+    }
+}
+
+/// One sheath: where it lies and which tendons it holds.
+#[derive(Clone, Debug)]
+pub struct Sheath {
+    /// What anatomy calls it.
+    pub name: String,
+    /// The joint's child body, which the distal end rides.
+    pub body: String,
+    /// The joint's pivot (mm), where its hinges cross.
+    pub pivot: Vec3,
+    /// The tendons' direction across the joint at rest (unit, distal).
+    pub along: Vec3,
+    /// The palmar direction at the joint (unit): the flexion axis crossed with `along`.
+    pub palmar_direction: Vec3,
+    /// Its hold on dorsal tendons.
+    pub dorsal: Hold,
+    /// Its hold on palmar tendons, or none where it holds only dorsal ones.
+    pub palmar: Option<Hold>,
+}
+
+/// The sheaths of the 25-degree hand: the wrist's retinacula, and an extensor hood over every
+/// finger and thumb joint but the cupping ones (whose metacarpals' tendons run free in the
+/// palm).
+pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
+    let by_name: HashMap<&str, &NewBody> = bodies.iter().map(|b| (b.name.as_str(), b)).collect();
+    let pivot = |b: &NewBody| {
+        b.joints
+            .first()
+            .map(|j| j.position)
+            .ok_or(anyhow!("body {} has no hinge", b.name))
+    };
+    let flexion_axis = |b: &NewBody| {
+        b.joints
+            .iter()
+            .find(|j| !j.name.contains("abduction"))
+            .map(|j| j.axis)
+            .ok_or(anyhow!("body {} has no flexion hinge", b.name))
+    };
+    let mut out = Vec::new();
+    for b in bodies {
+        let Some(parent) = b.parent.as_deref().and_then(|p| by_name.get(p)) else {
+            continue;
+        };
+        let cupping = b.joints.iter().any(|j| j.name.ends_with(".cmc"));
+        if b.name == "radius" || cupping {
+            continue;
+        }
+        let at = pivot(b)?;
+        let (name, along, palmar, dorsal) = if b.name == "palm" {
+            (
+                "the wrist's retinacula".to_string(),
+                s.forearm_distal()?,
+                Some(FLEXOR_HOLD_MM),
+                EXTENSOR_RETINACULUM_MM,
+            )
+        } else {
+            // The bisector of the segments either side: from the parent's own pivot (the
+            // wrist's for a metacarpal of the palm) to the child's next pivot or fingertip.
+            let from = if parent.name == "palm" {
+                pivot(by_name["palm"])?
+            } else {
+                pivot(parent)?
+            };
+            let next = bodies
+                .iter()
+                .find(|c| c.parent.as_deref() == Some(b.name.as_str()))
+                .map(pivot)
+                .transpose()?
+                .or(b.tip)
+                .ok_or(anyhow!("body {} has no child and no fingertip", b.name))?;
+            let along = ((at - from).normalize() + (next - at).normalize()).normalize();
+            (
+                format!("the extensor hood over {}", joint_of(b)),
+                along,
+                None,
+                EXTENSOR_HOOD_MM,
+            )
+        };
+        out.push(Sheath {
+            name,
+            body: b.name.clone(),
+            pivot: at,
+            along,
+            palmar_direction: flexion_axis(b)?.cross(along).normalize(),
+            dorsal,
+            palmar,
+        });
+    }
+    Ok(out)
+}
+
+/// The joint a body's hinges make, by their name less the motion (`thumb.cmc` for
+/// `thumb.cmc_flexion` and `thumb.cmc_abduction`, `index.mcp` for the MCP's two).
+fn joint_of(b: &NewBody) -> String {
+    let last = b.joints.last().map_or(b.name.as_str(), |j| j.name.as_str());
+    last.trim_end_matches("_abduction")
+        .trim_end_matches("_flexion")
+        .to_string()
+}
+
+/// Gives each muscle's points inside a sheath it crosses their share of the sheath's joint's
+/// turn, and takes onto the distal body the points the thesis hung on the proximal one beyond
+/// the sheath's distal end; notes on each muscle how many points each kind of sheath holds.
+pub fn hold_tendons(
+    s: &Sources,
+    bodies: &[NewBody],
+    sheaths: &[Sheath],
+    muscles: &mut [NewMuscle],
+) -> Result<()> {
+    let tree = Tree::new(s, bodies);
+    for m in muscles.iter_mut() {
+        m.shares.resize(m.points.len(), None);
+        let mut held: Vec<(String, usize)> = Vec::new();
+        for sheath in sheaths {
+            let crosses = |k: usize| tree.is_within(tree.body_of(m.points[k].0), &sheath.body);
+            let last = m.points.len() - 1;
+            if crosses(0) == crosses(last) {
+                continue;
+            }
+            let mut count = 0;
+            for k in 1..last {
+                let (bone, at) = m.points[k];
+                let body = tree.body_of(bone);
+                let offset = at - sheath.pivot;
+                let along = offset.dot(sheath.along);
+                let hold = if offset.dot(sheath.palmar_direction) > 0.0 {
+                    match sheath.palmar {
+                        Some(h) => h,
+                        None => continue,
+                    }
+                } else {
+                    sheath.dorsal
+                };
+                let distal_side = tree.is_within(body, &sheath.body);
+                if distal_side && body != sheath.body && along > -OWN_METACARPAL_MIN_DEPTH_MM {
+                    continue;
+                }
+                let share = hold.share(along);
+                let (share, onto) = if (0.0..1.0).contains(&share) {
+                    let stepped = ((share / SHARE_STEP).round() * SHARE_STEP)
+                        .clamp(SHARE_STEP, 1.0 - SHARE_STEP);
+                    (Some(stepped), true)
+                } else {
+                    let carried = !distal_side && share >= 1.0 && along < CARRY_REACH_MM;
+                    (None, carried)
+                };
+                if !onto {
+                    continue;
+                }
+                m.points[k].0 = tree.nearest_bone(&sheath.body, at)?;
+                m.shares[k] = share;
+                count += 1;
+            }
+            if count > 0 {
+                held.push((sheath.name.clone(), count));
+            }
+        }
+        if !held.is_empty() {
+            let list: Vec<String> = held.iter().map(|(n, c)| format!("{c} in {n}")).collect();
+            m.note += &format!("; held by sheaths: {}", list.join(", "));
+        }
+        if m.shares.iter().all(Option::is_none) {
+            m.shares.clear();
+        }
+    }
+    Ok(())
+}
+
+/// The generated model's body tree, and which body each thesis bone rides.
+struct Tree<'a> {
+    s: &'a Sources,
+    parent: HashMap<&'a str, &'a str>,
+    body_of_bone: Vec<String>,
+}
+
+impl<'a> Tree<'a> {
+    fn new(s: &'a Sources, bodies: &'a [NewBody]) -> Self {
+        let parent = bodies
+            .iter()
+            .filter_map(|b| Some((b.name.as_str(), b.parent.as_deref()?)))
+            .collect();
+        let body_of_bone = s
+            .thesis
+            .bones
+            .iter()
+            .map(|b| body_of_bone(&s.thesis.bodies[b.body].name, &b.part))
+            .collect();
+        Self {
+            s,
+            parent,
+            body_of_bone,
+        }
+    }
+
+    fn body_of(&self, bone: BoneId) -> &str {
+        &self.body_of_bone[bone.index()]
+    }
+
+    /// Whether `body` is `root` or hangs from it.
+    fn is_within(&self, body: &str, root: &str) -> bool {
+        let mut at = body;
+        loop {
+            if at == root {
+                return true;
+            }
+            match self.parent.get(at) {
+                Some(p) => at = p,
+                None => return false,
+            }
+        }
+    }
+
+    /// The bone of `body` whose mesh comes nearest to `p`.
+    fn nearest_bone(&self, body: &str, p: Vec3) -> Result<BoneId> {
+        let distance = |i: usize| {
+            self.s.meshes[i]
+                .positions
+                .iter()
+                .map(|v| v.distance_squared(p))
+                .fold(f32::INFINITY, f32::min)
+        };
+        (0..self.body_of_bone.len())
+            .filter(|&i| self.body_of_bone[i] == body)
+            .min_by(|&a, &b| distance(a).total_cmp(&distance(b)))
+            .map(BoneId::new)
+            .ok_or(anyhow!("body {body} has no bone"))
+    }
+}
