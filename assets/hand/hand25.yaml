@@ -117,7 +117,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
+      - {name: index.mcp_abduction, position: [868.552, -1603.970, 113.032], axis: [-0.162838, -0.014294, -0.986549], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, tracking_weight: 1.5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: index.mcp, position: [868.552, -1603.970, 113.032], axis: [-0.016515, 0.999794, -0.011760], range: [-45, 90]}
   - name: index.intermediate
@@ -136,7 +136,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
+      - {name: middle.mcp_abduction, position: [870.099, -1577.880, 118.053], axis: [-0.272117, 0.014336, -0.962157], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, tracking_weight: 1.5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: middle.mcp, position: [870.099, -1577.880, 118.053], axis: [-0.056102, 0.997952, 0.030736], range: [-45, 90]}
   - name: middle.intermediate
@@ -160,7 +160,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
+      - {name: ring.mcp_abduction, position: [863.620, -1552.250, 114.337], axis: [0.325404, -0.054495, 0.944004], range: [-20, 20], stiffness: 1000, tightens_in_flexion: 5, tracking_weight: 1.5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: ring.mcp, position: [863.620, -1552.250, 114.337], axis: [-0.038956, 0.996718, 0.070966], range: [-45, 90]}
   - name: ring.intermediate
@@ -184,7 +184,7 @@ bodies:
     link_mass: 0.001
     joints:
       # axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral
-      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000, tightens_in_flexion: 5, held_in_activation_scenes: true}
+      - {name: little.mcp_abduction, position: [844.979, -1534.220, 106.265], axis: [0.272312, 0.147513, 0.950834], range: [-20, 30], stiffness: 1000, tightens_in_flexion: 5, tracking_weight: 1.5, held_in_activation_scenes: true}
       # the thesis model's hinge, unchanged
       - {name: little.mcp, position: [844.979, -1534.220, 106.265], axis: [-0.217807, 0.971979, -0.088415], range: [-45, 90]}
   - name: little.intermediate
@@ -960,20 +960,20 @@ muscles:
       - {bone: lsul003, at: [508.84, -1520.01, 127.66], share: 0.066}
       - {bone: lsul004, at: [487.99, -1521.65, 129.43]}
       - {bone: lsul004, at: [468.33, -1523.63, 130.70]}
-  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc
+  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration; 7 points moved under the skin (1.5 mm deep at least), by up to 6.1 mm; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc
   - id: apl
     peak_force: 116.7 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator APL
     pcsa: 0.834 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul013, at: [797.96, -1601.21, 87.88]}
-      - {bone: lsul013, at: [787.70, -1597.46, 89.91], share: 0.676}
-      - {bone: lsul013, at: [784.83, -1588.96, 86.05]}
-      - {bone: lsul005, at: [759.66, -1619.15, 105.79], share: 0.406}
-      - {bone: lsul003, at: [701.00, -1610.08, 127.81]}
-      - {bone: lsul003, at: [681.22, -1606.59, 135.50]}
-      - {bone: lsul003, at: [657.32, -1596.27, 143.18]}
-      - {bone: lsul003, at: [602.21, -1571.75, 134.68]}
+      - {bone: lsul013, at: [787.75, -1597.40, 90.00], share: 0.674}
+      - {bone: lsul013, at: [785.11, -1588.17, 87.60]}
+      - {bone: lsul005, at: [760.57, -1613.59, 108.25], share: 0.420}
+      - {bone: lsul003, at: [701.93, -1604.81, 130.10]}
+      - {bone: lsul003, at: [681.17, -1604.35, 133.97]}
+      - {bone: lsul003, at: [657.28, -1595.67, 142.71]}
+      - {bone: lsul003, at: [602.21, -1571.74, 134.67]}
   # first dorsal interosseous (index, radial): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon RI2_tendon: 3 sites carried by the per-bone registration, with points added on its longest segments
   - id: di1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI2
@@ -994,7 +994,7 @@ muscles:
       - {bone: lsul020, at: [864.05, -1586.29, 109.67]}
       - {bone: lsul015, at: [842.62, -1587.33, 108.64]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over middle.pip
+  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration; its path runs up to 4.2 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone); held by sheaths: 1 in the extensor hood over middle.pip
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
@@ -1005,17 +1005,17 @@ muscles:
       - {bone: lsul020, at: [888.10, -1571.74, 98.63]}
       - {bone: lsul015, at: [868.40, -1572.69, 112.58]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; held by sheaths: 2 in the extensor hood over index.pip
+  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; 5 points moved under the skin (1.5 mm deep at least), by up to 2.9 mm; held by sheaths: 2 in the extensor hood over index.pip
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
     pcsa: 0.437 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
-      - {bone: lsul023, at: [950.64, -1597.99, 98.53]}
-      - {bone: lsul023, at: [933.58, -1597.11, 106.67], share: 0.928}
-      - {bone: lsul023, at: [924.00, -1596.70, 110.31], share: 0.295}
-      - {bone: lsul019, at: [889.01, -1595.08, 110.87]}
-      - {bone: lsul014, at: [871.04, -1595.25, 109.86]}
+      - {bone: lsul023, at: [950.34, -1598.64, 97.46]}
+      - {bone: lsul023, at: [932.69, -1599.14, 104.84], share: 0.892}
+      - {bone: lsul023, at: [923.11, -1598.72, 108.48], share: 0.259}
+      - {bone: lsul019, at: [888.91, -1596.77, 110.32]}
+      - {bone: lsul014, at: [870.98, -1595.51, 109.77]}
       - {bone: lsul014, at: [837.46, -1588.20, 108.24]}
   # second palmar interosseous (ring, radial): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon RI4_tendon: 3 sites carried by the per-bone registration, with points added on its longest segments
   - id: pi2
@@ -1082,7 +1082,7 @@ muscles:
       - {bone: lsul022, at: [863.03, -1538.03, 103.37]}
       - {bone: lsul017, at: [847.19, -1543.67, 105.58]}
       - {bone: lsul015, at: [810.59, -1563.00, 106.22]}
-  # pronator teres: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon PT_tendon: 5 sites carried by the per-bone registration
+  # pronator teres: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon PT_tendon: 5 sites carried by the per-bone registration; its path runs up to 16.6 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone)
   - id: pt
     peak_force: 557.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator PT
     pcsa: 3.980 # peak force / 140 N/cm^2
@@ -1125,7 +1125,7 @@ muscles:
       - {bone: lsul003, at: [494.73, -1568.83, 144.89]}
       - {bone: lsul003, at: [492.92, -1559.28, 150.14]}
       - {bone: lsul004, at: [499.26, -1544.75, 136.21]}
-  # biceps brachii (its tendon to the radius): path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial tuberosity, its dorsal-ulnar face; dorsal-ulnar surface of the radius below the neck; ulnar surface of the radius below the neck; the line of pull in front of the elbow
+  # biceps brachii (its tendon to the radius): path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial tuberosity, its dorsal-ulnar face; dorsal-ulnar surface of the radius below the neck; ulnar surface of the radius below the neck; the line of pull in front of the elbow; its path runs up to 8.2 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone)
   - id: bic
     peak_force: 692.5 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuators BIClong + BICshort
     pcsa: 4.947 # peak force / 140 N/cm^2
@@ -1155,7 +1155,7 @@ muscles:
       - {bone: lsul013, at: [822.61, -1605.64, 70.65]}
       - {bone: lsul013, at: [805.97, -1591.66, 91.48]}
       - {bone: lsul009, at: [791.36, -1589.82, 94.37]}
-  # adductor pollicis: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid); ulnar-palmar side of the thumb metacarpal's head; palmar index metacarpal shaft, distal half; palmar ridge of the middle metacarpal (transverse head)
+  # adductor pollicis: path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): ulnar side of the base of the thumb's proximal phalanx (ulnar sesamoid); ulnar-palmar side of the thumb metacarpal's head; palmar index metacarpal shaft, distal half; palmar ridge of the middle metacarpal (transverse head); its path runs up to 10.1 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone)
   - id: adp
     peak_force: 271.6 # PCSA x 140 N/cm^2
     pcsa: 1.940 # Jacobson et al. 1992, J. Hand Surg. 17A: 804-809 (intrinsic muscle architecture)

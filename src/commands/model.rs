@@ -29,6 +29,9 @@ struct JointRow<'a> {
     /// Pose tracking leaves it free unless a pose names it (written only when true).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     free_unless_posed: bool,
+    /// The pose controller's weight on a degree off it (written only where the model sets it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    tracking_weight: Option<f32>,
 }
 
 #[derive(Serialize)]
@@ -75,6 +78,7 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
                 axis: j.axis.to_array(),
                 range: j.range_deg,
                 free_unless_posed: j.free_unless_posed,
+                tracking_weight: j.tracking_weight,
             })
             .collect(),
     };
@@ -101,9 +105,12 @@ pub fn run(model: &Model, json: bool, out: &mut impl Write) -> Result<()> {
         )?;
     }
     for j in &row.joints {
+        let weight = j
+            .tracking_weight
+            .map_or(String::new(), |w| format!(", tracking weight {w}"));
         writeln!(
             out,
-            "joint {:<16} {:<20} at [{:8.2} {:9.2} {:7.2}] axis [{:6.3} {:6.3} {:6.3}] range [{}, {}] deg{}",
+            "joint {:<16} {:<20} at [{:8.2} {:9.2} {:7.2}] axis [{:6.3} {:6.3} {:6.3}] range [{}, {}] deg{}{weight}",
             j.name,
             j.body,
             j.position[0],

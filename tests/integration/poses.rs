@@ -292,8 +292,7 @@ fn an_activation_scene_holds_the_joints_it_names_or_its_models_and_keeps_off_the
         )
     };
     // Left alone (`hold: []`), the keyed flexors turn the forearm and pull the little finger
-    // sideways. Held, the little finger still goes -16.7 degrees: the flexors, which the wrist's
-    // retinacula keep flexing the wrist to the end of its range, out-pull its abductors.
+    // sideways (-20 degrees); held, -11.9.
     let free = format!("{DEMO_ON_HAND25}hold: []\n");
     let (pronation, little, middle) = extremes(&free, "free.yaml");
     assert!(
@@ -305,7 +304,7 @@ fn an_activation_scene_holds_the_joints_it_names_or_its_models_and_keeps_off_the
     );
     let (held_pronation, held_little, held_middle) = extremes(&held, "held.yaml");
     assert!(
-        held_pronation.0 > -6.0 && held_pronation.1 < 6.0 && held_little.0 > little.0 + 2.5,
+        held_pronation.0 > -6.0 && held_pronation.1 < 6.0 && held_little.0 > little.0 + 5.0,
         "{held_pronation:?} {held_little:?}"
     );
     // The keyed fist still closes much as before.
@@ -316,7 +315,7 @@ fn an_activation_scene_holds_the_joints_it_names_or_its_models_and_keeps_off_the
     // Without a `hold` key, the model's own list holds them (the forearm and the spread).
     let (own_pronation, own_little, _) = extremes(DEMO_ON_HAND25, "own.yaml");
     assert!(
-        own_pronation.1 < 6.0 && own_little.0 > little.0 + 2.5,
+        own_pronation.1 < 6.0 && own_little.0 > little.0 + 5.0,
         "{own_pronation:?} {own_little:?}"
     );
 }

@@ -79,6 +79,9 @@ pub struct Joint {
     pub free_unless_posed: bool,
     /// Whether a scene keyed by activations without a `hold` list holds it at rest.
     pub held_in_activation_scenes: bool,
+    /// How much the pose controller weighs a degree off this hinge against one off the
+    /// others, where the model file sets it (else 1).
+    pub tracking_weight: Option<f32>,
 }
 
 impl Joint {
@@ -622,6 +625,11 @@ impl Builder<'_> {
             tightens_in_flexion: None,
             free_unless_posed: j.free_unless_posed,
             held_in_activation_scenes: j.held_in_activation_scenes,
+            tracking_weight: self.positive(
+                &j.tracking_weight,
+                format!("{field}.tracking_weight"),
+                "tracking weight (how much a degree off this hinge counts against one off the others)",
+            )?,
         })
     }
 

@@ -98,6 +98,10 @@ pub struct JointEntry {
     /// scenes never meant to).
     #[serde(default)]
     pub held_in_activation_scenes: bool,
+    /// How much the pose controller weighs a degree off this hinge against a degree off the
+    /// others (1 when absent).
+    #[serde(default)]
+    pub tracking_weight: Option<Spanned<f32>>,
 }
 
 /// One muscle.

@@ -86,6 +86,9 @@ struct Hinge {
     /// Its model file's `tightens_in_flexion`: the factor its stiffness reaches when the next
     /// hinge (the other of its body's two) is flexed 90 degrees.
     tightens_in_flexion: Option<f32>,
+    /// How much the pose controller weighs a degree off it (the model file's
+    /// `tracking_weight`, else 1).
+    tracking_weight: f32,
 }
 
 /// One muscle's path as last measured: derived from the pose, kept until the pose changes.
@@ -597,6 +600,7 @@ fn derive_hinges(model: &Model, readouts: Vec<HingeReadout>, masses: &[BodyMass]
                 moves,
                 inertia,
                 tightens_in_flexion: joint.tightens_in_flexion,
+                tracking_weight: joint.tracking_weight.unwrap_or(1.0),
             }
         })
         .collect()

@@ -216,9 +216,15 @@ fn thesis_muscles_keep_their_moment_arms_at_rest_but_where_a_sheath_holds_them()
 #[test]
 fn muscles_crossing_the_wrist_keep_their_action_through_its_range() {
     let model = hand25_model().unwrap();
-    // Flexor carpi ulnaris ends on the pisiform, which the thesis puts 5 mm palmar of the
-    // wrist's axis: near full flexion the tendon's last stretch passes dorsal of the axis.
-    let exceptions = [("mla010", "wrist.flexion", 70.0)];
+    // Where a muscle is held to its sign over less than the range, and why: flexor carpi
+    // ulnaris ends on the pisiform, which the thesis puts 5 mm palmar of the wrist's axis, so
+    // near full flexion the tendon's last stretch passes dorsal of it; abductor pollicis
+    // longus, mostly a radial deviator, turns flexor to extensor in full extension as MyoHand's
+    // own does (-1.3 mm at -63 degrees).
+    let exceptions = [
+        ("mla010", "wrist.flexion", [-70.0, 70.0]),
+        ("apl", "wrist.flexion", [-65.0, 80.0]),
+    ];
     let mut wrong = Vec::new();
     let mut checked = 0;
     for name in ["wrist.flexion", "wrist.abduction"] {
@@ -240,12 +246,12 @@ fn muscles_crossing_the_wrist_keep_their_action_through_its_range() {
                 continue;
             }
             checked += 1;
-            let limit = exceptions
+            let [from, to] = exceptions
                 .iter()
                 .find(|e| e.0 == m.id && e.1 == name)
-                .map_or(high, |e| e.2);
-            let mut deg = low;
-            while deg <= limit {
+                .map_or([low, high], |e| e.2);
+            let mut deg = from;
+            while deg <= to {
                 let arm = arm_at(deg);
                 if arm * rest <= 0.0 {
                     wrong.push(format!(

@@ -283,3 +283,23 @@ fn only_the_first_of_two_hinges_tightens_and_by_a_factor_of_at_least_1() {
         Some(2.0)
     );
 }
+
+#[test]
+fn a_tracking_weight_is_a_positive_number() {
+    let wrist = "range: [-70, 80]}";
+    let text = edited(wrist, "range: [-70, 80], tracking_weight: -2}");
+    let e = load(&text);
+    assert_eq!(e.field, "bodies[1].joints[0].tracking_weight", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "tracking_weight: -2"));
+    assert!(e.message.contains("finite number > 0"), "{e}");
+    let text = edited(wrist, "range: [-70, 80], tracking_weight: 1.5}");
+    let model = Model::from_yaml(Path::new("ok.yaml"), &text).unwrap();
+    assert_eq!(
+        model.joint("wrist.flexion").unwrap().1.tracking_weight,
+        Some(1.5)
+    );
+    assert_eq!(
+        model.joint("wrist.abduction").unwrap().1.tracking_weight,
+        None
+    );
+}

@@ -239,3 +239,161 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
         assert_eq!(inverted, 0, "{name}: {inverted} triangles inverted");
     }
 }
+
+/// The bones moved by `bodies`, each with its bounding box, for depth queries.
+struct PosedBones(Vec<(Mesh, Vec3, Vec3)>);
+
+impl PosedBones {
+    fn new(model: &Model, bones: &[Mesh], bodies: &[RigidTransform]) -> Self {
+        Self(
+            model
+                .bones
+                .iter()
+                .zip(bones)
+                .map(|(b, mesh)| {
+                    let t = bodies[b.body.index()];
+                    let positions: Vec<Vec3> = mesh.positions.iter().map(|p| t.apply(*p)).collect();
+                    let lo = positions.iter().copied().fold(Vec3::MAX, Vec3::min);
+                    let hi = positions.iter().copied().fold(Vec3::MIN, Vec3::max);
+                    (
+                        Mesh {
+                            positions,
+                            ..mesh.clone()
+                        },
+                        lo,
+                        hi,
+                    )
+                })
+                .collect(),
+        )
+    }
+
+    /// How deep `p` lies inside the deepest bone that holds it (mm; 0 outside them all).
+    fn depth(&self, p: Vec3) -> f32 {
+        self.0
+            .iter()
+            .filter(|(_, lo, hi)| p.cmpge(*lo).all() && p.cmple(*hi).all())
+            .map(|(m, _, _)| m.depth_of(p))
+            .fold(0.0, f32::max)
+    }
+
+    /// The deepest any of `samples` lies.
+    fn deepest(&self, samples: &[Vec3]) -> f32 {
+        samples.iter().map(|s| self.depth(*s)).fold(0.0, f32::max)
+    }
+}
+
+/// Muscles whose centrelines leave the 25-degree hand's skin by more than 1 mm in some library
+/// pose, and why; each one's worst excursion (mm) is held so that it cannot grow unseen.
+const OUTSIDE_THE_SKIN: [(&str, f32, &str); 6] = [
+    (
+        "pt",
+        16.6,
+        "its origin is on the humerus's medial epicondyle, beyond the skin's end at the elbow",
+    ),
+    (
+        "bic",
+        8.2,
+        "its last point stands for the line of pull up the arm, beyond the skin's end",
+    ),
+    (
+        "adp",
+        10.3,
+        "its path crosses the thumb's web, which the thesis's skin leaves concave",
+    ),
+    (
+        "di3",
+        4.2,
+        "between the middle finger's skin and bone: moved under the skin, it went into the bone",
+    ),
+    (
+        "mla011c",
+        1.3,
+        "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
+    ),
+    (
+        "mla012l",
+        1.2,
+        "the thesis's path (the index finger's superficial flexor) in a fist",
+    ),
+];
+
+/// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
+/// samples it) lies under the skin or within 1 mm outside it, but the listed ones, and no
+/// deeper in a bone than the deepest control point the thesis itself puts inside one at rest
+/// (7.4 mm) or, for a thesis muscle and the biceps's tendon (which wraps the radius's neck),
+/// than its own centreline at rest (the thesis's superficial flexor of the ring finger runs
+/// 8.1 mm inside the radius there).
+#[test]
+fn muscle_centrelines_stay_under_the_skin_and_out_of_the_bones() {
+    let model = hand_model::hand25_model().unwrap();
+    let bones = hand_model::load_meshes(&model).unwrap();
+    let skin = hand_model::load_skin(&model, &bones).unwrap().unwrap();
+    let thesis = hand_model::default_model().unwrap();
+    let rest_bodies = body_transforms(&model, &vec![0.0; model.dof()]);
+    let at_rest = PosedBones::new(&model, &bones, &rest_bodies);
+    let deepest_thesis_point = thesis
+        .muscles
+        .iter()
+        .flat_map(|m| &m.points)
+        .map(|p| at_rest.depth(p.rest))
+        .fold(0.0, f32::max);
+    assert!(
+        (7.3..7.6).contains(&deepest_thesis_point),
+        "{deepest_thesis_point}"
+    );
+    let (mut points, mut samples) = (Vec::new(), Vec::new());
+    // Each muscle's bound inside the bones: its own depth at rest for the thesis's muscles and
+    // the biceps's tendon, else (and at least) the thesis's deepest control point.
+    let bounds: HashMap<&str, f32> = model
+        .muscles
+        .iter()
+        .map(|m| {
+            let own = if thesis.muscle(&m.id).is_some() || m.id == "bic" {
+                hand_model::pose::muscle_points(m, &rest_bodies, &mut points);
+                m.path.sample(&points, 10, &mut samples);
+                at_rest.deepest(&samples)
+            } else {
+                0.0
+            };
+            (m.id.as_str(), own.max(deepest_thesis_point))
+        })
+        .collect();
+    let library = PoseLibrary::built_in(&model).unwrap();
+    let mut worst_outside: HashMap<&str, f32> = HashMap::new();
+    let mut wrong = Vec::new();
+    for name in library.names() {
+        let pose = library.get(name).unwrap().unwrap();
+        let radians: Vec<f32> = pose.angles_deg.iter().map(|d| d.to_radians()).collect();
+        let bodies = body_transforms(&model, &radians);
+        let deformed = skin.deform(&bodies);
+        let winding = Winding::new(&deformed);
+        let posed = PosedBones::new(&model, &bones, &bodies);
+        for m in &model.muscles {
+            hand_model::pose::muscle_points(m, &bodies, &mut points);
+            m.path.sample(&points, 10, &mut samples);
+            let outside = samples
+                .iter()
+                .filter(|s| !winding.contains(**s))
+                .map(|s| deformed.distance_to_surface(*s))
+                .fold(0.0, f32::max);
+            let worst = worst_outside.entry(m.id.as_str()).or_insert(0.0);
+            *worst = worst.max(outside);
+            let deepest = posed.deepest(&samples);
+            if deepest > bounds[m.id.as_str()] + 0.05 {
+                wrong.push(format!("{name} {}: {deepest:.1} mm inside a bone", m.id));
+            }
+        }
+    }
+    for (id, worst) in &worst_outside {
+        match OUTSIDE_THE_SKIN.iter().find(|e| e.0 == *id) {
+            None if *worst > 1.0 => wrong.push(format!("{id}: {worst:.1} mm outside the skin")),
+            Some(e) if *worst > e.1 + 0.05 || *worst <= 1.0 => wrong.push(format!(
+                "{id}: {worst:.1} mm outside the skin, listed at {} ({})",
+                e.1, e.2
+            )),
+            _ => {}
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

@@ -171,7 +171,8 @@ impl HandSim {
                 ((inertia + d * dt + k * dt * dt) * acceleration + k * (q + dt * rate) + d * rate
                     - gravity)
                     / NEWTON;
-            let scale = k / NEWTON;
+            // A degree off weighs the hinge's tracking weight (1 unless its model says).
+            let scale = k / NEWTON / self.hinges[h.index()].tracking_weight;
             let mut fixed = 0.0;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
@@ -192,7 +193,8 @@ impl HandSim {
         // in the same units: the deflection that torque would give against the joint's spring.
         for (h, crossing) in &t.undisturbed {
             let (pivot, axis) = self.hinge_line(*h);
-            let scale = self.hinges[h.index()].readout.stiffness / NEWTON;
+            let hinge = &self.hinges[h.index()];
+            let scale = hinge.readout.stiffness / NEWTON / hinge.tracking_weight;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
             for c in crossing {

@@ -51,6 +51,14 @@ pub const CUPPING_STIFFNESS: f32 = 2000.0;
 /// pulled those fingers 13-14 degrees into adduction in a fist.
 pub const MCP_ABDUCTION_TIGHTENING: f32 = 5.0;
 
+/// How much the pose controller weighs a degree of MCP spread off target against a degree off
+/// any other hinge (`tracking_weight`): a spread's range (40-50 degrees) is a third of a
+/// flexion hinge's, so a degree off is a larger share of the motion. 1.5 is a modelling
+/// choice, measured: with 1 the library's fist and thumbs-up held the ring finger's spread
+/// 5.0 degrees off, at `poses --check`'s limit; with 1.5 no pose has a joint more than 3.6
+/// degrees off; 2 and 3 did worse (3.8 and 4.3, at the little finger's PIP).
+pub const MCP_ABDUCTION_TRACKING_WEIGHT: f32 = 1.5;
+
 /// Mass of each light link between two hinges (kg): 1 g, on the hinge axis, with the
 /// inertia of a 5 mm sphere (0.01 kg mm^2), under 1 % of the lightest subtree it turns.
 pub const LINK_MASS_KG: f32 = 1e-3;
@@ -80,6 +88,8 @@ pub struct NewJoint {
     pub free_unless_posed: bool,
     /// Whether scenes keyed by activations hold it at rest unless they say otherwise.
     pub held_in_activation_scenes: bool,
+    /// The pose controller's weight on a degree off it, where it is not 1.
+    pub tracking_weight: Option<f32>,
     /// How it was obtained, for the model file.
     pub note: String,
 }
@@ -154,6 +164,7 @@ pub fn bodies(s: &Sources) -> Result<Vec<NewBody>> {
                 tightens_in_flexion: None,
                 free_unless_posed: false,
                 held_in_activation_scenes: false,
+                tracking_weight: None,
                 note: "the thesis model's hinge, unchanged".into(),
             })
             .collect();
@@ -244,6 +255,7 @@ fn pronation(s: &Sources) -> Result<NewJoint> {
         tightens_in_flexion: None,
         free_unless_posed: false,
         held_in_activation_scenes: true,
+        tracking_weight: None,
         note: format!(
             "axis: radial head centre {} to ulnar head centre {} (centroids of the bones' last 6 %); the rest pose is {rest:.1} degrees pronated from neutral (the back of the hand against the elbow axis), so AAOS's 80 pronation and 80 supination are [{:.1}, {:.1}] from rest",
             fmt(radial_head),
@@ -299,6 +311,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             tightens_in_flexion: None,
             free_unless_posed: false,
             held_in_activation_scenes: true,
+            tracking_weight: None,
             note: note("flexion"),
         },
         NewJoint {
@@ -310,6 +323,7 @@ fn thumb_cmc(s: &Sources) -> Result<Vec<NewJoint>> {
             tightens_in_flexion: None,
             free_unless_posed: false,
             held_in_activation_scenes: true,
+            tracking_weight: None,
             note: note("abduction"),
         },
     ])
@@ -345,6 +359,7 @@ fn mcp_abduction(s: &Sources, digit: &str) -> Result<NewJoint> {
         tightens_in_flexion: Some(MCP_ABDUCTION_TIGHTENING),
         free_unless_posed: false,
         held_in_activation_scenes: true,
+        tracking_weight: Some(MCP_ABDUCTION_TRACKING_WEIGHT),
         note: "axis: the MCP's flexion axis x the proximal phalanx (MCP to PIP), positive away from the middle finger's axis; rest taken as neutral".into(),
     })
 }
@@ -373,6 +388,7 @@ fn cupping(s: &Sources, digit: &str) -> Result<NewJoint> {
         tightens_in_flexion: None,
         free_unless_posed: true,
         held_in_activation_scenes: false,
+        tracking_weight: None,
         note: "axis: the finger's MCP flexion axis through the metacarpal's base, positive carrying the head palmarwards; rest is the flat palm; free unless a pose names it (the palm cups with the grip)".into(),
     })
 }

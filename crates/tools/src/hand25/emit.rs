@@ -104,6 +104,8 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
                 .map_or(String::new(), |k| format!(", stiffness: {k}"))
                 + &j.tightens_in_flexion
                     .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"))
+                + &j.tracking_weight
+                    .map_or(String::new(), |w| format!(", tracking_weight: {w}"))
                 + &flag(j.free_unless_posed, "free_unless_posed")
                 + &flag(j.held_in_activation_scenes, "held_in_activation_scenes");
             let _ = writeln!(
