@@ -129,7 +129,7 @@ impl Sources {
 pub fn generate(sources: &Sources) -> Result<String> {
     let bodies = bodies::bodies(sources)?;
     let mut muscles = muscles::muscles(sources)?;
-    under_skin::keep_under_skin(sources, &mut muscles)?;
+    under_skin::keep_under_skin(sources, &mut muscles);
     let sheaths = sheaths::sheaths(sources, &bodies)?;
     sheaths::hold_tendons(sources, &bodies, &sheaths, &mut muscles)?;
     Ok(emit::model_yaml(sources, &bodies, &muscles))

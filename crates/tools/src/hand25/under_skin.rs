@@ -10,7 +10,6 @@
 //! by the shortfall, until the whole centreline lies at least that deep. The thesis's muscles
 //! keep their points (their rest lengths are held to the thesis's).
 
-use anyhow::Result;
 use glam::Vec3;
 use hand_model::Mesh;
 use hand_model::mesh_query::closest_on_triangle;
@@ -47,7 +46,7 @@ const BONE_SLACK_MM: f32 = 1.5;
 
 /// Moves the new muscles' control points (those of the muscles the thesis does not have) under
 /// the skin where their centrelines are not, and notes on each muscle how far its points moved.
-pub fn keep_under_skin(s: &Sources, muscles: &mut [NewMuscle]) -> Result<()> {
+pub fn keep_under_skin(s: &Sources, muscles: &mut [NewMuscle]) {
     let skin = &s.skin;
     for m in muscles.iter_mut().filter(|m| !m.name.is_empty()) {
         let Some(path) = SplinePath::new(m.points.len()) else {
@@ -140,7 +139,6 @@ pub fn keep_under_skin(s: &Sources, muscles: &mut [NewMuscle]) -> Result<()> {
             p.1 = q;
         }
     }
-    Ok(())
 }
 
 /// The largest weight among a sample's four.
