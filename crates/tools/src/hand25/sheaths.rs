@@ -319,3 +319,50 @@ impl<'a> Tree<'a> {
             .ok_or(anyhow!("body {body} has no bone"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hold_ramps_from_its_proximal_end_to_its_distal_end() {
+        let hold = FLEXOR_HOLD_MM;
+        assert_eq!(hold.share(-25.0), 0.0);
+        assert_eq!(hold.share(12.0), 1.0);
+        assert!((hold.share(0.0) - 25.0 / 37.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_sheath_is_named_for_the_joint_its_hinges_make() {
+        let body = |names: &[&str]| NewBody {
+            name: "b".into(),
+            parent: Some("palm".into()),
+            joints: names
+                .iter()
+                .map(|n| super::super::bodies::NewJoint {
+                    name: (*n).into(),
+                    position: Vec3::ZERO,
+                    axis: Vec3::Y,
+                    range: [-10.0, 10.0],
+                    stiffness: None,
+                    tightens_in_flexion: None,
+                    free_unless_posed: false,
+                    held_in_activation_scenes: false,
+                    tracking_weight: None,
+                    note: String::new(),
+                })
+                .collect(),
+            link_mass: None,
+            tip: None,
+        };
+        assert_eq!(
+            joint_of(&body(&["thumb.cmc_flexion", "thumb.cmc_abduction"])),
+            "thumb.cmc"
+        );
+        assert_eq!(
+            joint_of(&body(&["index.mcp_abduction", "index.mcp"])),
+            "index.mcp"
+        );
+        assert_eq!(joint_of(&body(&["ring.pip"])), "ring.pip");
+    }
+}

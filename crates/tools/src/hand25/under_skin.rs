@@ -167,3 +167,20 @@ fn depth_under(skin: &Mesh, p: Vec3) -> (f32, Vec3) {
         (-distance, towards)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::remesh::tests::cube;
+
+    #[test]
+    fn depth_under_a_skin_is_positive_inside_negative_outside_and_points_inwards() {
+        let skin = cube(10.0);
+        let (depth, inward) = depth_under(&skin, Vec3::new(5.0, 5.0, 2.0));
+        assert!((depth - 2.0).abs() < 1e-4, "{depth}");
+        assert!(inward.distance(Vec3::Z) < 1e-4, "{inward}");
+        let (depth, inward) = depth_under(&skin, Vec3::new(5.0, 13.0, 5.0));
+        assert!((depth + 3.0).abs() < 1e-4, "{depth}");
+        assert!(inward.distance(-Vec3::Y) < 1e-4, "{inward}");
+    }
+}
