@@ -44,7 +44,7 @@ pub const EXTENSOR_RETINACULUM_MM: Hold = Hold {
 /// finger flexor keeps its wrist flexion arm through the whole range (12 mm, and the ring and
 /// little fingers' superficial flexors still turned extensor past 50 degrees); distal holds
 /// longer than 12 mm left the library's ring and little finger spreads outside `poses
-/// --check`'s 5 degrees.
+/// --check`'s 5 degrees (measured before the spread's `tracking_weight`, in bodies.rs).
 pub const FLEXOR_HOLD_MM: Hold = Hold {
     proximal_mm: 25.0,
     distal_mm: 12.0,
@@ -69,7 +69,8 @@ pub const CARRY_REACH_MM: f32 = 40.0;
 /// finger's) joins the wrist's sheaths only this far (mm) or more proximal of the wrist's
 /// pivot. Nearer, it stays on its metacarpal: taken into the carpal tunnel, the tendon crossed
 /// the metacarpal's base joint palmarly, cupped the palm to the end of its range in `point`,
-/// and spread the little finger past `poses --check`'s 5 degrees.
+/// and spread the little finger past `poses --check`'s 5 degrees (before the spread's
+/// `tracking_weight`).
 pub const OWN_METACARPAL_MIN_DEPTH_MM: f32 = 5.0;
 
 /// The resolution of a share (the model file writes three decimals).
