@@ -10,9 +10,10 @@
 //!    the joint's subtree about its axis.
 //! 3. Activations in [0, 1] whose muscle torques `R (a F_active + F_passive)` best produce
 //!    them, each joint's error weighed by its own stiffness (so a degree counts alike at
-//!    every joint) times the model file's `tracking_weight` where it sets one, plus a small penalty on the sum of squared activations so antagonists do
-//!    not fight for nothing: a box-constrained least-squares problem, solved by projected
-//!    Newton steps (see [`BoxQp`]).
+//!    every joint) times the model file's `tracking_weight` where it sets one, plus a small
+//!    penalty on the sum of squared activations so antagonists do not fight for nothing: a
+//!    box-constrained least-squares problem, solved by projected Newton steps (see
+//!    [`BoxQp`]).
 
 /// Tunables of the controller, with their reasons.
 #[derive(Clone, Copy, Debug, PartialEq)]

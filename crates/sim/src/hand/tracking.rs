@@ -171,8 +171,7 @@ impl HandSim {
                 ((inertia + d * dt + k * dt * dt) * acceleration + k * (q + dt * rate) + d * rate
                     - gravity)
                     / NEWTON;
-            // A degree off weighs the hinge's tracking weight (1 unless its model says).
-            let scale = k / NEWTON / self.hinges[h.index()].tracking_weight;
+            let scale = self.row_scale(h);
             let mut fixed = 0.0;
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
@@ -193,8 +192,7 @@ impl HandSim {
         // in the same units: the deflection that torque would give against the joint's spring.
         for (h, crossing) in &t.undisturbed {
             let (pivot, axis) = self.hinge_line(*h);
-            let hinge = &self.hinges[h.index()];
-            let scale = hinge.readout.stiffness / NEWTON / hinge.tracking_weight;
+            let scale = self.row_scale(*h);
             let row_start = t.a.len();
             t.a.resize(row_start + n, 0.0);
             for c in crossing {
@@ -267,6 +265,14 @@ impl HandSim {
             }
         }
         -sum
+    }
+
+    /// The unit of hinge `h`'s rows: the torque (N mm) that deflects it a radian against its
+    /// spring, over its tracking weight (1 unless its model says), so a row's residual is a
+    /// weighted angle.
+    fn row_scale(&self, h: JointId) -> f32 {
+        let hinge = &self.hinges[h.index()];
+        hinge.readout.stiffness / NEWTON / hinge.tracking_weight
     }
 
     /// A point on hinge `h`'s axis and the axis, at the measured pose (sim frame).

@@ -92,22 +92,19 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
         let _ = writeln!(o, "    joints:");
         for j in &body.joints {
             let _ = writeln!(o, "      # {}", j.note);
-            let flag = |on: bool, key: &str| {
-                if on {
-                    format!(", {key}: true")
-                } else {
-                    String::new()
-                }
+            // An optional key, written only where it is set (a flag only where true).
+            let key = |key: &str, value: Option<String>| {
+                value.map_or(String::new(), |v| format!(", {key}: {v}"))
             };
-            let extras = j
-                .stiffness
-                .map_or(String::new(), |k| format!(", stiffness: {k}"))
-                + &j.tightens_in_flexion
-                    .map_or(String::new(), |f| format!(", tightens_in_flexion: {f}"))
-                + &j.tracking_weight
-                    .map_or(String::new(), |w| format!(", tracking_weight: {w}"))
-                + &flag(j.free_unless_posed, "free_unless_posed")
-                + &flag(j.held_in_activation_scenes, "held_in_activation_scenes");
+            let flag = |name: &str, on: bool| key(name, on.then(|| "true".to_string()));
+            let extras = key("stiffness", j.stiffness.map(|v| v.to_string()))
+                + &key(
+                    "tightens_in_flexion",
+                    j.tightens_in_flexion.map(|v| v.to_string()),
+                )
+                + &key("tracking_weight", j.tracking_weight.map(|v| v.to_string()))
+                + &flag("free_unless_posed", j.free_unless_posed)
+                + &flag("held_in_activation_scenes", j.held_in_activation_scenes);
             let _ = writeln!(
                 o,
                 "      - {{name: {}, position: {}, axis: [{:.6}, {:.6}, {:.6}], range: [{}, {}]{extras}}}",

@@ -1,9 +1,10 @@
-//! The 25-degree hand (`--model hand25`), built from the thesis's 16-degree model: the forearm split into
-//! ulna and radius, the thumb's, ring and little fingers' metacarpals freed from the palm, nine
-//! new hinges, and 23 muscles more (intrinsics, the thumb's long abductor, the forearm's
-//! rotators, the biceps's tendon to the radius). MyoHand's sites and axes come over through the per-bone registration that
-//! places its meshes; the muscles MyoHand lacks are placed on landmarks of the registered
-//! bone meshes.
+//! The 25-degree hand (`--model hand25`), built from the thesis's 16-degree model: the forearm
+//! split into ulna and radius, the thumb's, ring and little fingers' metacarpals freed from the
+//! palm, nine new hinges, and 23 muscles more (intrinsics, the thumb's long abductor, the
+//! forearm's rotators, the biceps's tendon to the radius). MyoHand's sites and axes come over
+//! through the per-bone registration that places its meshes; the muscles MyoHand lacks are
+//! placed on landmarks of the registered bone meshes. Sheaths then hold the tendons at the
+//! joints, and the new paths are kept under the skin.
 
 pub mod bodies;
 pub mod emit;

@@ -54,83 +54,38 @@ pub fn keep_under_skin(s: &Sources, muscles: &mut [NewMuscle]) {
         };
         let weights = path.sample_weights(SAMPLES_PER_INTERVAL);
         let rest: Vec<Vec3> = m.points.iter().map(|p| p.1).collect();
-        let outside = |pts: &[Vec3]| {
-            weights
-                .iter()
-                .map(|w| {
-                    let at: Vec3 = w.iter().map(|&(i, f)| pts[i as usize] * f).sum();
-                    -depth_under(skin, at).0
-                })
-                .fold(f32::MIN, f32::max)
-        };
-        if outside(&rest) <= OUTSIDE_TOLERANCE_MM {
+        let outside = weights
+            .iter()
+            .map(|w| -depth_under(skin, sample(w, &rest)).0)
+            .fold(f32::MIN, f32::max);
+        if outside <= OUTSIDE_TOLERANCE_MM {
             continue;
         }
-        let mut points = rest.clone();
-        for _ in 0..ROUNDS {
-            let mut push = vec![Vec3::ZERO; points.len()];
-            let mut short = false;
-            for w in &weights {
-                let at: Vec3 = w.iter().map(|&(i, f)| points[i as usize] * f).sum();
-                let (depth, inward) = depth_under(skin, at);
-                let shortfall = DEPTH_MM - depth;
-                if shortfall <= 1e-3 {
-                    continue;
-                }
-                short = true;
-                // Each point weighing on the sample moves by the whole shortfall times its
-                // weight's share, the largest push asked of it winning.
-                for &(i, f) in w {
-                    let asked = inward * shortfall * f.min(1.0) / max_weight(w);
-                    if asked.length() > push[i as usize].length() {
-                        push[i as usize] = asked;
-                    }
-                }
-            }
-            if !short {
-                break;
-            }
-            for ((p, d), r) in points.iter_mut().zip(&push).zip(&rest) {
-                *p = *r + (*p + *d - *r).clamp_length_max(MAX_MOVE_MM);
-            }
-        }
-        let deepest_short = weights
-            .iter()
-            .map(|w| {
-                let at: Vec3 = w.iter().map(|&(i, f)| points[i as usize] * f).sum();
-                DEPTH_MM - depth_under(skin, at).0
-            })
-            .fold(f32::MIN, f32::max);
+        let (points, shortfall) = push_inwards(skin, &weights, &rest);
         let into_bone = |pts: &[Vec3]| {
             weights
                 .iter()
                 .map(|w| {
-                    let at: Vec3 = w.iter().map(|&(i, f)| pts[i as usize] * f).sum();
+                    let at = sample(w, pts);
                     s.meshes.iter().map(|b| b.depth_of(at)).fold(0.0, f32::max)
                 })
                 .fold(0.0, f32::max)
         };
-        if deepest_short > SHORTFALL_LEFT_MM
-            || into_bone(&points) > into_bone(&rest) + BONE_SLACK_MM
-        {
+        if shortfall > SHORTFALL_LEFT_MM || into_bone(&points) > into_bone(&rest) + BONE_SLACK_MM {
             // Out of reach: the source's path stays, and says how far out it lies.
-            let outside = outside(&rest);
             m.note += &format!(
                 "; its path runs up to {outside:.1} mm outside the skin at rest (moving its points by up to {MAX_MOVE_MM} mm does not bring it under the skin without taking it into a bone)"
             );
             continue;
         }
-        let moved = rest
+        let moves: Vec<f32> = rest
             .iter()
             .zip(&points)
             .map(|(a, b)| a.distance(*b))
-            .fold(0.0, f32::max);
+            .collect();
+        let moved = moves.iter().copied().fold(0.0, f32::max);
         if moved > 1e-3 {
-            let count = rest
-                .iter()
-                .zip(&points)
-                .filter(|(a, b)| a.distance(**b) > 1e-3)
-                .count();
+            let count = moves.iter().filter(|&&d| d > 1e-3).count();
             m.note += &format!(
                 "; {count} points moved under the skin ({DEPTH_MM} mm deep at least), by up to {moved:.1} mm"
             );
@@ -139,6 +94,53 @@ pub fn keep_under_skin(s: &Sources, muscles: &mut [NewMuscle]) {
             p.1 = q;
         }
     }
+}
+
+/// The path's point that sample weights `w` blend from the control points `points`.
+fn sample(w: &[(u32, f32); 4], points: &[Vec3]) -> Vec3 {
+    w.iter().map(|&(i, f)| points[i as usize] * f).sum()
+}
+
+/// Rounds of pushing the control points `rest` inwards by the shortfall each sample of the
+/// path (`weights`) finds under [`DEPTH_MM`], each point at most [`MAX_MOVE_MM`] from its
+/// rest: the points, and the largest shortfall left.
+fn push_inwards(skin: &Mesh, weights: &[[(u32, f32); 4]], rest: &[Vec3]) -> (Vec<Vec3>, f32) {
+    let mut points = rest.to_vec();
+    for _ in 0..ROUNDS {
+        let (push, deepest) = shortfalls(skin, weights, &points);
+        if deepest <= 1e-3 {
+            return (points, deepest);
+        }
+        for ((p, d), r) in points.iter_mut().zip(&push).zip(rest) {
+            *p = *r + (*p + *d - *r).clamp_length_max(MAX_MOVE_MM);
+        }
+    }
+    let (_, deepest) = shortfalls(skin, weights, &points);
+    (points, deepest)
+}
+
+/// How far each control point is to move inwards to bring every sample of the path at least
+/// [`DEPTH_MM`] under the skin (each point weighing on a short sample moves by the whole
+/// shortfall times its weight's share, the largest push asked of it winning), and the largest
+/// shortfall.
+fn shortfalls(skin: &Mesh, weights: &[[(u32, f32); 4]], points: &[Vec3]) -> (Vec<Vec3>, f32) {
+    let mut push = vec![Vec3::ZERO; points.len()];
+    let mut deepest = f32::MIN;
+    for w in weights {
+        let (depth, inward) = depth_under(skin, sample(w, points));
+        let shortfall = DEPTH_MM - depth;
+        deepest = deepest.max(shortfall);
+        if shortfall <= 1e-3 {
+            continue;
+        }
+        for &(i, f) in w {
+            let asked = inward * shortfall * f.min(1.0) / max_weight(w);
+            if asked.length() > push[i as usize].length() {
+                push[i as usize] = asked;
+            }
+        }
+    }
+    (push, deepest)
 }
 
 /// The largest weight among a sample's four.
