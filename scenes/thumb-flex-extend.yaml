@@ -1,6 +1,8 @@
 # Figure 5.2: the thumb flexes with its flexors alone (to 1.0 s), relaxes, then extends with its
 # extensors alone (1.5 s to 2.5 s), the wrist locked, as the thesis drives it: the point is
-# which muscles move the thumb, so the scene keys activations, not poses.
+# which muscles move the thumb, so the scene keys activations, not poses. On the thesis's
+# 16-degree hand, as in the figure.
+model: thesis
 duration: 3.0
 camera: palmar
 activations:

@@ -1,6 +1,8 @@
 # Figure 5.8 (abduction and adduction): the wrist deviates radially with its abductor group,
 # relaxes, then ulnarly with its adductor group, seen from the back of the hand. Both groups
 # mix flexors and extensors, so flexion is locked to show the deviation alone.
+# On the thesis's 16-degree hand, as in the figure.
+model: thesis
 duration: 3.0
 camera: dorsal
 framing: arm

@@ -21,9 +21,9 @@ pub struct Cli {
 /// Options shared by every command that needs the hand model.
 #[derive(Debug, Args, Clone, Default)]
 pub struct ModelArgs {
-    /// A model file to use instead of the built-in thesis hand; `thesis` names the built-in
-    /// one, `hand25` the built-in 25-degree hand (files of those names are `./thesis`,
-    /// `./hand25`). It overrides a scene's own `model` key.
+    /// A model file to use instead of the built-in 25-degree hand; `hand25` names that one,
+    /// `thesis` the thesis's built-in 16-degree hand (files of those names are `./hand25`,
+    /// `./thesis`). It overrides a scene's own `model` key.
     #[arg(long, value_name = "FILE", global = true)]
     pub model: Option<PathBuf>,
 }

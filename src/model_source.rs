@@ -10,12 +10,12 @@ use hand_output::manifest::sha256_hex;
 
 use crate::cli::ModelArgs;
 
-/// The built-in model's name on the command line: `--model thesis` is the thesis's 16-degree
-/// hand (the default too); a path to a file of that name is written `./thesis`.
+/// The thesis hand's name on the command line: `--model thesis` is the thesis's 16-degree
+/// hand; a path to a file of that name is written `./thesis`.
 pub const THESIS: &str = "thesis";
 
-/// The built-in 25-degree hand's name on the command line (`--model hand25`; a file of that
-/// name is `./hand25`).
+/// The built-in 25-degree hand's name on the command line (`--model hand25`, the default; a
+/// file of that name is `./hand25`).
 pub const HAND25: &str = "hand25";
 
 /// A model ready for a run: parsed, the SHA-256 of its text (for the manifest), and the file
@@ -46,15 +46,15 @@ impl<'a> Source<'a> {
         }
     }
 
-    /// What `--model` names (the thesis hand without it).
+    /// What `--model` names (the 25-degree hand without it).
     fn of(args: &'a ModelArgs) -> Self {
-        args.model.as_deref().map_or(Self::Thesis, Self::named)
+        args.model.as_deref().map_or(Self::Hand25, Self::named)
     }
 
     /// The model's text (read once: a run hashes it for its manifest).
     fn text(&self) -> Result<String> {
         Ok(match self {
-            Self::Thesis => hand_model::default_model_yaml().to_string(),
+            Self::Thesis => hand_model::thesis_model_yaml().to_string(),
             Self::Hand25 => hand_model::hand25_model_yaml().to_string(),
             Self::File(path) => read_text(path, "model file")?,
         })
@@ -63,7 +63,7 @@ impl<'a> Source<'a> {
     fn load(&self) -> Result<LoadedModel> {
         let text = self.text()?;
         let (model, file) = match self {
-            Self::Thesis => (hand_model::default_model()?, None),
+            Self::Thesis => (hand_model::thesis_model()?, None),
             Self::Hand25 => (hand_model::hand25_model()?, None),
             Self::File(path) => (Model::from_yaml(path, &text)?, Some(path.to_path_buf())),
         };
@@ -75,12 +75,12 @@ impl<'a> Source<'a> {
     }
 }
 
-/// The model from `--model FILE`, or a built-in one (the thesis hand unless `hand25`).
+/// The model from `--model FILE`, or a built-in one (the 25-degree hand unless `thesis`).
 pub fn load(args: &ModelArgs) -> Result<Model> {
     Ok(Source::of(args).load()?.model)
 }
 
-/// The model `--model` names, or the thesis hand, ready for a run.
+/// The model `--model` names, or the 25-degree hand, ready for a run.
 pub fn load_for_run(args: &ModelArgs) -> Result<LoadedModel> {
     Source::of(args).load()
 }

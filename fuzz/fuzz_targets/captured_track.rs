@@ -9,7 +9,7 @@ use libfuzzer_sys::fuzz_target;
 
 fn model() -> &'static hand_model::Model {
     static MODEL: OnceLock<hand_model::Model> = OnceLock::new();
-    MODEL.get_or_init(|| hand_model::default_model().expect("the built-in model loads"))
+    MODEL.get_or_init(|| hand_model::thesis_model().expect("the built-in model loads"))
 }
 
 fuzz_target!(|data: &[u8]| {

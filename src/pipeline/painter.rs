@@ -63,7 +63,7 @@ mod tests {
 
     #[test]
     fn each_colouring_reads_its_own_quantity() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let fdp_id = model.muscle("mla011d").unwrap();
         let fdp = fdp_id.index();
         let peak = hand_sim::hill_params(&model.muscles[fdp_id])

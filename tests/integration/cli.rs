@@ -12,13 +12,29 @@ fn hand_render(args: &[&str]) -> std::process::Output {
 #[test]
 fn model_thesis_names_the_built_in_hand_and_a_path_still_names_a_file() {
     let plain = hand_render(&["model", "--yaml"]);
+    let hand25 = hand_render(&["model", "--yaml", "--model", "hand25"]);
     let thesis = hand_render(&["model", "--yaml", "--model", "thesis"]);
     assert!(
         thesis.status.success(),
         "{}",
         String::from_utf8_lossy(&thesis.stderr)
     );
-    assert_eq!(thesis.stdout, plain.stdout);
+    // The 25-degree hand is the default; the thesis hand is one flag away.
+    assert_eq!(hand25.stdout, plain.stdout);
+    assert_ne!(thesis.stdout, plain.stdout);
+    let header = |out: &std::process::Output| {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .next()
+            .unwrap_or_default()
+            .to_owned()
+    };
+    assert!(
+        header(&thesis).contains("16 rigid bodies"),
+        "{}",
+        header(&thesis)
+    );
+    assert!(header(&plain).contains("25 hinges"), "{}", header(&plain));
     let out = hand_render(&["model", "--model", "./thesis"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
@@ -30,7 +46,7 @@ fn model_thesis_names_the_built_in_hand_and_a_path_still_names_a_file() {
 
 #[test]
 fn muscles_json_lists_every_muscle_with_exactly_the_documented_keys() {
-    let out = hand_render(&["muscles", "--json"]);
+    let out = hand_render(&["muscles", "--json", "--model", "thesis"]);
     assert!(
         out.status.success(),
         "{}",
@@ -63,7 +79,7 @@ fn muscles_json_lists_every_muscle_with_exactly_the_documented_keys() {
 
 #[test]
 fn muscles_table_has_a_line_per_muscle() {
-    let out = hand_render(&["muscles"]);
+    let out = hand_render(&["muscles", "--model", "thesis"]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.lines().count(), 25, "one line per muscle");
     assert!(
@@ -74,7 +90,7 @@ fn muscles_table_has_a_line_per_muscle() {
 
 #[test]
 fn model_json_has_bodies_and_joints() {
-    let out = hand_render(&["model", "--json"]);
+    let out = hand_render(&["model", "--json", "--model", "thesis"]);
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["bodies"].as_array().unwrap().len(), 16);
@@ -85,7 +101,7 @@ fn model_json_has_bodies_and_joints() {
     assert_eq!(mcp["range"], serde_json::json!([-45.0, 90.0]));
     assert!(joints.iter().all(|j| j.get("free_unless_posed").is_none()));
     // The 25-degree hand's cupping joints say that pose tracking leaves them free.
-    let out = hand_render(&["model", "--json", "--model", "hand25"]);
+    let out = hand_render(&["model", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let free: Vec<&str> = v["joints"]
         .as_array()
@@ -102,7 +118,7 @@ fn a_bad_model_file_names_file_line_and_field() {
     let dir = std::env::temp_dir().join(format!("hand-render-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.yaml");
-    let text = hand_model::default_model_yaml().replacen(
+    let text = hand_model::thesis_model_yaml().replacen(
         "{bone: lsul027, at: [866.56",
         "{bone: lsul0x7, at: [866.56",
         1,
@@ -138,7 +154,7 @@ fn mesh_files_that_are_not_meshes_are_rejected_at_once() {
         ("empty.obj", "(empty.obj): the OBJ file has no triangles\n"),
     ];
     for (mesh, expected) in cases {
-        let text = hand_model::default_model_yaml().replacen(
+        let text = hand_model::thesis_model_yaml().replacen(
             "mesh: ../bones/lsul018.obj",
             &format!("mesh: {mesh}"),
             1,
@@ -160,11 +176,8 @@ fn a_mesh_that_encloses_no_volume_is_rejected() {
     let dir = std::env::temp_dir().join(format!("hand-render-flat-mesh-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
-    let text = hand_model::default_model_yaml().replacen(
-        "mesh: ../bones/lsul018.obj",
-        "mesh: flat.obj",
-        1,
-    );
+    let text =
+        hand_model::thesis_model_yaml().replacen("mesh: ../bones/lsul018.obj", "mesh: flat.obj", 1);
     std::fs::write(dir.join("model.yaml"), text).unwrap();
     let out = hand_render(&["model", "--model", dir.join("model.yaml").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
@@ -198,7 +211,7 @@ fn the_dumped_model_file_loads_as_an_edited_copy_would() {
         String::from_utf8_lossy(&out.stderr)
     );
     let rows: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(rows.len(), 25);
+    assert_eq!(rows.len(), 48, "the default 25-degree hand's muscles");
     assert!(
         hand_render(&["model", "--model", path.to_str().unwrap()])
             .status

@@ -27,8 +27,11 @@ fn telemetry_poses(model: &hand_model::Model, csv: &Path) -> Vec<Vec<RigidTransf
         .collect();
     lines
         .map(|line| {
-            let cells: Vec<f32> = line.split(',').map(|c| c.parse().unwrap()).collect();
-            let angles: Vec<f32> = columns.iter().map(|&c| cells[c].to_radians()).collect();
+            let cells: Vec<&str> = line.split(',').collect();
+            let angles: Vec<f32> = columns
+                .iter()
+                .map(|&c| cells[c].parse::<f32>().unwrap().to_radians())
+                .collect();
             body_transforms(model, &angles)
         })
         .collect()
@@ -67,7 +70,7 @@ fn export(dir: &Scratch, scene: &str) -> (hand_model::Model, Vec<Vec<RigidTransf
         Path::new("--bvh"),
         &bvh,
     ]);
-    let model = hand_model::default_model().unwrap();
+    let model = hand_model::hand25_model().unwrap();
     let poses = telemetry_poses(&model, &csv);
     (model, poses)
 }
@@ -363,7 +366,7 @@ fn exports_stand_the_hand_upright_at_the_origin_with_its_skin() {
 #[test]
 fn a_model_without_muscles_exports_bones_alone() {
     let dir = Scratch::new("export-no-muscles");
-    let text = hand_model::default_model_yaml();
+    let text = hand_model::thesis_model_yaml();
     let cut = text.find("\nmuscles:\n").unwrap();
     let model = dir.file(
         "bones.yaml",

@@ -4,7 +4,10 @@
 //! (`cargo test --release --test golden rest_dorsal`).
 //!
 //! The references are lavapipe's: every case renders with `--backend vulkan --adapter
-//! llvmpipe` and checks, from the run's own first line, that lavapipe drew it.
+//! llvmpipe` and checks, from the run's own first line, that lavapipe drew it. Each case
+//! names its hand with `--model`: the thesis's 16-degree hand for the cases that hold its
+//! pictures since before the 25-degree hand existed, the 25-degree hand (the default) for the
+//! rest.
 //! A missing reference fails its test. `HAND_RENDER_GOLDEN_CREATE=1` writes the missing
 //! references (and leaves existing ones alone); `HAND_RENDER_GOLDEN_UPDATE=1` overwrites
 //! existing ones after an intended change of the picture. On a failure the fresh frame and
@@ -46,14 +49,16 @@ fn flag(name: &str) -> bool {
     std::env::var_os(name).is_some_and(|v| !v.is_empty() && v != "0")
 }
 
-/// Renders `scene`, checks the adapter, and compares its last frame with `name`'s reference.
-fn check(name: &str, scene: &str) {
+/// Renders `scene` with the built-in `model`, checks the adapter, and compares its last frame
+/// with `name`'s reference.
+fn check(name: &str, model: &str, scene: &str) {
     let dir = Scratch::new(&format!("golden-{name}"));
     let scene_path = dir.file(&format!("{name}.yaml"), scene);
     let frames = dir.path("frames");
     let out = Command::new(env!("CARGO_BIN_EXE_hand-render"))
         .args([scene_path.as_os_str(), "-o".as_ref(), frames.as_os_str()])
         .args(["--backend", "vulkan", "--adapter", REFERENCE_ADAPTER])
+        .args(["--model", model])
         .env("NODEVICE_SELECT", "1")
         .output()
         .unwrap();
@@ -120,35 +125,37 @@ fn check(name: &str, scene: &str) {
 }
 
 macro_rules! golden {
-    ($($name:ident => $scene:expr;)*) => {
+    ($($name:ident => $model:literal, $scene:expr;)*) => {
         $(
             #[test]
             fn $name() {
-                check(stringify!($name), &$scene);
+                check(stringify!($name), $model, &$scene);
             }
         )*
     };
 }
 
 golden! {
-    rest_dorsal => rest("dorsal");
-    rest_palmar => rest("palmar");
-    rest_radial => rest("radial");
-    rest_ulnar => rest("ulnar");
-    rest_three_quarter => rest("three-quarter");
-    index_flexion => "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
+    rest_dorsal => "thesis", rest("dorsal");
+    rest_palmar => "thesis", rest("palmar");
+    rest_radial => "thesis", rest("radial");
+    rest_ulnar => "thesis", rest("ulnar");
+    rest_three_quarter => "thesis", rest("three-quarter");
+    index_flexion => "thesis", "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: radial\n\
         activations:\n  index.flexors: [[0.0, 0.0], [0.25, 1.0]]\nlocked: [wrist.flexion, wrist.abduction]\n";
-    wrist_flexion => "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: ulnar\n\
+    wrist_flexion => "thesis", "duration: 0.75\nfps: 12\nresolution: [320, 180]\nmsaa: 4\ncamera: ulnar\n\
         activations:\n  wrist.flexors: [[0.0, 0.0], [0.25, 1.0]]\n";
-    fist_three_quarter => "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\n\
+    fist_three_quarter => "thesis", "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\n\
         poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n";
-    rest_arm_framing => "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nframing: arm\n";
-    fist_shadows => "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nshadows: on\n\
+    rest_arm_framing => "thesis", "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nframing: arm\n";
+    fist_shadows => "thesis", "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: three-quarter\nshadows: on\n\
         poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n";
-    rest_dorsal_shadows => "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: dorsal\nshadows: on\n";
-    rest_dorsal_studio => format!("{}{STUDIO}", rest("dorsal"));
-    rest_three_quarter_studio => format!("{}{STUDIO}", rest("three-quarter"));
-    fist_radial_studio => format!("{}camera: radial\n{STUDIO}", fist());
-    fist_three_quarter_studio => format!("{}camera: three-quarter\n{STUDIO}", fist());
-    rest_opaque_skin_transparent => format!("{}skin: opaque\nshadows: on\nfloor: shadow\nbackground: transparent\n", rest("palmar"));
+    rest_dorsal_shadows => "thesis", "duration: 0.1\nfps: 10\nresolution: [320, 180]\nmsaa: 4\ncamera: dorsal\nshadows: on\n";
+    rest_dorsal_studio => "thesis", format!("{}{STUDIO}", rest("dorsal"));
+    rest_three_quarter_studio => "thesis", format!("{}{STUDIO}", rest("three-quarter"));
+    fist_radial_studio => "thesis", format!("{}camera: radial\n{STUDIO}", fist());
+    fist_three_quarter_studio => "thesis", format!("{}camera: three-quarter\n{STUDIO}", fist());
+    rest_opaque_skin_transparent => "thesis", format!("{}skin: opaque\nshadows: on\nfloor: shadow\nbackground: transparent\n", rest("palmar"));
+    hand25_rest_three_quarter => "hand25", rest("three-quarter");
+    hand25_fist_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", fist());
 }

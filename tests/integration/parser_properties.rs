@@ -19,7 +19,7 @@ fn scaled_cases(ci: u32) -> u32 {
 
 fn model() -> &'static hand_model::Model {
     static MODEL: OnceLock<hand_model::Model> = OnceLock::new();
-    MODEL.get_or_init(|| hand_model::default_model().unwrap())
+    MODEL.get_or_init(|| hand_model::thesis_model().unwrap())
 }
 
 /// A YAML value of any shape: extreme numbers, words, names, lists and maps, nested.

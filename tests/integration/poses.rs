@@ -23,7 +23,12 @@ fn telemetry(dir: &Scratch, scene: &Path) -> (Vec<String>, Vec<Vec<f64>>, String
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    // An empty cell (a target the scene leaves free) reads as NaN.
+    (header, telemetry_rows(lines), stderr(&out))
+}
+
+/// A telemetry file's rows after its header: an empty cell (a target the scene leaves free)
+/// reads as NaN.
+fn telemetry_rows<'a>(lines: impl Iterator<Item = &'a str>) -> Vec<Vec<f64>> {
     let cell = |v: &str| {
         if v.is_empty() {
             f64::NAN
@@ -31,8 +36,7 @@ fn telemetry(dir: &Scratch, scene: &Path) -> (Vec<String>, Vec<Vec<f64>>, String
             v.parse().unwrap()
         }
     };
-    let rows = lines.map(|l| l.split(',').map(cell).collect()).collect();
-    (header, rows, stderr(&out))
+    lines.map(|l| l.split(',').map(cell).collect()).collect()
 }
 
 fn column(header: &[String], name: &str) -> usize {
@@ -52,7 +56,7 @@ fn keyed_poses_are_tracked_and_their_targets_written() {
     let (header, rows, err) = telemetry(&dir, &scene);
     assert!(!err.contains("warning"), "{err}");
     let joints: Vec<&str> = header.iter().filter_map(|h| h.strip_prefix("q.")).collect();
-    assert_eq!(joints.len(), 16);
+    assert_eq!(joints.len(), 25, "the default 25-degree hand's joints");
     for j in &joints {
         column(&header, &format!("target.{j}"));
     }
@@ -118,19 +122,14 @@ fn captured_telemetry_drives_another_run() {
     let scene = dir.file("replay.yaml", "duration: 2.0\nposes_from: captured.csv\n");
     let (header, rows, _) = telemetry(&dir, &scene);
     let before = std::fs::read_to_string(&captured).unwrap();
-    let before: Vec<Vec<f64>> = before
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let before = telemetry_rows(before.lines().skip(1));
     let (mut sum, mut count) = (0.0, 0);
     for (a, b) in rows.iter().zip(&before).filter(|(a, _)| a[1] >= 0.2) {
-        for (i, h) in header
+        for (i, _) in header
             .iter()
             .enumerate()
             .filter(|(_, h)| h.starts_with("q."))
         {
-            let _ = h;
             sum += (a[i] - b[i]).powi(2);
             count += 1;
         }

@@ -13,9 +13,15 @@ fn stderr(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
-/// The built-in model with `edit` applied to its YAML text, written into `dir`.
+/// The built-in thesis hand with `edit` applied to its YAML text (as `model --yaml --model
+/// thesis` dumps it), written into `dir`.
 fn edited_model(dir: &Scratch, edit: impl Fn(String) -> String) -> PathBuf {
-    let out = hand_render(&[Path::new("model"), Path::new("--yaml")]);
+    let out = hand_render(&[
+        Path::new("model"),
+        Path::new("--yaml"),
+        Path::new("--model"),
+        Path::new("thesis"),
+    ]);
     assert!(out.status.success());
     let text = edit(String::from_utf8(out.stdout).unwrap());
     dir.file("model.yaml", &text)

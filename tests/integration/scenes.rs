@@ -136,7 +136,7 @@ fn telemetry_gives_each_fingertip_where_the_model_has_them() {
     assert!(at(last, "middle").distance(at(first, "middle")) < 5.0);
     // The thesis hand's model file gives no tips: its telemetry keeps its columns.
     assert!(
-        !hand_model::default_model()
+        !hand_model::thesis_model()
             .unwrap()
             .bodies
             .iter()
@@ -156,6 +156,8 @@ fn a_scene_picks_its_model_and_the_flag_overrides_it() {
             .filter(|c| c.starts_with("q."))
             .count()
     };
+    let plain = dir.file("plain.yaml", SCENE);
+    assert_eq!(columns(&[&plain]), 25, "the 25-degree hand is the default");
     let builtin = dir.file("builtin.yaml", &format!("model: hand25\n{SCENE}"));
     assert_eq!(columns(&[&builtin]), 25);
     assert_eq!(
@@ -222,9 +224,14 @@ fn telemetry_has_a_row_per_frame_and_the_documented_columns() {
     let text = quiet_telemetry(&dir, &[&scene]);
     let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
     let header = &rows[0];
-    assert_eq!(&header[..3], ["frame", "t", "q.wrist.flexion"]);
-    assert_eq!(header.len(), 2 + 16 + 3 * 25);
-    assert_eq!(&header[18..21], ["l.mla007", "a.mla007", "f.mla007"]);
+    // The default 25-degree hand: 25 joints, 48 muscles, then each digit's tip.
+    assert_eq!(&header[..3], ["frame", "t", "q.forearm.pronation"]);
+    assert_eq!(header.len(), 2 + 25 + 3 * 48 + 5 * 3);
+    assert_eq!(&header[27..30], ["l.mla007", "a.mla007", "f.mla007"]);
+    assert_eq!(
+        &header[171..174],
+        ["tip.thumb.x", "tip.thumb.y", "tip.thumb.z"]
+    );
     assert_eq!(rows.len(), 1 + 13, "frames at t = 0, 1/12, ..., 1");
     assert_eq!((rows[1][0], rows[1][1]), ("0", "0.000000"));
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();

@@ -4,7 +4,7 @@
 use glam::{Quat, Vec3};
 use hand_model::mesh::{bounds, ring_strip_indices};
 use hand_model::pose::{RigidTransform, muscle_points};
-use hand_model::{BodyId, Mesh, Model};
+use hand_model::{BodyId, Mesh, Model, Muscle};
 
 use crate::belly::BellyProfile;
 use crate::tube_occlusion::TubeOcclusion;
@@ -209,6 +209,38 @@ pub struct RestTube {
     pub sides: usize,
 }
 
+/// The bodies a tube ring at a centreline sample follows, with their weights: each control
+/// point's B-spline `weights`, given to its body, or for a point that follows only a share
+/// of its body's turn, split between the body (that share) and the body's parent (the
+/// rest). Linear blending of the two approximates the partial turn. At most four bodies,
+/// the heaviest, their weights scaled back to a sum of one.
+fn ring_influences(muscle: &Muscle, weights: &[(u32, f32); 4]) -> [(BodyId, f32); 4] {
+    let mut bodies: Vec<(BodyId, f32)> = Vec::with_capacity(8);
+    let mut add = |body: BodyId, w: f32| match bodies.iter_mut().find(|(b, _)| *b == body) {
+        Some(slot) => slot.1 += w,
+        None => bodies.push((body, w)),
+    };
+    for &(point, w) in weights {
+        let point = &muscle.points[point as usize];
+        match point.share {
+            None => add(point.body, w),
+            Some(share) => {
+                add(point.body, w * share.fraction);
+                add(share.parent, w * (1.0 - share.fraction));
+            }
+        }
+    }
+    bodies.retain(|&(_, w)| w > 0.0);
+    bodies.sort_by(|a, b| b.1.total_cmp(&a.1));
+    bodies.truncate(4);
+    let total: f32 = bodies.iter().map(|(_, w)| w).sum();
+    let mut ring = [(BodyId::new(0), 0.0); 4];
+    for (slot, &(body, w)) in ring.iter_mut().zip(&bodies) {
+        *slot = (body, w / total);
+    }
+    ring
+}
+
 impl HandGeometry {
     /// Every muscle's tube at rest (model order), as it is drawn at rest.
     pub fn rest_tubes(&mut self) -> Vec<RestTube> {
@@ -226,21 +258,7 @@ impl HandGeometry {
                     .path
                     .sample_weights(TUBE_STEPS)
                     .iter()
-                    .map(|weights| {
-                        let mut bodies = [(BodyId::new(0), 0.0); 4];
-                        let mut used = 0;
-                        for &(point, w) in weights {
-                            let body = muscle.points[point as usize].body;
-                            match bodies[..used].iter_mut().find(|(b, _)| *b == body) {
-                                Some(slot) => slot.1 += w,
-                                None => {
-                                    bodies[used] = (body, w);
-                                    used += 1;
-                                }
-                            }
-                        }
-                        bodies
-                    })
+                    .map(|weights| ring_influences(muscle, weights))
                     .collect();
                 RestTube {
                     positions: vertices.iter().map(|v| Vec3::from(v.position)).collect(),
@@ -376,7 +394,7 @@ mod tests {
 
     #[test]
     fn bellies_follow_the_pcsa_and_tendons_stay_thin() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let meshes = hand_model::load_meshes(&model).unwrap();
         let mut g = HandGeometry::new(&model, meshes);
         let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
@@ -419,7 +437,7 @@ mod tests {
 
     #[test]
     fn a_shortening_belly_swells_and_keeps_its_volume() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let meshes = hand_model::load_meshes(&model).unwrap();
         let mut g = HandGeometry::new(&model, meshes);
         let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
@@ -461,7 +479,7 @@ mod tests {
 
     #[test]
     fn a_tendon_colour_pales_the_tendons_and_leaves_the_bellies() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let meshes = hand_model::load_meshes(&model).unwrap();
         let tendon = [0.9, 0.8, 0.7];
         let belly = [0.3, 0.05, 0.02];
@@ -491,7 +509,7 @@ mod tests {
 
     #[test]
     fn fills_exactly_the_vertices_its_indices_use() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let meshes = hand_model::load_meshes(&model).unwrap();
         let mut g = HandGeometry::new(&model, meshes);
         let bodies = vec![RigidTransform::IDENTITY; model.bodies.len()];

@@ -1,4 +1,5 @@
-//! The default model, bone meshes and skin compiled into the library, and mesh loading.
+//! The built-in models (the thesis's 16-degree hand and the 25-degree hand), bone meshes and
+//! skin compiled into the library, and mesh loading.
 
 use std::path::{Path, PathBuf};
 
@@ -11,26 +12,26 @@ use crate::skin::Skin;
 
 include!(concat!(env!("OUT_DIR"), "/embedded_meshes.rs"));
 
-/// The default model file (`assets/hand/model.yaml`): the thesis's 16-degree hand.
-const DEFAULT_MODEL_YAML: &str = include_str!("../../../assets/hand/model.yaml");
+/// The thesis's 16-degree hand (`assets/hand/model.yaml`).
+const THESIS_MODEL_YAML: &str = include_str!("../../../assets/hand/model.yaml");
 
 /// The 25-degree hand (`assets/hand/hand25.yaml`).
 const HAND25_MODEL_YAML: &str = include_str!("../../../assets/hand/hand25.yaml");
 
-/// The name the embedded default model goes by in messages.
-pub const DEFAULT_MODEL_LABEL: &str = "<built-in model assets/hand/model.yaml>";
+/// The name the embedded thesis hand goes by in messages.
+pub const THESIS_MODEL_LABEL: &str = "<built-in model assets/hand/model.yaml>";
 
 /// The name the embedded 25-degree hand goes by in messages.
 pub const HAND25_MODEL_LABEL: &str = "<built-in model assets/hand/hand25.yaml>";
 
 /// The thesis hand model that ships with the program.
-pub fn default_model() -> Result<Model, InputError> {
-    Model::from_yaml(Path::new(DEFAULT_MODEL_LABEL), DEFAULT_MODEL_YAML)
+pub fn thesis_model() -> Result<Model, InputError> {
+    Model::from_yaml(Path::new(THESIS_MODEL_LABEL), THESIS_MODEL_YAML)
 }
 
-/// The text of the default model file, for users who want a copy to edit.
-pub fn default_model_yaml() -> &'static str {
-    DEFAULT_MODEL_YAML
+/// The text of the thesis hand's model file, for users who want a copy to edit.
+pub fn thesis_model_yaml() -> &'static str {
+    THESIS_MODEL_YAML
 }
 
 /// The 25-degree hand: the thesis hand with forearm rotation, thumb CMC, finger spread and

@@ -7,7 +7,7 @@
 //! volumes into masses and inertias. There is no physics and no GPU code here.
 //!
 //! ```
-//! let model = hand_model::default_model().unwrap();
+//! let model = hand_model::thesis_model().unwrap();
 //! assert_eq!(model.dof(), 16);
 //! let m = &model.muscles[model.muscle("mla005k").unwrap()];
 //! assert!((m.rest_length - 514.961).abs() < 0.05);
@@ -31,8 +31,8 @@ pub mod thesis_tables;
 
 pub use diagnostic::{InputError, InputErrorKind};
 pub use embedded::{
-    DEFAULT_MODEL_LABEL, HAND25_MODEL_LABEL, default_model, default_model_yaml, hand25_model,
-    hand25_model_yaml, load_meshes, load_skin, mesh_files,
+    HAND25_MODEL_LABEL, THESIS_MODEL_LABEL, hand25_model, hand25_model_yaml, load_meshes,
+    load_skin, mesh_files, thesis_model, thesis_model_yaml,
 };
 pub use ids::{BodyId, BoneId, JointId, MuscleId};
 pub use mesh::{Mesh, MeshError};

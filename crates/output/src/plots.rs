@@ -287,7 +287,7 @@ mod tests {
 
     #[test]
     fn panels_hold_each_digit_with_distinct_colours_and_targets_beside_their_joints() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let frame = RecordedFrame {
             joint_angles: vec![0.0; model.dof()],
             targets: Some(vec![0.0; model.dof()]),

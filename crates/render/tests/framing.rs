@@ -32,7 +32,7 @@ fn hand_points(
 
 #[test]
 fn the_hand_fills_the_frame_in_every_preset() {
-    let model = hand_model::default_model().unwrap();
+    let model = hand_model::thesis_model().unwrap();
     let meshes = hand_model::load_meshes(&model).unwrap();
     let hand = HandFrame::of(&model).unwrap();
     let library = PoseLibrary::built_in(&model).unwrap();

@@ -12,9 +12,11 @@ use serde::Deserialize;
 use serde_saphyr::Spanned;
 
 /// How far outside a joint's range a captured angle may lie (degrees) before it is an error:
-/// the simulator's joint limits give by about this much under load, so its own telemetry
-/// can. Such angles are clamped into the range.
-pub const CAPTURE_RANGE_TOLERANCE_DEG: f32 = 2.0;
+/// the simulator's joint limits give under load, so its own telemetry passes them too
+/// (measured on the shipped scenes: 4.1 degrees at `wrist.abduction` in
+/// `wrist-abduct-adduct.yaml` on the thesis hand, 2.1 at `ring.cmc` on the 25-degree hand).
+/// Such angles are clamped into the range.
+pub const CAPTURE_RANGE_TOLERANCE_DEG: f32 = 5.0;
 
 /// One pose keyframe as written: `{t, pose, joints}`.
 #[derive(Debug, Deserialize)]

@@ -22,7 +22,7 @@ fn per_frame(sim: &mut HandSim, frames: u32) -> f64 {
 }
 
 fn main() {
-    bench("thesis hand", hand_model::default_model().expect("model"));
+    bench("thesis hand", hand_model::thesis_model().expect("model"));
     bench("25-degree hand", hand_model::hand25_model().expect("model"));
 }
 

@@ -193,7 +193,7 @@ mod tests {
     #[test]
     fn bodies_touching_at_rest_never_collide_and_in_the_thesis_hand_only_jointed_ones_touch() {
         // The joint already switches those pairs' contacts off: nothing changes there.
-        let thesis = hand_model::default_model().unwrap();
+        let thesis = hand_model::thesis_model().unwrap();
         for (a, b) in touching(&thesis) {
             let parent = |x: &str| thesis.bodies[thesis.body(x).unwrap()].parent;
             let jointed = parent(&b) == thesis.body(&a) || parent(&a) == thesis.body(&b);

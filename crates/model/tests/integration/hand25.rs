@@ -1,7 +1,7 @@
 //! The 25-degree hand (`--model hand25`): its structure, the thesis hand kept inside it, and its new
 //! muscles acting as anatomy says.
 
-use hand_model::{Model, default_model, hand25_model, load_meshes};
+use hand_model::{Model, hand25_model, load_meshes, thesis_model};
 
 use crate::thesis_model::moment_arm;
 
@@ -20,7 +20,7 @@ const NEW_JOINTS: [&str; 9] = [
 
 #[test]
 fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
-    let (model, thesis) = (hand25_model().unwrap(), default_model().unwrap());
+    let (model, thesis) = (hand25_model().unwrap(), thesis_model().unwrap());
     assert_eq!(model.bones.len(), 30);
     assert_eq!(model.bodies.len(), 20);
     assert_eq!(model.dof(), 25);
@@ -160,7 +160,7 @@ fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
         );
     }
     assert!(
-        default_model()
+        thesis_model()
             .unwrap()
             .bodies
             .iter()
@@ -173,7 +173,7 @@ fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
 /// joint's turn): there they move a little, and keep their sign wherever they are over 3 mm.
 #[test]
 fn thesis_muscles_keep_their_moment_arms_at_rest_but_where_a_sheath_holds_them() {
-    let (model, thesis): (Model, Model) = (hand25_model().unwrap(), default_model().unwrap());
+    let (model, thesis): (Model, Model) = (hand25_model().unwrap(), thesis_model().unwrap());
     let mut held = 0;
     for (_, j) in thesis.joints() {
         let (_, joint) = model.joint(&j.name).unwrap();

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use hand_model::{InputError, Model, default_model_yaml};
+use hand_model::{InputError, Model, thesis_model_yaml};
 
 fn load(text: &str) -> InputError {
     Model::from_yaml(Path::new("bad.yaml"), text).expect_err("the model should be rejected")
@@ -10,7 +10,7 @@ fn load(text: &str) -> InputError {
 
 /// The default model with the first occurrence of `from` replaced.
 fn edited(from: &str, to: &str) -> String {
-    let text = default_model_yaml();
+    let text = thesis_model_yaml();
     assert!(text.contains(from), "the default model has no {from:?}");
     text.replacen(from, to, 1)
 }
@@ -55,7 +55,7 @@ fn unknown_bone() {
 
 #[test]
 fn too_few_control_points() {
-    let text = default_model_yaml();
+    let text = thesis_model_yaml();
     let start = text.find("  - id: mla005k\n").unwrap();
     let points = text[start..].find("    points:\n").unwrap() + start + "    points:\n".len();
     let mut lines = text[points..].lines();

@@ -11,7 +11,7 @@ use hand_model::skin::DualQuat;
 use hand_model::{Mesh, Model, Skin};
 
 fn shipped() -> (Model, Vec<Mesh>, Skin) {
-    let model = hand_model::default_model().unwrap();
+    let model = hand_model::thesis_model().unwrap();
     let bones = hand_model::load_meshes(&model).unwrap();
     let skin = hand_model::load_skin(&model, &bones)
         .unwrap()
@@ -329,7 +329,7 @@ fn muscle_centrelines_stay_under_the_skin_and_out_of_the_bones() {
     let model = hand_model::hand25_model().unwrap();
     let bones = hand_model::load_meshes(&model).unwrap();
     let skin = hand_model::load_skin(&model, &bones).unwrap().unwrap();
-    let thesis = hand_model::default_model().unwrap();
+    let thesis = hand_model::thesis_model().unwrap();
     let rest_bodies = body_transforms(&model, &vec![0.0; model.dof()]);
     let at_rest = PosedBones::new(&model, &bones, &rest_bodies);
     let deepest_thesis_point = thesis

@@ -3,11 +3,11 @@
 use hand_model::mass::body_masses;
 use hand_model::pose;
 use hand_model::thesis_tables::rest_lengths;
-use hand_model::{Model, default_model, load_meshes};
+use hand_model::{Model, load_meshes, thesis_model};
 
 #[test]
 fn rest_lengths_match_tables_5_1_to_5_6() {
-    let model = default_model().unwrap();
+    let model = thesis_model().unwrap();
     let mut worst = 0.0f64;
     for (id, expected) in rest_lengths() {
         let m = &model.muscles[model.muscle(id).unwrap_or_else(|| panic!("no muscle {id}"))];
@@ -24,8 +24,8 @@ fn rest_lengths_match_tables_5_1_to_5_6() {
 }
 
 #[test]
-fn default_model_has_the_thesis_structure() {
-    let model = default_model().unwrap();
+fn thesis_model_has_the_thesis_structure() {
+    let model = thesis_model().unwrap();
     assert_eq!(model.bones.len(), 30);
     assert_eq!(model.bodies.len(), 16);
     assert_eq!(model.dof(), 16);
@@ -67,7 +67,7 @@ pub fn moment_arm(model: &Model, muscle: &str, joint: &str) -> f32 {
 
 #[test]
 fn axes_make_flexors_flex_and_extensors_extend() {
-    let model = default_model().unwrap();
+    let model = thesis_model().unwrap();
     for finger in ["index", "middle", "ring", "little"] {
         for joint in ["mcp", "pip"] {
             let j = format!("{finger}.{joint}");
@@ -98,7 +98,7 @@ fn axes_make_flexors_flex_and_extensors_extend() {
 
 #[test]
 fn meshes_are_closed_and_give_plausible_masses() {
-    let model = default_model().unwrap();
+    let model = thesis_model().unwrap();
     let meshes = load_meshes(&model).unwrap();
     assert_eq!(meshes.len(), 30);
     for (bone, mesh) in model.bones.iter().zip(&meshes) {

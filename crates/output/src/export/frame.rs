@@ -64,7 +64,7 @@ mod tests {
 
     #[test]
     fn the_hand_stands_upright_at_the_origin_with_the_palm_to_plus_z() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let frame = ExportFrame::of(&model).unwrap();
         let joint = |name: &str| frame.point(model.joint(name).unwrap().1.position);
         assert!(joint("wrist.flexion").length() < 1e-3);
@@ -82,7 +82,7 @@ mod tests {
 
     #[test]
     fn motions_commute_with_the_change_of_frame() {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let frame = ExportFrame::of(&model).unwrap();
         let motion = RigidTransform::about_axis(
             Vec3::new(10.0, -40.0, 900.0),

@@ -8,7 +8,7 @@ use hand_sim::{HandSim, SimOptions, SimParams, Timeline, Track};
 pub fn hand() -> &'static (Model, Vec<Mesh>) {
     static HAND: std::sync::OnceLock<(Model, Vec<Mesh>)> = std::sync::OnceLock::new();
     HAND.get_or_init(|| {
-        let model = hand_model::default_model().unwrap();
+        let model = hand_model::thesis_model().unwrap();
         let meshes = hand_model::load_meshes(&model).unwrap();
         (model, meshes)
     })
