@@ -210,10 +210,10 @@ fn bad_pose_keys_are_named() {
     );
     let err = rejected(
         &dir,
-        "duration: 1\nnamed_poses:\n  claw: { ring.dip: 95 }\n",
+        "duration: 1\nnamed_poses:\n  talon: { ring.dip: 95 }\n",
     );
     assert!(
-        err.contains("named_poses.claw.ring.dip") && err.contains("[-25, 90]"),
+        err.contains("named_poses.talon.ring.dip") && err.contains("[-25, 90]"),
         "{err}"
     );
     let err = rejected(
@@ -380,7 +380,10 @@ fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
         "count3",
         "count4",
         "count5",
-    ] {
+    ]
+    .into_iter()
+    .chain(NEW_JOINT_POSES)
+    {
         assert!(
             list.lines().any(|l| l.starts_with(&format!("{name}\t"))),
             "{name} missing: {list}"
@@ -395,13 +398,31 @@ fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
         ]);
         assert!(out.status.success(), "{}", stderr(&out));
         let check = String::from_utf8_lossy(&out.stdout).into_owned();
-        assert_eq!(check.lines().count(), 11, "{model}: {check}");
-        assert!(
-            check.lines().all(|l| l.ends_with("\tok")),
+        assert_eq!(
+            check.lines().count(),
+            11 + NEW_JOINT_POSES.len(),
             "{model}: {check}"
         );
+        for line in check.lines() {
+            let name = line.split('\t').next().unwrap();
+            let unfit = model == "thesis" && NEW_JOINT_POSES.contains(&name);
+            if unfit {
+                assert!(
+                    line.contains("does not fit this model") && line.contains("unknown joint"),
+                    "{model}: {line}"
+                );
+            } else {
+                assert!(line.ends_with("\tok"), "{model}: {line}");
+            }
+        }
     }
 }
+
+/// The library's poses that name the 25-degree hand's new joints, which the thesis hand lacks.
+const NEW_JOINT_POSES: [&str; 18] = [
+    "asl0", "asl1", "asl2", "asl3", "asl4", "asl5", "asl6", "asl7", "asl8", "asl9", "ok", "peace",
+    "pinch", "key_grip", "tripod", "splay", "claw", "flat",
+];
 
 #[test]
 fn pose_scenes_give_byte_identical_telemetry() {

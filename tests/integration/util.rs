@@ -71,7 +71,8 @@ pub fn render(dir: &Scratch, name: &str, scene: &str) -> Vec<PathBuf> {
 
 /// The scenes shipped in `scenes/`, by name: the tests that run them all check that they
 /// found exactly these, so none is skipped unseen.
-pub const SHIPPED_SCENES: [&str; 17] = [
+pub const SHIPPED_SCENES: [&str; 20] = [
+    "asl-numbers",
     "count",
     "demo",
     "finger-drum",
@@ -81,9 +82,11 @@ pub const SHIPPED_SCENES: [&str; 17] = [
     "index-flex-extend",
     "little-flex-extend",
     "middle-flex-extend",
+    "pinch-grip",
     "point",
     "rest",
     "ring-flex-extend",
+    "splay",
     "studio",
     "thumb-flex-extend",
     "wave",

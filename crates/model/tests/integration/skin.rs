@@ -31,17 +31,16 @@ fn angles(model: &Model, set: &[(&str, f32)]) -> Vec<f32> {
         .collect()
 }
 
-/// The poses the skin is held to: every pose of the built-in library (rest and the fist among
-/// them) and the wrist at the ends of its flexion range.
+/// The poses the skin is held to: every pose of the built-in library that fits `model` (rest
+/// and the fist among them) and the wrist at the ends of its flexion range.
 fn poses(model: &Model) -> Vec<(String, Vec<RigidTransform>)> {
     let library = PoseLibrary::built_in(model).unwrap();
     let (_, wrist) = model.joint("wrist.flexion").unwrap();
     let [extended, flexed] = wrist.range_deg;
     let mut poses = Vec::new();
-    for name in library.names() {
-        let pose = library.get(name).unwrap().unwrap();
+    for pose in &library.poses {
         let radians: Vec<f32> = pose.angles_deg.iter().map(|d| d.to_radians()).collect();
-        poses.push((name.to_string(), body_transforms(model, &radians)));
+        poses.push((pose.name.clone(), body_transforms(model, &radians)));
     }
     for needed in ["rest", "fist"] {
         assert!(poses.iter().any(|(name, _)| name == needed), "{needed}");
@@ -298,8 +297,8 @@ const OUTSIDE_THE_SKIN: [(&str, f32, &str); 6] = [
     ),
     (
         "adp",
-        10.3,
-        "its path crosses the thumb's web, which the thesis's skin leaves concave",
+        12.7,
+        "its path crosses the thumb's web, which the thesis's skin leaves concave (10.3 until the sign-language poses opened the web)",
     ),
     (
         "di3",
