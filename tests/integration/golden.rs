@@ -34,11 +34,17 @@ fn rest(preset: &str) -> String {
 /// over nothing.
 const STUDIO: &str = "skin: translucent\nshadows: on\nfloor: shadow\nbackground: transparent\n";
 
+/// A clip that moves the hand from rest into the pose library's `pose`.
+fn posed(pose: &str) -> String {
+    format!(
+        "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\n\
+         poses:\n  - {{t: 0.0, pose: rest}}\n  - {{t: 0.75, pose: {pose}}}\n"
+    )
+}
+
 /// A clip that closes the hand into the pose library's fist.
 fn fist() -> String {
-    "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\n\
-     poses:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, pose: fist}\n"
-        .to_owned()
+    posed("fist")
 }
 
 fn golden_dir() -> PathBuf {
@@ -158,4 +164,6 @@ golden! {
     rest_opaque_skin_transparent => "thesis", format!("{}skin: opaque\nshadows: on\nfloor: shadow\nbackground: transparent\n", rest("palmar"));
     hand25_rest_three_quarter => "hand25", rest("three-quarter");
     hand25_fist_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", fist());
+    hand25_asl9_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", posed("asl9"));
+    hand25_splay_dorsal => "hand25", format!("{}camera: dorsal\n", posed("splay"));
 }
