@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
+use hand_model::Side;
 use hand_model::diagnostic::quote;
 use hand_output::frame_pattern::{DEFAULT_PATTERN, FramePattern};
 
@@ -26,6 +27,17 @@ pub struct ModelArgs {
     /// `./thesis`). It overrides a scene's own `model` key.
     #[arg(long, value_name = "FILE", global = true)]
     pub model: Option<PathBuf>,
+    /// Which hand: `left` (the model as written; the built-in hands are left hands) or
+    /// `right` (its mirror image, with the same joint names and signs). It overrides a
+    /// scene's own `hand` key.
+    #[arg(long, value_name = "SIDE", global = true, value_parser = parse_side)]
+    pub hand: Option<Side>,
+}
+
+/// `--hand`'s value, or what the choices are.
+fn parse_side(s: &str) -> Result<Side, String> {
+    s.parse()
+        .map_err(|()| format!("give one of: {}", Side::NAMES.join(", ")))
 }
 
 /// `hand-render SCENE ...`

@@ -1,11 +1,12 @@
 //! Loading the hand model: the one `--model` names, the one a scene's `model` key names, or
 //! the built-in one.
 
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-use hand_model::Model;
+use anyhow::{Context, Result};
 use hand_model::diagnostic::{InputError, quote, read_text};
+use hand_model::{Model, Side};
 use hand_output::manifest::sha256_hex;
 
 use crate::cli::ModelArgs;
@@ -75,12 +76,35 @@ impl<'a> Source<'a> {
     }
 }
 
-/// The model from `--model FILE`, or a built-in one (the 25-degree hand unless `thesis`).
+/// The model from `--model FILE`, or a built-in one (the 25-degree hand unless `thesis`),
+/// mirrored where `--hand right` asks.
 pub fn load(args: &ModelArgs) -> Result<Model> {
-    Ok(Source::of(args).load()?.model)
+    let model = Source::of(args).load()?.model;
+    Ok(handed(&model, args.hand.unwrap_or_default())?.into_owned())
 }
 
-/// The model `--model` names, or the 25-degree hand, ready for a run.
+/// `model` as the `side` hand: itself for the left, its mirror image for the right.
+pub fn handed(model: &Model, side: Side) -> Result<Cow<'_, Model>> {
+    Ok(match side {
+        Side::Left => Cow::Borrowed(model),
+        Side::Right => Cow::Owned(
+            model
+                .mirrored()
+                .with_context(|| format!("mirroring {}", model.source.display()))?,
+        ),
+    })
+}
+
+/// The hand a scene is drawn with: `--hand`'s, else the scene's `hand` key's, else the left.
+pub fn side_of_scene(args: &ModelArgs, scene: &Path, scene_text: &str) -> Result<Side> {
+    Ok(match args.hand {
+        Some(side) => side,
+        None => hand_scene::scene::hand_key(scene, scene_text)?.unwrap_or_default(),
+    })
+}
+
+/// The model `--model` names, or the 25-degree hand, ready for a run (as written: each
+/// scene's hand is chosen with it, [`side_of_scene`]).
 pub fn load_for_run(args: &ModelArgs) -> Result<LoadedModel> {
     Source::of(args).load()
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use hand_model::Model;
+use hand_model::Side;
 use hand_render_gpu::{BackendChoice, Background, SkinMode};
 
 use crate::pipeline::execute::{Outcome, execute};
@@ -70,6 +71,7 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
             legend: false,
             bars: None,
             resolution_flag: false,
+            hand: Side::Left,
         };
         let Outcome::Complete(t) =
             execute(&scene, model, &outputs, None).context("running the benchmark scene")?

@@ -19,7 +19,7 @@ type Frames = Vec<(f32, Vec<f32>, Vec<f32>)>;
 /// `out`.
 pub fn run(scene_path: &Path, scene_text: &str, model: &Model, out: &mut impl Write) -> Result<()> {
     let scene = Scene::parse(scene_path, scene_text, model)?;
-    let mut plan = RunPlan::new(&scene, model)?;
+    let mut plan = RunPlan::new(&scene, model, model)?;
     let mut frames: Frames = Vec::new();
     for frame in 0..plan.frames {
         if frame > 0 {

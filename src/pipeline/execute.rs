@@ -4,7 +4,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
+use hand_model::Side;
 use hand_sim::SimFault;
 
 use crate::pipeline::outputs::Outputs;
@@ -63,7 +64,18 @@ pub fn execute(
             .map_err(|e| anyhow::anyhow!("{}: {e}", outputs.scene_path.display()))?,
         None => FrameList::all(scene.frame_count()),
     };
-    let mut plan = RunPlan::new(scene, model)?;
+    let written = model;
+    let mirrored;
+    let model = match outputs.hand {
+        Side::Left => written,
+        Side::Right => {
+            mirrored = written
+                .mirrored()
+                .with_context(|| format!("mirroring {}", written.source.display()))?;
+            &mirrored
+        }
+    };
+    let mut plan = RunPlan::new(scene, written, model)?;
     let mut run = FrameLoop::open(scene, model, outputs, &mut plan, &list, stop)?;
     let _watching = stop.map(StopRequest::watching);
     match run.run(&mut plan, &list, stop)? {
@@ -168,7 +180,7 @@ impl FrameLoop {
             {
                 return Ok(LoopEnd::Unstable { frame, fault });
             }
-            let snapshot = plan.sim.snapshot();
+            let snapshot = plan.snapshot();
             let targets = plan.sim.target_angles();
             self.timings.simulate += t0.elapsed().as_secs_f64();
             if let (Some(targets), Some(watch)) = (&targets, &mut self.shortfall) {

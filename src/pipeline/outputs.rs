@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use hand_model::Side;
 use hand_render_gpu::BackendChoice;
 
 use hand_output::frame_pattern::FramePattern;
@@ -38,6 +39,9 @@ pub struct Outputs<'a> {
     pub legend: bool,
     /// The batch's progress bars, when it draws them on a terminal.
     pub bars: Option<&'a indicatif::MultiProgress>,
+    /// Which hand is drawn: the model as written (left) or its mirror image (right), which
+    /// moves as the mirror image of the left.
+    pub hand: Side,
     /// Whether `--resolution` set the frame size (errors about it then name the flag, not the
     /// scene's `resolution`).
     pub resolution_flag: bool,

@@ -10,7 +10,7 @@ use hand_model::{BodyId, Mesh, Model, Skin};
 use hand_render_gpu::camera::HAND_FOV_DEG;
 use hand_render_gpu::follow::{ViewBox, follow};
 use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, SkinMode};
-use hand_sim::{ControlParams, HandSim, SimParams};
+use hand_sim::{ControlParams, HandSim, PoseSnapshot, SimParams};
 
 use crate::pipeline::signals::StopRequest;
 use hand_scene::Scene;
@@ -33,14 +33,19 @@ const FOLLOW_MARGIN: f32 = 0.1;
 pub struct RunPlan<'a> {
     /// The scene.
     pub scene: &'a Scene,
-    /// The model.
+    /// The model drawn (a right hand is the written model's mirror image).
     pub model: &'a Model,
+    /// The model as written, which the simulator runs: a right hand moves as the mirror
+    /// image of its left, exactly (its joint angles are the left's, bit for bit).
+    written: &'a Model,
     /// Frames to produce.
     pub frames: usize,
-    /// The simulator, at rest, driven by the scene's timeline.
+    /// The simulator of the written model, at rest, driven by the scene's timeline.
     pub sim: HandSim,
-    /// The bone meshes, in bone order.
+    /// The drawn model's bone meshes, in bone order.
     pub meshes: Vec<Mesh>,
+    /// The written model's bone meshes, which the simulator's masses and hulls come from.
+    written_meshes: Vec<Mesh>,
     /// The skin bound to the bodies, when the scene draws one.
     pub skin: Option<Skin>,
     /// The hand's anatomical frame (cameras are placed by it).
@@ -48,25 +53,49 @@ pub struct RunPlan<'a> {
 }
 
 impl<'a> RunPlan<'a> {
-    /// Checks `scene` against `model`: meshes readable, the simulator buildable (every
-    /// muscle's peak force and every joint's stiffness known), the hand's frame present.
-    pub fn new(scene: &'a Scene, model: &'a Model) -> Result<Self> {
-        let meshes = hand_model::load_meshes(model)?;
+    /// Checks `scene` against `written` (the model as written, which is simulated) and
+    /// `model` (the one drawn: `written` itself, or its mirror image): meshes readable, the
+    /// simulator buildable (every muscle's peak force and every joint's stiffness known), the
+    /// hand's frame present.
+    pub fn new(scene: &'a Scene, written: &'a Model, model: &'a Model) -> Result<Self> {
+        let written_meshes = hand_model::load_meshes(written)?;
+        let meshes = match &model.mirror {
+            Some(mirror) => written_meshes.iter().map(|m| mirror.mesh(m)).collect(),
+            None => written_meshes.clone(),
+        };
         let skin = match scene.render.settings.skin {
             SkinMode::Off => None,
             _ => hand_model::load_skin(model, &meshes)?,
         };
-        let sim = build_sim(scene, model, &meshes)?;
+        let sim = build_sim(scene, written, &written_meshes)?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,
             model,
+            written,
             frames: scene.frame_count(),
             sim,
             meshes,
+            written_meshes,
             skin,
             hand,
         })
+    }
+
+    /// The simulator's state, its bodies' motions as the drawn hand makes them.
+    pub fn snapshot(&self) -> PoseSnapshot {
+        let mut snapshot = self.sim.snapshot();
+        self.drawn_motions(&mut snapshot.bodies);
+        snapshot
+    }
+
+    /// The written model's body motions as the drawn model's (mirrored for a right hand).
+    fn drawn_motions(&self, bodies: &mut [RigidTransform]) {
+        if let Some(mirror) = &self.model.mirror {
+            for body in bodies {
+                *body = mirror.motion(body);
+            }
+        }
     }
 
     /// Where the camera stands in each frame. `arm`: the preset cameras frame the rest
@@ -142,7 +171,7 @@ impl<'a> RunPlan<'a> {
         stop: Option<&StopRequest>,
         mut each: impl FnMut(usize, &[RigidTransform]),
     ) -> Result<()> {
-        let mut sim = build_sim(self.scene, self.model, &self.meshes)?;
+        let mut sim = build_sim(self.scene, self.written, &self.written_meshes)?;
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
@@ -151,7 +180,9 @@ impl<'a> RunPlan<'a> {
             if frame > 0 && sim.step_frame().is_err() {
                 break;
             }
-            each(frame, &sim.snapshot().bodies);
+            let mut bodies = sim.snapshot().bodies;
+            self.drawn_motions(&mut bodies);
+            each(frame, &bodies);
         }
         Ok(())
     }

@@ -47,6 +47,7 @@ pub fn run_scene(
     let own = model_source::of_scene(&args.model, job.scene, &scene_text)?;
     let loaded = own.as_ref().unwrap_or(given);
     let model = &loaded.model;
+    let hand = model_source::side_of_scene(&args.model, job.scene, &scene_text)?;
     let mut scene = Scene::parse(job.scene, &scene_text, model)?;
     check_outputs_spare_inputs(args, loaded, job, &scene)?;
     if let Some([width, height]) = args.resolution {
@@ -70,6 +71,7 @@ pub fn run_scene(
         legend: args.legend,
         bars: job.bars,
         resolution_flag: args.resolution.is_some(),
+        hand,
     };
     let outcome = execute(&scene, model, &outputs, Some(stop))?;
     if let (Outcome::Complete(_), Some(dir)) = (&outcome, job.frames_dir) {

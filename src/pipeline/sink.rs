@@ -69,6 +69,7 @@ impl FrameSink {
             program: format!("hand-render {}", env!("CARGO_PKG_VERSION")),
             scene_sha256: outputs.digests[0].clone(),
             model_sha256: outputs.digests[1].clone(),
+            hand: plan.model.side().to_string(),
             adapter: info.name.clone(),
             backend: info.backend.to_string(),
             resolution: [s.width, s.height],

@@ -392,3 +392,47 @@ fn a_model_without_muscles_exports_bones_alone() {
         "glTF allows no empty accessor"
     );
 }
+
+#[test]
+fn a_right_hand_exports_as_the_mirror_image_of_the_left() {
+    let scene =
+        "duration: 0.8\nfps: 12\nposes:\n  - {t: 0.0, pose: rest}\n  - {t: 0.8, pose: pinch}\n";
+    let positions = |hand: &str| {
+        let dir = Scratch::new(&format!("export-{hand}"));
+        let scene = dir.file("clip.yaml", &format!("hand: {hand}\n{scene}"));
+        let glb = dir.path("clip.glb");
+        hand_render_ok(&[
+            &scene,
+            Path::new("--no-render"),
+            Path::new("-q"),
+            Path::new("--gltf"),
+            &glb,
+        ]);
+        let (doc, buffers, _) = gltf::import(&glb).unwrap();
+        let at = |frame: usize| -> Vec<(String, Vec3)> {
+            let globals = node_globals(&doc, &buffers, frame);
+            doc.nodes()
+                .zip(globals)
+                .filter_map(|(n, g)| Some((n.name()?.to_owned(), g.transform_point3(Vec3::ZERO))))
+                .collect()
+        };
+        [at(0), at(9)]
+    };
+    let (left, right) = (positions("left"), positions("right"));
+    let node =
+        |nodes: &[(String, Vec3)], name: &str| nodes.iter().find(|(n, _)| n == name).unwrap().1;
+    // Seen palm first (+Z towards the viewer), a left hand's thumb is on the left (-X), a
+    // right hand's on the right.
+    let thumb_side = |nodes: &[(String, Vec3)]| {
+        node(nodes, "index.proximal").x - node(nodes, "little.proximal").x
+    };
+    assert!(thumb_side(&left[0]) < -0.03 && thumb_side(&right[0]) > 0.03);
+    // Every node, at rest and in the pinch, is the left's reflected through the hand's
+    // sagittal plane, x = 0.
+    for (l, r) in left.iter().zip(&right) {
+        for ((name, a), (_, b)) in l.iter().zip(r) {
+            let image = Vec3::new(-a.x, a.y, a.z);
+            assert!(image.distance(*b) < 1e-4, "{name}: {a} against {b}");
+        }
+    }
+}

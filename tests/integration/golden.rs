@@ -166,4 +166,5 @@ golden! {
     hand25_fist_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", fist());
     hand25_asl9_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", posed("asl9"));
     hand25_splay_dorsal => "hand25", format!("{}camera: dorsal\n", posed("splay"));
+    hand25_right_pinch_radial => "hand25", format!("hand: right\n{}camera: radial\n", posed("pinch"));
 }

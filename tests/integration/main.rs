@@ -8,6 +8,7 @@ mod export;
 mod farm;
 mod framing;
 mod golden;
+mod hands;
 mod parser_properties;
 mod poses;
 mod previews;

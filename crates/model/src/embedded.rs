@@ -107,7 +107,10 @@ fn read_mesh(
             "must be a closed, outward-facing surface (its volume gives the mass)",
         ));
     }
-    Ok(mesh)
+    Ok(match &model.mirror {
+        Some(mirror) => mirror.mesh(&mesh),
+        None => mesh,
+    })
 }
 
 /// The largest mesh file read (bytes): the shipped bones are 40-140 KB and the skin 1.2 MB, so

@@ -21,6 +21,7 @@ mod ids;
 pub mod mass;
 pub mod mesh;
 pub mod mesh_query;
+pub mod mirror;
 mod model;
 pub mod pose;
 pub mod poses;
@@ -36,6 +37,7 @@ pub use embedded::{
 };
 pub use ids::{BodyId, BoneId, JointId, MuscleId};
 pub use mesh::{Mesh, MeshError};
+pub use mirror::{Mirror, Side};
 pub use model::{
     Body, Bone, ControlPoint, Joint, MAX_COORDINATE_MM, MAX_PCSA_CM2, MIN_AXIS_ANGLE_DEG, Model,
     Muscle, MuscleGroup, Share, within_bounds,

@@ -198,6 +198,9 @@ pub struct Model {
     pub groups: Vec<MuscleGroup>,
     /// The skin mesh path as written in the model file (relative to it), if it has one.
     pub skin: Option<String>,
+    /// The reflection that made this model from its file's ([`Model::mirrored`]: a right
+    /// hand from a left one); the meshes loaded for it are reflected by it too.
+    pub mirror: Option<crate::mirror::Mirror>,
 }
 
 impl Model {
@@ -407,6 +410,7 @@ impl Builder<'_> {
             muscles,
             groups,
             skin: raw.skin.map(|s| s.value),
+            mirror: None,
         })
     }
 

@@ -28,6 +28,10 @@ pub struct ClipIdentity {
     pub scene_sha256: String,
     /// SHA-256 of the model file's text (the built-in model's when none is given).
     pub model_sha256: String,
+    /// The hand drawn: `left` (the model as written) or `right` (its mirror image).
+    /// Manifests from before there was a choice drew the left.
+    #[serde(default = "left_hand")]
+    pub hand: String,
     /// The adapter's name.
     pub adapter: String,
     /// The graphics API it ran on.
@@ -41,6 +45,11 @@ pub struct ClipIdentity {
     /// The frame file names' pattern as the run was given it (`frame_####.png` by default;
     /// `#` and `%0Nd` spellings of one pattern are the same clip).
     pub pattern: String,
+}
+
+/// The hand a manifest without a `hand` field drew.
+fn left_hand() -> String {
+    "left".to_owned()
 }
 
 /// One written frame.
@@ -231,6 +240,7 @@ mod tests {
             program: "hand-render 0.1.0".into(),
             scene_sha256: sha256_hex(b"duration: 1\n"),
             model_sha256: sha256_hex(b"model"),
+            hand: "left".into(),
             adapter: "llvmpipe".into(),
             backend: "Vulkan".into(),
             resolution: [640, 480],

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use hand_draw::SkinMode;
-use hand_model::Model;
 use hand_model::diagnostic::{
     InputError, InputErrorKind, SourcePos, parse_yaml, quote, read_text, suggestion,
 };
 use hand_model::poses::JointAngles;
+use hand_model::{Model, Side};
 use hand_sim::{PoseTargets, SimOptions, TargetTrack, Timeline, Track};
 use serde::Deserialize;
 use serde_saphyr::Spanned;
@@ -48,6 +48,9 @@ macro_rules! scene_file {
             /// the model it names. Here only its type is checked.
             #[serde(default, rename = "model")]
             _model: Option<String>,
+            /// Read on its own too, by [`hand_key`]; here only its type is checked.
+            #[serde(default, rename = "hand")]
+            _hand: Option<String>,
             // The render keys sit here, so that an unknown key's list of valid ones keeps
             // this order.
             $($(#[$doc])* #[serde(default)] $key: Option<Spanned<$ty>>,)*
@@ -129,6 +132,37 @@ pub fn model_key(path: &Path, text: &str) -> Option<ModelKey> {
     only.model.map(|m| ModelKey {
         at: SourcePos::of(&m),
         name: m.value,
+    })
+}
+
+/// The scene's `hand` key: `left` (the default, the model as written) or `right` (its mirror
+/// image); an error naming the line and listing the choices for anything else. Read on its
+/// own, like [`model_key`], before the scene is checked against the model; a scene this
+/// reading cannot make out gives none, and [`Scene::parse`] says what is wrong.
+pub fn hand_key(path: &Path, text: &str) -> Result<Option<Side>, InputError> {
+    #[derive(Deserialize)]
+    struct OnlyHand {
+        #[serde(default)]
+        hand: Option<Spanned<String>>,
+    }
+    let Ok(only) = parse_yaml::<OnlyHand>(path, text) else {
+        return Ok(None);
+    };
+    let Some(hand) = only.hand else {
+        return Ok(None);
+    };
+    hand.value.parse().map(Some).map_err(|()| {
+        InputError::new(
+            path,
+            SourcePos::of(&hand),
+            "hand",
+            format!(
+                "`{}` is not a hand: give one of {}",
+                quote(&hand.value),
+                Side::NAMES.map(|n| format!("`{n}`")).join(", ")
+            ),
+        )
+        .kind(InputErrorKind::UnknownName)
     })
 }
 
