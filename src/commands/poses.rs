@@ -48,7 +48,11 @@ pub fn run(model: &Model, check: bool, out: &mut impl Write) -> Result<()> {
         writeln!(out, "{}", check_line(&pose.name, errors))?;
     }
     for (name, why) in &library.unusable {
-        writeln!(out, "{name}\tdoes not fit this model: {why}")?;
+        writeln!(
+            out,
+            "{name}\tdoes not fit the model `{}`: {why}",
+            model.name
+        )?;
     }
     Ok(())
 }

@@ -76,6 +76,19 @@ pub fn execute(
         }
     };
     let mut plan = RunPlan::new(scene, written, model)?;
+    if !scene.resting_joints.is_empty() {
+        let joints: Vec<String> = scene
+            .resting_joints
+            .iter()
+            .map(|j| format!("`{j}`"))
+            .collect();
+        eprintln!(
+            "hand-render: warning: {}: the `poses_from` track has no column for {} of `{}`: they stay at rest",
+            outputs.scene_path.display(),
+            joints.join(", "),
+            written.name
+        );
+    }
     let mut run = FrameLoop::open(scene, model, outputs, &mut plan, &list, stop)?;
     let _watching = stop.map(StopRequest::watching);
     match run.run(&mut plan, &list, stop)? {

@@ -408,7 +408,8 @@ fn the_pose_library_is_listed_and_every_pose_is_in_reach() {
             let unfit = model == "thesis" && NEW_JOINT_POSES.contains(&name);
             if unfit {
                 assert!(
-                    line.contains("does not fit this model") && line.contains("unknown joint"),
+                    line.contains("does not fit the model `thesis-left-hand`")
+                        && line.contains("unknown joint"),
                     "{model}: {line}"
                 );
             } else {
@@ -457,4 +458,66 @@ fn spreadsheet_exports_are_read_as_written() {
     let last = rows.last().unwrap();
     assert!((last[column(&header, "target.index.mcp")] - 20.0).abs() < 1e-3);
     assert!((last[column(&header, "q.index.mcp")] - 20.0).abs() < 5.0);
+}
+
+#[test]
+fn a_thesis_track_drives_the_default_hand_and_says_which_joints_rest() {
+    let dir = Scratch::new("poses-thesis-track");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fist-poses.yaml");
+    let captured = dir.path("thesis.csv");
+    let out = hand_render(&[
+        &scene,
+        Path::new("--model"),
+        Path::new("thesis"),
+        Path::new("--no-render"),
+        Path::new("--telemetry"),
+        &captured,
+        Path::new("-q"),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let replay = dir.file("replay.yaml", "duration: 2.0\nposes_from: thesis.csv\n");
+    let (header, rows, err) = telemetry(&dir, &replay);
+    for joint in [
+        "forearm.pronation",
+        "thumb.cmc_flexion",
+        "ring.mcp_abduction",
+    ] {
+        assert!(err.contains(&format!("`{joint}`")), "{err}");
+        // Held at rest.
+        let last = rows.last().unwrap();
+        assert!(
+            last[column(&header, &format!("q.{joint}"))].abs() < 5.0,
+            "{joint}"
+        );
+    }
+    assert!(
+        err.contains("no column") && err.contains("stay at rest") && !err.contains("`index.mcp`"),
+        "{err}"
+    );
+    // The cupping joints, which pose tracking leaves free, are not listed.
+    assert!(!err.contains("`ring.cmc`"), "{err}");
+}
+
+#[test]
+fn a_pose_the_model_cannot_take_names_the_pose_the_joint_and_the_model() {
+    let dir = Scratch::new("poses-unfit");
+    let scene = dir.file(
+        "scene.yaml",
+        "duration: 1\nposes:\n  - {t: 0, pose: rest}\n  - {t: 0.5, pose: asl9}\n",
+    );
+    let out = hand_render(&[
+        &scene,
+        Path::new("--model"),
+        Path::new("thesis"),
+        Path::new("--no-render"),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(
+        err.contains("scene.yaml:4")
+            && err.contains("`asl9`")
+            && err.contains("`thumb.cmc_flexion`")
+            && err.contains("`thesis-left-hand`"),
+        "{err}"
+    );
 }

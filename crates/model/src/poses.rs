@@ -151,8 +151,9 @@ pub fn check_joint_angle(
             joint_at,
             format!("{field}.{}", quote(joint)),
             format!(
-                "unknown joint `{}`{}",
+                "unknown joint `{}`: the model `{}` has none of that name{}",
                 quote(joint),
+                quote(&model.name),
                 suggestion(joint, names)
             ),
         )

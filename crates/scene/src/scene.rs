@@ -106,6 +106,9 @@ pub struct Scene {
     pub targets: Option<PoseTargets>,
     /// The captured track `poses_from` names, when it names one (a run must not write it).
     pub poses_from: Option<PathBuf>,
+    /// The model's joints that track has no column for, which stay at rest (a track of the
+    /// thesis hand driving the 25-degree hand): a run says which.
+    pub resting_joints: Vec<String>,
 }
 
 /// The model a scene names with its `model` key: a built-in name (`thesis`, `hand25`) or a
@@ -206,7 +209,7 @@ impl Scene {
             .poses_from
             .as_ref()
             .map(|csv| crate::scene_poses::captured_path(path, &csv.value));
-        let targets = PoseEntries {
+        let (targets, resting_joints) = PoseEntries {
             poses: raw.poses,
             poses_from: raw.poses_from,
             named_poses: raw.named_poses,
@@ -229,6 +232,7 @@ impl Scene {
             render,
             targets,
             poses_from,
+            resting_joints,
             duration,
             timeline,
             options: SimOptions {

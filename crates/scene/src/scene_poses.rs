@@ -76,18 +76,19 @@ pub struct PoseEntries {
 }
 
 impl PoseEntries {
-    /// The joint targets the scene keys, if any, checked against `model`; `file` is the
-    /// scene file (a CSV is read relative to it).
+    /// The joint targets the scene keys, if any, checked against `model`, and the joints a
+    /// `poses_from` track has no column for (held at rest); `file` is the scene file (a CSV
+    /// is read relative to it).
     pub fn targets(
         self,
         file: &Path,
         duration: f64,
         model: &Model,
-    ) -> Result<Option<PoseTargets>, InputError> {
+    ) -> Result<(Option<PoseTargets>, Vec<String>), InputError> {
         let err =
             |at: SourcePos, field: &str, message: String| InputError::new(file, at, field, message);
         if self.poses.is_none() && self.poses_from.is_none() && self.named_poses.is_none() {
-            return Ok(None);
+            return Ok((None, Vec::new()));
         }
         let mut library = PoseLibrary::built_in(model)?;
         let mut named: Vec<_> = self.named_poses.iter().flatten().collect();
@@ -114,9 +115,12 @@ impl PoseEntries {
                 "poses_from",
                 "give either `poses` keyframes or a `poses_from` track, not both".into(),
             )),
-            (Some(keys), None) => keyframed(file, &keys, duration, &library, model).map(Some),
-            (None, Some(csv)) => captured(&captured_path(file, &csv.value), model).map(Some),
-            (None, None) => Ok(None),
+            (Some(keys), None) => {
+                keyframed(file, &keys, duration, &library, model).map(|t| (Some(t), Vec::new()))
+            }
+            (None, Some(csv)) => captured(&captured_path(file, &csv.value), model)
+                .map(|(t, resting)| (Some(t), resting)),
+            (None, None) => Ok((None, Vec::new())),
         }
     }
 }
@@ -126,12 +130,14 @@ pub fn captured_path(file: &Path, name: &str) -> PathBuf {
     file.parent().unwrap_or(Path::new(".")).join(name)
 }
 
-/// The library's pose `name` that keyframe `field` asks for, or an error at the name.
+/// The library's pose `name` that keyframe `field` asks for, or an error at the name (for a
+/// pose that does not fit it, naming `model`).
 fn named_pose<'a>(
     file: &Path,
     field: &str,
     name: &Spanned<PoseName>,
     library: &'a PoseLibrary,
+    model: &Model,
 ) -> Result<&'a NamedPose, InputError> {
     let pose = library.get(&name.value.0).ok_or_else(|| {
         InputError::new(
@@ -151,7 +157,11 @@ fn named_pose<'a>(
             file,
             SourcePos::of(name),
             format!("{field}.pose"),
-            format!("pose `{}` does not fit this model: {why}", name.value.0),
+            format!(
+                "pose `{}` does not fit the model `{}`: {why}",
+                name.value.0,
+                quote(&model.name)
+            ),
         )
         .kind(InputErrorKind::Invalid)
     })
@@ -203,7 +213,7 @@ fn keyframed(
         }
         previous = Some(t);
         if let Some(name) = &key.pose {
-            let pose = named_pose(file, &field, name, library)?;
+            let pose = named_pose(file, &field, name, library, model)?;
             current.clone_from(&pose.angles_deg);
             for (n, &by_pose) in named.iter_mut().zip(&pose.named) {
                 *n |= by_pose;
@@ -357,13 +367,23 @@ impl Header {
 /// telemetry format, so one run's telemetry, a data glove or a motion-capture export can
 /// drive a scene. Joints without a column stay at rest (a `free_unless_posed` one is left
 /// free).
-fn captured(path: &Path, model: &Model) -> Result<PoseTargets, InputError> {
-    captured_track(path, &read_text(path, "captured track")?, model)
+fn captured(path: &Path, model: &Model) -> Result<(PoseTargets, Vec<String>), InputError> {
+    captured_track_and_gaps(path, &read_text(path, "captured track")?, model)
 }
 
 /// The targets of a captured track's `text` (read from `path`, which errors name), checked
 /// against `model`: what `poses_from` reads, and what the fuzzers feed.
 pub fn captured_track(path: &Path, text: &str, model: &Model) -> Result<PoseTargets, InputError> {
+    captured_track_and_gaps(path, text, model).map(|(targets, _)| targets)
+}
+
+/// [`captured_track`], and the joints the track has no column for, which it holds at rest (a
+/// track from a model with fewer joints: the thesis hand's on the 25-degree hand).
+fn captured_track_and_gaps(
+    path: &Path,
+    text: &str,
+    model: &Model,
+) -> Result<(PoseTargets, Vec<String>), InputError> {
     // Spreadsheet exports may start with a byte-order mark.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
@@ -497,8 +517,9 @@ impl<'a> TrackReader<'a> {
     }
 
     /// The targets: a monotone cubic through each joint's keys (rest where it has none, or
-    /// no track for a `free_unless_posed` joint).
-    fn finish(self, model: &Model) -> Result<PoseTargets, InputError> {
+    /// no track for a `free_unless_posed` joint), and the joints held at rest for want of a
+    /// column.
+    fn finish(self, model: &Model) -> Result<(PoseTargets, Vec<String>), InputError> {
         if self.last_time.is_none() {
             return Err(cell_error(
                 self.path,
@@ -508,20 +529,26 @@ impl<'a> TrackReader<'a> {
                 "the file has a header but no rows".into(),
             ));
         }
-        Ok(PoseTargets {
-            joints: self
-                .tracks
-                .into_iter()
-                .zip(model.joints())
-                .map(|(keys, (_, joint))| {
-                    let named = !keys.is_empty();
-                    let keys = if named { keys } else { vec![(0.0, 0.0)] };
-                    joint
-                        .is_tracked(named)
-                        .then(|| TargetTrack::monotone_cubic(keys))
-                })
-                .collect(),
+        let mut resting = Vec::new();
+        let joints = self
+            .tracks
+            .into_iter()
+            .zip(model.joints())
+            .map(|(keys, (_, joint))| {
+                let named = !keys.is_empty();
+                if !named && joint.is_tracked(false) {
+                    resting.push(joint.name.clone());
+                }
+                let keys = if named { keys } else { vec![(0.0, 0.0)] };
+                joint
+                    .is_tracked(named)
+                    .then(|| TargetTrack::monotone_cubic(keys))
+            })
+            .collect();
+        let targets = PoseTargets {
+            joints,
             ..PoseTargets::default()
-        })
+        };
+        Ok((targets, resting))
     }
 }
