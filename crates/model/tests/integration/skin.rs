@@ -1,6 +1,8 @@
 //! The shipped skin's geometry: closed and manifold at rest, and under dual-quaternion
 //! skinning in every library pose (the fist among them) and at both ends of the wrist's
-//! flexion range it still holds the bones, keeps its volume and folds no triangle over.
+//! flexion range (on the 25-degree hand also at both ends of each new joint's range) it
+//! still holds the bones (99.9 % of their vertices inside), keeps its volume (within 1 %) and
+//! folds no triangle over, but where listed.
 
 use std::collections::HashMap;
 
@@ -11,7 +13,11 @@ use hand_model::skin::DualQuat;
 use hand_model::{Mesh, Model, Skin};
 
 fn shipped() -> (Model, Vec<Mesh>, Skin) {
-    let model = hand_model::thesis_model().unwrap();
+    with_skin(hand_model::thesis_model().unwrap())
+}
+
+/// `model` with its bone meshes and its bound skin.
+fn with_skin(model: Model) -> (Model, Vec<Mesh>, Skin) {
     let bones = hand_model::load_meshes(&model).unwrap();
     let skin = hand_model::load_skin(&model, &bones)
         .unwrap()
@@ -183,60 +189,171 @@ fn the_rest_skin_is_closed_and_manifold() {
 #[test]
 fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
     let (model, bones, skin) = shipped();
-    let rest_volume = skin.mesh.solid_properties().volume;
-    for (name, bodies) in poses(&model) {
-        let deformed = skin.deform(&bodies);
-        let winding = Winding::new(&deformed);
-        let (mut inside, mut total) = (0usize, 0usize);
-        for (bone, mesh) in model.bones.iter().zip(&bones) {
-            let t = bodies[bone.body.index()];
-            for p in &mesh.positions {
-                total += 1;
-                inside += winding.contains(t.apply(*p)) as usize;
+    let wrong: Vec<String> = measure(&model, &bones, &skin, &poses(&model))
+        .iter()
+        .filter_map(|m| m.wrong(0))
+        .collect();
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
+/// allows, as measured (pose, triangles turned over, share of bone vertices inside): at the
+/// ends of the wrist's and the forearm's ranges and of the palm's cupping, and in three
+/// fists by a triangle each, where the thesis hand folds none. Each is held at its measured
+/// worst so that it cannot grow unseen.
+const FOLDS: [(&str, usize, f64); 9] = [
+    ("fist", 1, 1.0),
+    ("key_grip", 1, 1.0),
+    ("thumbs_up", 1, 1.0),
+    ("wrist flexed 80 deg", 49, 0.9997),
+    ("wrist extended -70 deg", 97, 1.0),
+    ("forearm.pronation at -69.9 deg", 1, 0.9831),
+    ("forearm.pronation at 90.1 deg", 30, 0.9950),
+    ("ring.cmc at 10 deg", 12, 1.0),
+    ("little.cmc at 25 deg", 3, 1.0),
+];
+
+/// On the 25-degree hand, in every library pose and with each of its new joints at both
+/// ends of its range alone (and the wrist at both ends of its flexion).
+#[test]
+fn the_default_hands_skin_follows_its_new_joints() {
+    let thesis = hand_model::thesis_model().unwrap();
+    let (model, bones, skin) = with_skin(hand_model::hand25_model().unwrap());
+    let mut poses = poses(&model);
+    for (_, joint) in model.joints() {
+        if thesis.joint(&joint.name).is_some() {
+            continue;
+        }
+        for end in joint.range_deg {
+            poses.push((
+                format!("{} at {end} deg", joint.name),
+                body_transforms(&model, &angles(&model, &[(&joint.name, end)])),
+            ));
+        }
+    }
+    let mut wrong = Vec::new();
+    for m in measure(&model, &bones, &skin, &poses) {
+        match FOLDS.iter().find(|f| f.0 == m.pose) {
+            None => wrong.extend(m.wrong(0)),
+            Some(&(_, inverted, inside)) => {
+                wrong.extend(m.wrong(inverted));
+                if m.inside < inside - 5e-4 {
+                    wrong.push(format!(
+                        "{}: {:.2} % of bone vertices inside, listed at {:.2}",
+                        m.pose,
+                        100.0 * m.inside,
+                        100.0 * inside
+                    ));
+                }
+                if m.inverted < inverted {
+                    wrong.push(format!(
+                        "{}: folds {} triangles, listed at {inverted}: shorten the list",
+                        m.pose, m.inverted
+                    ));
+                }
             }
         }
-        let share = inside as f64 / total as f64;
-        assert!(
-            share >= 0.995,
-            "{name}: {:.2} % of bone vertices inside",
-            100.0 * share
-        );
-        let volume = deformed.solid_properties().volume;
-        let change = volume / rest_volume - 1.0;
-        assert!(
-            change.abs() < 0.10,
-            "{name}: volume changed by {:.1} %",
-            100.0 * change
-        );
-        // No triangle turns over: its normal stays on the side of the rest normal moved by
-        // its vertices' blended rotations.
-        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
-        let rotations: Vec<glam::Quat> = skin
-            .influences
-            .iter()
-            .map(|inf| skin.blended(&motions, inf).rotation)
-            .collect();
-        let normal = |m: &Mesh, t: &[u32]| {
-            let [a, b, c] = [t[0], t[1], t[2]].map(|i| m.positions[i as usize]);
-            (b - a).cross(c - a)
-        };
-        let inverted = skin
-            .mesh
-            .indices
-            .chunks_exact(3)
-            .filter(|t| {
-                let rest = normal(&skin.mesh, t);
-                let expected: Vec3 = t.iter().map(|&i| rotations[i as usize] * rest).sum();
-                normal(&deformed, t).dot(expected) <= 0.0
-            })
-            .count();
-        eprintln!(
-            "{name}: {:.3} % of bone vertices inside, volume {:+.2} %, {inverted} triangles inverted",
-            100.0 * share,
-            100.0 * change
-        );
-        assert_eq!(inverted, 0, "{name}: {inverted} triangles inverted");
     }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The least share of bone vertices inside the deformed skin.
+const BONE_INSIDE: f64 = 0.999;
+
+/// The largest change of the skin's volume from rest (a fraction).
+const VOLUME_CHANGE: f32 = 0.01;
+
+/// The deformed skin in one pose.
+struct SkinMeasure {
+    pose: String,
+    /// Share of the bone vertices inside the skin.
+    inside: f64,
+    /// Volume change from rest (a fraction).
+    change: f32,
+    /// Triangles turned over.
+    inverted: usize,
+}
+
+impl SkinMeasure {
+    /// What is wrong with it, where up to `inverted` triangles may turn over (and then the
+    /// bone may leave the skin as far as the caller allows).
+    fn wrong(&self, inverted: usize) -> Option<String> {
+        let name = &self.pose;
+        if self.change.abs() >= VOLUME_CHANGE {
+            return Some(format!(
+                "{name}: volume changed by {:.2} %",
+                100.0 * self.change
+            ));
+        }
+        if self.inverted > inverted {
+            return Some(format!("{name}: {} triangles inverted", self.inverted));
+        }
+        (inverted == 0 && self.inside < BONE_INSIDE).then(|| {
+            format!(
+                "{name}: {:.2} % of bone vertices inside",
+                100.0 * self.inside
+            )
+        })
+    }
+}
+
+/// The skin deformed into each of `poses`: how much bone it holds, its volume against rest,
+/// and how many triangles turn over (a normal no longer on the side of the rest normal moved
+/// by its vertices' blended rotations).
+fn measure(
+    model: &Model,
+    bones: &[Mesh],
+    skin: &Skin,
+    poses: &[(String, Vec<RigidTransform>)],
+) -> Vec<SkinMeasure> {
+    let rest_volume = skin.mesh.solid_properties().volume;
+    let normal = |m: &Mesh, t: &[u32]| {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| m.positions[i as usize]);
+        (b - a).cross(c - a)
+    };
+    poses
+        .iter()
+        .map(|(name, bodies)| {
+            let deformed = skin.deform(bodies);
+            let winding = Winding::new(&deformed);
+            let (mut inside, mut total) = (0usize, 0usize);
+            for (bone, mesh) in model.bones.iter().zip(bones) {
+                let t = bodies[bone.body.index()];
+                for p in &mesh.positions {
+                    total += 1;
+                    inside += winding.contains(t.apply(*p)) as usize;
+                }
+            }
+            let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+            let rotations: Vec<glam::Quat> = skin
+                .influences
+                .iter()
+                .map(|inf| skin.blended(&motions, inf).rotation)
+                .collect();
+            let inverted = skin
+                .mesh
+                .indices
+                .chunks_exact(3)
+                .filter(|t| {
+                    let rest = normal(&skin.mesh, t);
+                    let expected: Vec3 = t.iter().map(|&i| rotations[i as usize] * rest).sum();
+                    normal(&deformed, t).dot(expected) <= 0.0
+                })
+                .count();
+            let m = SkinMeasure {
+                pose: name.clone(),
+                inside: inside as f64 / total as f64,
+                change: deformed.solid_properties().volume / rest_volume - 1.0,
+                inverted,
+            };
+            eprintln!(
+                "{name}: {:.3} % of bone vertices inside, volume {:+.2} %, {inverted} triangles inverted",
+                100.0 * m.inside,
+                100.0 * m.change
+            );
+            m
+        })
+        .collect()
 }
 
 /// The bones moved by `bodies`, each with its bounding box, for depth queries.
