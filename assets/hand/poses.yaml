@@ -129,7 +129,7 @@ count5:
 # pads without reaching them (the README lists the gaps).
 # ASL 0, the O: the thumb's pad meets the index's, the other fingers curve round beside it.
 asl0: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 25, middle.mcp: 52, middle.pip: 52, middle.dip: 35,
+  index.pip: 50, index.dip: 30, middle.mcp: 52, middle.pip: 52, middle.dip: 35,
   ring.mcp_abduction: -4, ring.mcp: 45, ring.pip: 55, ring.dip: 35, little.mcp_abduction: -4,
   little.mcp: 45, little.pip: 42, little.dip: 40}
 # ASL 1: the index up, the others curled under the thumb.
@@ -175,12 +175,12 @@ asl8: {thumb.cmc_flexion: 12, thumb.cmc_abduction: 15, thumb.mcp: 13, thumb.ip: 
   ring.dip: -3, little.mcp_abduction: 15, little.mcp: -2, little.pip: -5, little.dip: -3}
 # ASL 9: the thumb's pad meets the index's, the others up and spread.
 asl9: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 25, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
+  index.pip: 50, index.dip: 30, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
   ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3, little.mcp_abduction: 15,
   little.mcp: -2, little.pip: -5, little.dip: -3}
 # OK: thumb and index pads in a ring, the other three up and spread (asl9's thumb and index).
 ok: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 25, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
+  index.pip: 50, index.dip: 30, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
   ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3, little.mcp_abduction: 15,
   little.mcp: -2, little.pip: -5, little.dip: -3}
 # Peace: the V of asl2.
@@ -190,14 +190,14 @@ peace: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip:
   little.mcp: 43, little.pip: 47, little.dip: 52}
 # Pinch: thumb and index pads meeting, the others at rest.
 pinch: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 25}
+  index.pip: 50, index.dip: 30}
 # Key grip: the thumb's pad pressed to the radial side of the curled index.
 key_grip: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 0, thumb.mcp: 10, thumb.ip: 15,
   index.mcp: 60, index.pip: 60, index.dip: 45, middle.mcp: 55, middle.pip: 58, middle.dip: 45,
   ring.mcp: 38, ring.pip: 62, ring.dip: 50, little.mcp: 43, little.pip: 47, little.dip: 52}
 # Tripod: thumb, index and middle pads brought together.
 tripod: {thumb.cmc_flexion: 5, thumb.cmc_abduction: 12, thumb.mcp: 10, thumb.ip: 5,
-  index.mcp: 48, index.pip: 50, index.dip: 25, middle.mcp: 45, middle.pip: 42, middle.dip: 25}
+  index.mcp: 48, index.pip: 50, index.dip: 30, middle.mcp: 45, middle.pip: 42, middle.dip: 25}
 # Splay: every finger extended and spread to near the end of its range, the thumb out.
 splay: {thumb.cmc_flexion: -12, thumb.cmc_abduction: 0, thumb.mcp: -5, thumb.ip: -6,
   index.mcp_abduction: 18, index.mcp: -8, index.pip: -10, index.dip: -5, middle.mcp: -8,

@@ -71,7 +71,7 @@ pub fn render(dir: &Scratch, name: &str, scene: &str) -> Vec<PathBuf> {
 
 /// The scenes shipped in `scenes/`, by name: the tests that run them all check that they
 /// found exactly these, so none is skipped unseen.
-pub const SHIPPED_SCENES: [&str; 20] = [
+pub const SHIPPED_SCENES: [&str; 21] = [
     "asl-numbers",
     "count",
     "demo",
@@ -82,6 +82,7 @@ pub const SHIPPED_SCENES: [&str; 20] = [
     "index-flex-extend",
     "little-flex-extend",
     "middle-flex-extend",
+    "opposition",
     "pinch-grip",
     "point",
     "rest",
