@@ -38,12 +38,38 @@ fn peak_memory_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// The bench scene for `model`: the demo, its `locked` and `hold` lists cut to the joints
+/// `model` has (the demo locks and holds joints of the 25-degree hand, so that `--model
+/// thesis` and models of one's own still run it).
+fn bench_scene(model: &Model) -> String {
+    BENCH_SCENE
+        .lines()
+        .map(|line| {
+            let Some((key, list)) = line.split_once(": [") else {
+                return line.to_owned();
+            };
+            if key != "locked" && key != "hold" {
+                return line.to_owned();
+            }
+            let kept: Vec<&str> = list
+                .trim_end_matches(']')
+                .split(',')
+                .map(str::trim)
+                .filter(|j| model.joint(j).is_some())
+                .collect();
+            format!("{key}: [{}]", kept.join(", "))
+        })
+        .map(|line| line + "\n")
+        .collect()
+}
+
 /// Runs the benchmark and prints its figures.
 pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Result<()> {
     let dir = std::env::temp_dir().join(format!("hand-render-bench-{}", std::process::id()));
     let label = Path::new("<bench scene: scenes/demo.yaml>");
+    let text = bench_scene(model);
     for (width, height, msaa, shadows, skin, floor) in SETTINGS {
-        let mut scene = Scene::parse(label, BENCH_SCENE, model)?;
+        let mut scene = Scene::parse(label, &text, model)?;
         scene.render.settings.width = width;
         scene.render.settings.height = height;
         scene.render.settings.msaa = msaa;
@@ -61,10 +87,7 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
             pattern: Default::default(),
             frames: None,
             skip_existing: false,
-            digests: [
-                sha256_hex(BENCH_SCENE.as_bytes()),
-                sha256_hex(b"bench model"),
-            ],
+            digests: [sha256_hex(text.as_bytes()), sha256_hex(b"bench model")],
             label: None,
             exports: [None, None],
             plots: None,
@@ -102,4 +125,22 @@ pub fn run(model: &Model, backend: BackendChoice, out: &mut impl Write) -> Resul
         writeln!(out, "peak memory: {mb:.0} MB")?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bench_scene_runs_on_either_hand() {
+        let hand25 = hand_model::hand25_model().unwrap();
+        assert_eq!(bench_scene(&hand25), BENCH_SCENE);
+        let thesis = hand_model::thesis_model().unwrap();
+        let text = bench_scene(&thesis);
+        assert!(
+            text.contains("locked: []") && text.contains("hold: [wrist.flexion, wrist.abduction]"),
+            "{text}"
+        );
+        Scene::parse(Path::new("bench.yaml"), &text, &thesis).unwrap();
+    }
 }
