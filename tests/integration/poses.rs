@@ -106,19 +106,29 @@ fn the_palm_cups_with_a_fist_unless_a_pose_holds_it() {
     assert!(flat < cupped / 2.0, "held flat: {flat} against {cupped}");
 }
 
-#[test]
-fn captured_telemetry_drives_another_run() {
-    let dir = Scratch::new("poses-captured");
-    let demo = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/demo.yaml");
-    let captured = dir.path("captured.csv");
-    let out = hand_render(&[
-        &demo,
+/// Simulates the shipped scene `name` (with `args`), its telemetry written to `dir/csv`.
+fn capture(dir: &Scratch, name: &str, csv: &str, args: &[&str]) -> std::path::PathBuf {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
+    let captured = dir.path(csv);
+    let mut all: Vec<&Path> = vec![&scene];
+    all.extend(args.iter().map(Path::new));
+    all.extend([
         Path::new("--no-render"),
         Path::new("--telemetry"),
         &captured,
         Path::new("-q"),
     ]);
+    let out = hand_render(&all);
     assert!(out.status.success(), "{}", stderr(&out));
+    captured
+}
+
+#[test]
+fn captured_telemetry_drives_another_run() {
+    let dir = Scratch::new("poses-captured");
+    let captured = capture(&dir, "demo.yaml", "captured.csv", &[]);
     let scene = dir.file("replay.yaml", "duration: 2.0\nposes_from: captured.csv\n");
     let (header, rows, _) = telemetry(&dir, &scene);
     let before = std::fs::read_to_string(&captured).unwrap();
@@ -463,18 +473,12 @@ fn spreadsheet_exports_are_read_as_written() {
 #[test]
 fn a_thesis_track_drives_the_default_hand_and_says_which_joints_rest() {
     let dir = Scratch::new("poses-thesis-track");
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fist-poses.yaml");
-    let captured = dir.path("thesis.csv");
-    let out = hand_render(&[
-        &scene,
-        Path::new("--model"),
-        Path::new("thesis"),
-        Path::new("--no-render"),
-        Path::new("--telemetry"),
-        &captured,
-        Path::new("-q"),
-    ]);
-    assert!(out.status.success(), "{}", stderr(&out));
+    capture(
+        &dir,
+        "fist-poses.yaml",
+        "thesis.csv",
+        &["--model", "thesis"],
+    );
     let replay = dir.file("replay.yaml", "duration: 2.0\nposes_from: thesis.csv\n");
     let (header, rows, err) = telemetry(&dir, &replay);
     for joint in [
