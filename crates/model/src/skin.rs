@@ -224,6 +224,15 @@ fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row
     if let Some(j) = own {
         row[j.parent] += amount * (1.0 - kept);
     }
+    pass_to_children(joints, body, p, amount * kept, row);
+}
+
+/// Adds `amount` of a vertex at `p` to `body` and across its children's joints, each child's
+/// part by the smoothstep along its axis and the inverse square of its pivot's distance, and
+/// on down through the child's own children: a vertex that lies past a child's joint and its
+/// grandchild's (the distal ulna, whose child the radius carries the hand) follows both.
+fn pass_to_children(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
+    let share = |j: &JointBand| smoothstep((p - j.centre).dot(j.long) / j.half_width);
     let children: Vec<(&JointBand, f32)> = joints
         .iter()
         .filter(|j| j.parent == body)
@@ -232,11 +241,13 @@ fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row
     let total: f32 = children.iter().map(|(_, w)| w).sum();
     let mut passed = 0.0;
     for (j, w) in &children {
-        let to_child = kept * share(j) * (w / total);
-        row[j.child] += amount * to_child;
+        let to_child = share(j) * (w / total);
+        if to_child > 0.0 {
+            pass_to_children(joints, j.child, p, amount * to_child, row);
+        }
         passed += to_child;
     }
-    row[body] += amount * (kept - passed);
+    row[body] += amount * (1.0 - passed);
 }
 
 /// `3x^2 - 2x^3` of `s` mapped from [-1, 1] to [0, 1].
@@ -378,6 +389,34 @@ impl NearestBody {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weight_passes_on_past_a_grandchilds_joint() {
+        // A chain along x: body 0 to body 1 at x = 0, body 1 to body 2 at x = 10.
+        let band = |parent, child, x: f32| JointBand {
+            parent,
+            child,
+            centre: Vec3::new(x, 0.0, 0.0),
+            long: Vec3::X,
+            half_width: 2.0,
+        };
+        let joints = [band(0, 1, 0.0), band(1, 2, 10.0)];
+        // A vertex on body 0 past both joints belongs to body 2, as one on body 1 would.
+        let mut row = [0.0; 3];
+        add_body_weights(&joints, 0, Vec3::new(20.0, 0.0, 0.0), 1.0, &mut row);
+        assert_eq!(row, [0.0, 0.0, 1.0]);
+        // Within the second band it is shared between bodies 1 and 2, and sums to one.
+        let mut row = [0.0; 3];
+        add_body_weights(&joints, 0, Vec3::new(10.0, 0.0, 0.0), 1.0, &mut row);
+        assert!(
+            (row[1] - 0.5).abs() < 1e-6 && (row[2] - 0.5).abs() < 1e-6,
+            "{row:?}"
+        );
+        // Short of the first joint's band it stays on body 0.
+        let mut row = [0.0; 3];
+        add_body_weights(&joints, 0, Vec3::new(-5.0, 0.0, 0.0), 1.0, &mut row);
+        assert_eq!(row, [1.0, 0.0, 0.0]);
+    }
 
     #[test]
     fn a_single_motion_comes_back_unchanged() {

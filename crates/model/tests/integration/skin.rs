@@ -198,15 +198,12 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 
 /// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
 /// allows, as measured (pose, triangles turned over, share of bone vertices inside): at the
-/// ends of the wrist's and the forearm's ranges and of the palm's cupping, and in three
-/// fists by a triangle each, where the thesis hand folds none. Each is held at its measured
-/// worst so that it cannot grow unseen.
-const FOLDS: [(&str, usize, f64); 9] = [
-    ("fist", 1, 1.0),
-    ("key_grip", 1, 1.0),
-    ("thumbs_up", 1, 1.0),
+/// ends of the wrist's and the forearm's ranges and of the palm's cupping, where the thesis
+/// hand folds none in its poses. Each is held at its measured worst so that it cannot grow
+/// unseen.
+const FOLDS: [(&str, usize, f64); 6] = [
     ("wrist flexed 80 deg", 49, 0.9997),
-    ("wrist extended -70 deg", 97, 1.0),
+    ("wrist extended -70 deg", 44, 1.0),
     ("forearm.pronation at -69.9 deg", 1, 0.9831),
     ("forearm.pronation at 90.1 deg", 30, 0.9950),
     ("ring.cmc at 10 deg", 12, 1.0),
