@@ -1,6 +1,7 @@
 """How much muscle shows through an opaque skin: pixels per library pose and camera preset.
 
-Renders every named pose (reached by the controller from rest) from each preset at 480x270 with
+Renders every named pose that fits the model (`hand-render poses` lists them; reached by the
+controller from rest) from each preset at 480x270 with
 `skin: opaque` in pure green, and counts the pixels that are muscle: red or blue over green by
 more than 40 (the activation map runs slate blue to red; lit green skin, ivory bone and the
 background never are). Needs Pillow and numpy, and a built binary. Run from the repository root:
@@ -20,7 +21,6 @@ import numpy as np
 from PIL import Image
 
 BINARY = os.path.join("target", "release", "hand-render")
-POSES = ["rest", "fist", "point", "hook", "open", "count1", "count2", "count3", "count4", "count5", "thumbs_up"]
 PRESETS = ["dorsal", "palmar", "radial", "ulnar", "three-quarter"]
 BACKGROUND = (0x1E, 0x22, 0x28)
 
@@ -44,19 +44,27 @@ def muscle_pixels(model, pose, preset, work):
     return int((((r > g + 40) | (b > g + 40)) & ~background).sum())
 
 
+def library_poses(model):
+    """The library's poses that fit `model`, as `hand-render poses` lists them."""
+    listing = subprocess.run([BINARY, "poses", "--model", model], check=True, capture_output=True, text=True)
+    return [line.split("\t")[0] for line in listing.stdout.splitlines() if "does not fit" not in line]
+
+
 def main():
     models = sys.argv[1].split(",") if len(sys.argv) > 1 else ["thesis", "hand25"]
     with tempfile.TemporaryDirectory() as work:
         for model in models:
             total, worst = 0, (0, "")
-            for pose in POSES:
+            named = os.path.abspath(model) if os.path.exists(model) else model
+            poses = library_poses(named)
+            for pose in poses:
                 for preset in PRESETS:
-                    n = muscle_pixels(os.path.abspath(model) if os.path.exists(model) else model, pose, preset, work)
+                    n = muscle_pixels(named, pose, preset, work)
                     total += n
                     worst = max(worst, (n, f"{pose} from {preset}"))
                     if n:
                         print(f"{model} {pose} {preset}: {n}")
-            print(f"{model}: {total} muscle pixels in {len(POSES) * len(PRESETS)} views, worst {worst[0]} ({worst[1]})")
+            print(f"{model}: {total} muscle pixels in {len(poses) * len(PRESETS)} views, worst {worst[0]} ({worst[1]})")
 
 
 if __name__ == "__main__":
