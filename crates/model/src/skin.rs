@@ -272,12 +272,21 @@ struct JointBand {
 /// One band per body with a parent.
 fn joint_bands(model: &Model) -> Vec<JointBand> {
     let pivot = |b: BodyId| model.bodies[b].joints.first().map(|j| j.position);
-    // Where a body's segment ends: the mean of its children's pivots.
+    // Where a body's segment ends: the mean of its children's pivots, leaving out children
+    // hinged near its base (less than half as far from its pivot as the farthest child: the
+    // 25-degree hand's thumb, ring and little metacarpals hinge on the palm at the carpus,
+    // not where the palm ends at the knuckles).
     let far_end = |b: BodyId| {
         let ends: Vec<Vec3> = model
             .body_ids()
             .filter(|&c| model.bodies[c].parent == Some(b))
             .filter_map(pivot)
+            .collect();
+        let base = pivot(b)?;
+        let reach = ends.iter().map(|e| e.distance(base)).fold(0.0, f32::max);
+        let ends: Vec<Vec3> = ends
+            .into_iter()
+            .filter(|e| e.distance(base) >= 0.5 * reach)
             .collect();
         (!ends.is_empty()).then(|| ends.iter().sum::<Vec3>() / ends.len() as f32)
     };

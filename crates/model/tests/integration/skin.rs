@@ -201,9 +201,8 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 /// ends of the wrist's and the forearm's ranges and of the palm's cupping, where the thesis
 /// hand folds none in its poses. Each is held at its measured worst so that it cannot grow
 /// unseen.
-const FOLDS: [(&str, usize, f64); 6] = [
-    ("wrist flexed 80 deg", 49, 0.9997),
-    ("wrist extended -70 deg", 44, 1.0),
+const FOLDS: [(&str, usize, f64); 5] = [
+    ("wrist flexed 80 deg", 15, 0.9995),
     ("forearm.pronation at -69.9 deg", 1, 0.9831),
     ("forearm.pronation at 90.1 deg", 30, 0.9950),
     ("ring.cmc at 10 deg", 12, 1.0),
