@@ -37,7 +37,7 @@ pub struct ModelArgs {
 /// `--hand`'s value, or what the choices are.
 fn parse_side(s: &str) -> Result<Side, String> {
     s.parse()
-        .map_err(|()| format!("give one of: {}", Side::NAMES.join(", ")))
+        .map_err(|()| format!("give one of: {}", Side::ALL.map(Side::name).join(", ")))
 }
 
 /// `hand-render SCENE ...`

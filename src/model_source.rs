@@ -1,7 +1,6 @@
 //! Loading the hand model: the one `--model` names, the one a scene's `model` key names, or
 //! the built-in one.
 
-use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -80,18 +79,12 @@ impl<'a> Source<'a> {
 /// mirrored where `--hand right` asks.
 pub fn load(args: &ModelArgs) -> Result<Model> {
     let model = Source::of(args).load()?.model;
-    Ok(handed(&model, args.hand.unwrap_or_default())?.into_owned())
-}
-
-/// `model` as the `side` hand: itself for the left, its mirror image for the right.
-pub fn handed(model: &Model, side: Side) -> Result<Cow<'_, Model>> {
-    Ok(match side {
-        Side::Left => Cow::Borrowed(model),
-        Side::Right => Cow::Owned(
-            model
-                .mirrored()
-                .with_context(|| format!("mirroring {}", model.source.display()))?,
-        ),
+    Ok(match args.hand.unwrap_or_default() {
+        Side::Left => model,
+        side => model
+            .as_side(side)
+            .with_context(|| format!("mirroring {}", model.source.display()))?
+            .into_owned(),
     })
 }
 

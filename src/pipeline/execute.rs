@@ -5,7 +5,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use hand_model::Side;
 use hand_sim::SimFault;
 
 use crate::pipeline::outputs::Outputs;
@@ -65,16 +64,10 @@ pub fn execute(
         None => FrameList::all(scene.frame_count()),
     };
     let written = model;
-    let mirrored;
-    let model = match outputs.hand {
-        Side::Left => written,
-        Side::Right => {
-            mirrored = written
-                .mirrored()
-                .with_context(|| format!("mirroring {}", written.source.display()))?;
-            &mirrored
-        }
-    };
+    let drawn = written
+        .as_side(outputs.hand)
+        .with_context(|| format!("mirroring {}", written.source.display()))?;
+    let model = drawn.as_ref();
     let mut plan = RunPlan::new(scene, written, model)?;
     if !scene.resting_joints.is_empty() {
         let joints: Vec<String> = scene

@@ -44,8 +44,9 @@ pub struct RunPlan<'a> {
     pub sim: HandSim,
     /// The drawn model's bone meshes, in bone order.
     pub meshes: Vec<Mesh>,
-    /// The written model's bone meshes, which the simulator's masses and hulls come from.
-    written_meshes: Vec<Mesh>,
+    /// The written model's bone meshes, where they differ from the drawn ones (a right hand):
+    /// the simulator's masses and hulls come from them.
+    written_meshes: Option<Vec<Mesh>>,
     /// The skin bound to the bodies, when the scene draws one.
     pub skin: Option<Skin>,
     /// The hand's anatomical frame (cameras are placed by it).
@@ -58,16 +59,19 @@ impl<'a> RunPlan<'a> {
     /// simulator buildable (every muscle's peak force and every joint's stiffness known), the
     /// hand's frame present.
     pub fn new(scene: &'a Scene, written: &'a Model, model: &'a Model) -> Result<Self> {
-        let written_meshes = hand_model::load_meshes(written)?;
-        let meshes = match &model.mirror {
-            Some(mirror) => written_meshes.iter().map(|m| mirror.mesh(m)).collect(),
-            None => written_meshes.clone(),
+        let loaded = hand_model::load_meshes(written)?;
+        let (meshes, written_meshes) = match &model.mirror {
+            Some(mirror) => (
+                loaded.iter().map(|m| mirror.mesh(m)).collect(),
+                Some(loaded),
+            ),
+            None => (loaded, None),
         };
         let skin = match scene.render.settings.skin {
             SkinMode::Off => None,
             _ => hand_model::load_skin(model, &meshes)?,
         };
-        let sim = build_sim(scene, written, &written_meshes)?;
+        let sim = build_sim(scene, written, written_meshes.as_ref().unwrap_or(&meshes))?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,
@@ -171,7 +175,8 @@ impl<'a> RunPlan<'a> {
         stop: Option<&StopRequest>,
         mut each: impl FnMut(usize, &[RigidTransform]),
     ) -> Result<()> {
-        let mut sim = build_sim(self.scene, self.written, &self.written_meshes)?;
+        let meshes = self.written_meshes.as_ref().unwrap_or(&self.meshes);
+        let mut sim = build_sim(self.scene, self.written, meshes)?;
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {

@@ -4,10 +4,11 @@
 //! angle flexes, abducts or pronates either hand), and every mesh reflected with its
 //! triangles' winding reversed, so that they still face outwards.
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 
 use crate::frame::{HandFrame, MissingJoint};
 use crate::mesh::Mesh;
@@ -26,28 +27,32 @@ pub enum Side {
 }
 
 impl Side {
-    /// The names a scene's `hand` key and `--hand` take.
-    pub const NAMES: [&'static str; 2] = ["left", "right"];
+    /// Both hands, in the order their names are listed.
+    pub const ALL: [Side; 2] = [Side::Left, Side::Right];
+
+    /// The name a scene's `hand` key and `--hand` give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Left => "left",
+            Self::Right => "right",
+        }
+    }
 }
 
 impl FromStr for Side {
     type Err = ();
 
     fn from_str(s: &str) -> Result<Self, ()> {
-        match s {
-            "left" => Ok(Self::Left),
-            "right" => Ok(Self::Right),
-            _ => Err(()),
-        }
+        Self::ALL
+            .into_iter()
+            .find(|side| side.name() == s)
+            .ok_or(())
     }
 }
 
 impl fmt::Display for Side {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Self::Left => "left",
-            Self::Right => "right",
-        })
+        f.write_str(self.name())
     }
 }
 
@@ -91,8 +96,8 @@ impl Mirror {
     /// point(t.apply(p))`. Reflection conjugates a rotation about `a` into the same-angle
     /// rotation about [`Mirror::axis`]`(a)`.
     pub fn motion(&self, t: &RigidTransform) -> RigidTransform {
-        let v = self.axis(glam::Vec3::new(t.rotation.x, t.rotation.y, t.rotation.z));
-        let rotation = glam::Quat::from_xyzw(v.x, v.y, v.z, t.rotation.w);
+        let v = self.axis(Vec3::new(t.rotation.x, t.rotation.y, t.rotation.z));
+        let rotation = Quat::from_xyzw(v.x, v.y, v.z, t.rotation.w);
         let c = self.point(Vec3::ZERO);
         RigidTransform {
             rotation,
@@ -123,11 +128,19 @@ impl Model {
         }
     }
 
+    /// The model as the `side` hand: itself for the left, its mirror image for the right.
+    pub fn as_side(&self, side: Side) -> Result<Cow<'_, Model>, MissingJoint> {
+        Ok(match side {
+            Side::Left => Cow::Borrowed(self),
+            Side::Right => Cow::Owned(self.mirrored()?),
+        })
+    }
+
     /// The model's mirror image ([`Mirror::of`]): bone pivots, joint positions and axes,
     /// fingertips and control points reflected; the meshes [`crate::load_meshes`] and
     /// [`crate::load_skin`] read for it are reflected too. Names, ranges, muscles' rest
     /// lengths and every other number are the same. Mirroring a mirrored model gives back
-    /// the original.
+    /// the original (up to round-off in its positions).
     pub fn mirrored(&self) -> Result<Model, MissingJoint> {
         let mirror = Mirror::of(self)?;
         let mut model = self.clone();

@@ -217,10 +217,9 @@ fn strongest_influences(row: &[f32]) -> Influence {
 /// each child's weighed by the inverse square of its pivot's distance, so that no weight
 /// jumps where a different joint becomes the nearest.
 fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
-    let share = |j: &JointBand| smoothstep((p - j.centre).dot(j.long) / j.half_width);
     // How much stays off the parent.
     let own = joints.iter().find(|j| j.child == body);
-    let kept = own.map_or(1.0, share);
+    let kept = own.map_or(1.0, |j| j.share(p));
     if let Some(j) = own {
         row[j.parent] += amount * (1.0 - kept);
     }
@@ -232,7 +231,6 @@ fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row
 /// on down through the child's own children: a vertex that lies past a child's joint and its
 /// grandchild's (the distal ulna, whose child the radius carries the hand) follows both.
 fn pass_to_children(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
-    let share = |j: &JointBand| smoothstep((p - j.centre).dot(j.long) / j.half_width);
     let children: Vec<(&JointBand, f32)> = joints
         .iter()
         .filter(|j| j.parent == body)
@@ -241,7 +239,7 @@ fn pass_to_children(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row
     let total: f32 = children.iter().map(|(_, w)| w).sum();
     let mut passed = 0.0;
     for (j, w) in &children {
-        let to_child = share(j) * (w / total);
+        let to_child = j.share(p) * (w / total);
         if to_child > 0.0 {
             pass_to_children(joints, j.child, p, amount * to_child, row);
         }
@@ -267,6 +265,13 @@ struct JointBand {
     long: Vec3,
     /// Half the band's width (mm).
     half_width: f32,
+}
+
+impl JointBand {
+    /// How much of a vertex at `p` goes to the child: 0 before the band, 1 past it.
+    fn share(&self, p: Vec3) -> f32 {
+        smoothstep((p - self.centre).dot(self.long) / self.half_width)
+    }
 }
 
 /// One band per body with a parent.

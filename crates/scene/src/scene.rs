@@ -162,7 +162,7 @@ pub fn hand_key(path: &Path, text: &str) -> Result<Option<Side>, InputError> {
             format!(
                 "`{}` is not a hand: give one of {}",
                 quote(&hand.value),
-                Side::NAMES.map(|n| format!("`{n}`")).join(", ")
+                Side::ALL.map(|side| format!("`{side}`")).join(", ")
             ),
         )
         .kind(InputErrorKind::UnknownName)
