@@ -35,7 +35,9 @@
 #   joint's turn (`share`, 0 at the sheath's proximal end to 1 at its distal end), so the
 #   tendon bends round the joint at its rest distance instead of cutting the chord; rest
 #   positions, and so rest lengths, are the thesis's (crates/tools/src/hand25/sheaths.rs has
-#   the lengths and their sources; each muscle's comment says how many points each holds).
+#   the lengths and their sources; each muscle's comment says how many points each holds);
+# - its own skin (`../skin/hand25.obj`), grown by `make-skin` around these bones and all 48
+#   muscles' tubes as the thesis's is around its 25, so the new muscles lie under it too.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 # Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations
@@ -44,7 +46,7 @@
 
 name: left-hand-25dof
 bone_density: 1.9e-6
-skin: ../skin/skin.obj
+skin: ../skin/hand25.obj
 
 bones:
   - {name: lsul003, body: radius, part: "Forearm : Radius", pivot: [473.064, -1554.420, 114.962], mesh: ../bones/lsul003.obj}
@@ -203,6 +205,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 1 in the extensor hood over thumb.mcp, 2 in the extensor hood over thumb.ip
   - id: mla007
     pcsa: 0.279 # extensor pollicis longus: 39 N / 140 N/cm^2
+    junction: 0.3868 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul027, at: [866.56, -1617.04, 49.32]}
       - {bone: lsul027, at: [864.58, -1618.53, 50.52], share: 0.658}
@@ -228,6 +231,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 2 in the extensor hood over thumb.mcp
   - id: mla008_thumb
     pcsa: 0.336 # extensor pollicis brevis: 47 N / 140 N/cm^2
+    junction: 0.3437 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul018, at: [832.42, -1620.96, 66.79]}
       - {bone: lsul018, at: [829.10, -1623.37, 68.46]}
@@ -247,6 +251,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla013
     pcsa: 0.557 # flexor pollicis longus: 78 N / 140 N/cm^2
+    junction: 0.4322 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul027, at: [871.34, -1607.06, 47.86]}
       - {bone: lsul027, at: [865.46, -1605.87, 50.49]}
@@ -274,6 +279,7 @@ muscles:
   # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 1 in the extensor hood over index.pip, 3 in the extensor hood over index.dip
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
+    junction: 0.4599 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul028, at: [957.03, -1599.70, 92.55]}
       - {bone: lsul028, at: [956.33, -1600.57, 95.47], share: 0.693}
@@ -312,6 +318,7 @@ muscles:
   # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 2 in the extensor hood over index.pip
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
+    junction: 0.4854 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul023, at: [935.11, -1602.70, 104.37]}
       - {bone: lsul023, at: [931.94, -1603.26, 106.65], share: 0.802}
@@ -347,6 +354,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
+    junction: 0.3897 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul028, at: [953.43, -1598.59, 89.20]}
       - {bone: lsul028, at: [950.94, -1598.89, 90.71]}
@@ -380,6 +388,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
+    junction: 0.2774 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul023, at: [945.97, -1600.26, 96.09]}
       - {bone: lsul023, at: [938.28, -1600.79, 96.42]}
@@ -409,6 +418,7 @@ muscles:
   # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 2 in the extensor hood over middle.pip, 4 in the extensor hood over middle.dip
   - id: mla005c
     pcsa: 0.393 # extensor digitorum, middle (terminal slip): 55 N / 140 N/cm^2
+    junction: 0.4484 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul029, at: [957.00, -1572.20, 73.00]}
       - {bone: lsul029, at: [958.01, -1572.53, 76.44], share: 0.777}
@@ -447,6 +457,7 @@ muscles:
   # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 3 in the extensor hood over middle.pip
   - id: mla005g
     pcsa: 0.393 # extensor digitorum, middle (central slip): 55 N / 140 N/cm^2
+    junction: 0.4807 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul024, at: [938.54, -1573.92, 98.32]}
       - {bone: lsul024, at: [937.04, -1576.00, 104.28], share: 0.845}
@@ -482,6 +493,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla011a
     pcsa: 1.229 # flexor digitorum profundus, middle: 172 N / 140 N/cm^2
+    junction: 0.4480 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul029, at: [951.81, -1570.39, 70.57]}
       - {bone: lsul024, at: [946.46, -1571.55, 75.19]}
@@ -516,6 +528,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla012a
     pcsa: 1.850 # flexor digitorum superficialis, middle: 259 N / 140 N/cm^2
+    junction: 0.4524 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul024, at: [945.66, -1572.76, 82.47]}
       - {bone: lsul024, at: [932.70, -1572.83, 90.21]}
@@ -546,6 +559,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 3 in the extensor hood over ring.pip, 3 in the extensor hood over ring.dip
   - id: mla005n
     pcsa: 0.229 # extensor digitorum, ring (terminal slip): 32 N / 140 N/cm^2
+    junction: 0.4183 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul030, at: [936.35, -1547.20, 64.42]}
       - {bone: lsul030, at: [938.14, -1546.92, 67.92], share: 0.654}
@@ -585,6 +599,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 2 in the extensor hood over ring.pip
   - id: mla005p
     pcsa: 0.229 # extensor digitorum, ring (central slip): 32 N / 140 N/cm^2
+    junction: 0.4457 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul025, at: [927.96, -1548.92, 91.15]}
       - {bone: lsul025, at: [927.40, -1549.44, 95.25], share: 0.875}
@@ -620,6 +635,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla011c
     pcsa: 1.071 # flexor digitorum profundus, ring: 150 N / 140 N/cm^2
+    junction: 0.3657 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul030, at: [931.55, -1546.76, 63.19]}
       - {bone: lsul030, at: [930.74, -1546.71, 65.20]}
@@ -652,6 +668,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla012k
     pcsa: 1.214 # flexor digitorum superficialis, ring: 170 N / 140 N/cm^2
+    junction: 0.4225 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul025, at: [928.26, -1547.48, 74.34]}
       - {bone: lsul025, at: [923.07, -1548.90, 82.87]}
@@ -684,6 +701,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip, 2 in the extensor hood over little.dip
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
+    junction: 0.4412 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul031, at: [912.20, -1524.39, 75.52]}
       - {bone: lsul031, at: [912.40, -1524.25, 77.46], share: 0.619}
@@ -718,6 +736,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
+    junction: 0.4620 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul026, at: [899.49, -1523.90, 90.73]}
       - {bone: lsul026, at: [899.18, -1524.31, 92.88], share: 0.836}
@@ -749,6 +768,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
+    junction: 0.3467 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul031, at: [909.01, -1524.97, 72.16]}
       - {bone: lsul031, at: [907.21, -1524.69, 73.82]}
@@ -779,6 +799,7 @@ muscles:
   # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
+    junction: 0.4506 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul026, at: [903.81, -1524.64, 80.16]}
       - {bone: lsul026, at: [895.46, -1525.59, 85.80]}
@@ -805,6 +826,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla002
     pcsa: 2.407 # extensor carpi radialis longus: 337 N / 140 N/cm^2
+    junction: 0.6589 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [802.11, -1580.26, 126.43]}
       - {bone: lsul005, at: [797.42, -1581.81, 127.65]}
@@ -830,6 +852,7 @@ muscles:
   # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 18 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 6 in the wrist's retinacula
   - id: mha003
     pcsa: 0.429 # abductor pollicis longus: 60 N / 140 N/cm^2
+    junction: 0.6730 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [785.92, -1598.38, 100.54]}
       - {bone: lsul009, at: [781.68, -1599.18, 99.98], share: 0.965}
@@ -857,6 +880,7 @@ muscles:
   # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
   - id: mla003
     pcsa: 1.800 # extensor carpi radialis brevis: 252 N / 140 N/cm^2
+    junction: 0.6702 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [801.47, -1594.98, 120.62]}
       - {bone: lsul005, at: [797.45, -1595.71, 121.64]}
@@ -886,6 +910,7 @@ muscles:
   # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 4 in the wrist's retinacula
   - id: mla004
     pcsa: 1.371 # extensor carpi ulnaris: 192 N / 140 N/cm^2
+    junction: 0.6580 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [798.30, -1538.42, 119.10]}
       - {bone: lsul012, at: [791.04, -1540.68, 121.67], share: 0.901}
@@ -914,6 +939,7 @@ muscles:
   # the thesis's path; forearm points: 5 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla008_wrist
     pcsa: 0.529 # flexor carpi radialis: 74 N / 140 N/cm^2
+    junction: 0.6471 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [806.57, -1577.25, 112.85]}
       - {bone: lsul005, at: [804.07, -1579.44, 109.43]}
@@ -942,6 +968,7 @@ muscles:
   # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
   - id: mla010
     pcsa: 0.921 # flexor carpi ulnaris: 129 N / 140 N/cm^2
+    junction: 0.7086 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul005, at: [773.16, -1546.67, 108.11]}
       - {bone: lsul008, at: [767.19, -1546.61, 108.01], share: 0.479}
@@ -978,6 +1005,7 @@ muscles:
   - id: di1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    junction: 0.8144 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul019, at: [878.61, -1610.40, 108.43]}
@@ -988,6 +1016,7 @@ muscles:
   - id: di2
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI3
     pcsa: 0.437 # peak force / 140 N/cm^2
+    junction: 0.7503 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul020, at: [885.49, -1585.25, 110.69]}
@@ -998,6 +1027,7 @@ muscles:
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
+    junction: 0.3233 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.36, -1567.74, 100.75]}
@@ -1009,6 +1039,7 @@ muscles:
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    junction: 0.2923 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul023, at: [950.34, -1598.64, 97.46]}
@@ -1021,6 +1052,7 @@ muscles:
   - id: pi2
     peak_force: 97.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI4
     pcsa: 0.693 # peak force / 140 N/cm^2
+    junction: 0.4939 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul021, at: [896.43, -1556.31, 101.18]}
@@ -1031,6 +1063,7 @@ muscles:
   - id: pi3
     peak_force: 59.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator RI5
     pcsa: 0.428 # peak force / 140 N/cm^2
+    junction: 0.6289 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul022, at: [864.69, -1539.47, 103.08]}
@@ -1041,6 +1074,7 @@ muscles:
   - id: lu1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB2
     pcsa: 0.437 # peak force / 140 N/cm^2
+    junction: 0.3172 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul023, at: [949.25, -1604.24, 96.64]}
@@ -1053,6 +1087,7 @@ muscles:
   - id: lu2
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB3
     pcsa: 0.700 # peak force / 140 N/cm^2
+    junction: 0.3644 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul024, at: [940.25, -1579.16, 93.17]}
@@ -1064,6 +1099,7 @@ muscles:
   - id: lu3
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB4
     pcsa: 0.549 # peak force / 140 N/cm^2
+    junction: 0.3275 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul025, at: [926.32, -1554.29, 92.76]}
@@ -1075,6 +1111,7 @@ muscles:
   - id: lu4
     peak_force: 47.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB5
     pcsa: 0.342 # peak force / 140 N/cm^2
+    junction: 0.3816 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul026, at: [907.01, -1526.97, 83.38]}
@@ -1169,6 +1206,7 @@ muscles:
   - id: di4
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB4
     pcsa: 0.549 # peak force / 140 N/cm^2
+    junction: 0.8173 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul021, at: [874.37, -1543.22, 109.06]}

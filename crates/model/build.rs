@@ -1,4 +1,4 @@
-//! Embeds the default model file, every bone mesh and the skin under `assets/` into the
+//! Embeds the default model file, every bone mesh and every skin under `assets/` into the
 //! library, so the binary works from any directory.
 
 use std::fmt::Write as _;
@@ -35,21 +35,32 @@ fn main() {
         );
     }
     code.push_str("];\n");
-    // The skin, if one has been generated.
-    let skin = assets.join("skin/skin.obj");
-    println!("cargo:rerun-if-changed={}", skin.display());
+    // The skins that have been generated (one per shipped model).
+    let skins = assets.join("skin");
+    println!("cargo:rerun-if-changed={}", skins.display());
+    let mut skin_names: Vec<String> = std::fs::read_dir(&skins)
+        .map(|dir| {
+            dir.filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".obj"))
+                .collect()
+        })
+        .unwrap_or_default();
+    skin_names.sort();
     code.push_str(
-        "/// The skin shipped in `assets/skin/`, by its path relative to the model file.\n",
+        "/// The skins shipped in `assets/skin/`, by their paths relative to the model file.\n",
     );
-    if skin.exists() {
+    code.push_str("pub(crate) static EMBEDDED_SKINS: &[(&str, &str)] = &[\n");
+    for name in &skin_names {
+        let path = skins.join(name);
+        println!("cargo:rerun-if-changed={}", path.display());
         let _ = writeln!(
             code,
-            "pub(crate) static EMBEDDED_SKIN: Option<(&str, &str)> = Some((\"../skin/skin.obj\", include_str!({:?})));",
-            skin.display().to_string()
+            "    (\"../skin/{name}\", include_str!({:?})),",
+            path.display().to_string()
         );
-    } else {
-        code.push_str("pub(crate) static EMBEDDED_SKIN: Option<(&str, &str)> = None;\n");
     }
+    code.push_str("];\n");
     let out = Path::new(&std::env::var("OUT_DIR").unwrap()).join("embedded_meshes.rs");
     std::fs::write(out, code).unwrap();
 }

@@ -18,7 +18,6 @@ use hand_output::export::gltf::SkinExport;
 use hand_output::frame_list::FrameList;
 use hand_output::frame_pattern::FramePattern;
 use hand_output::telemetry::Telemetry;
-use hand_render_gpu::HandGeometry;
 use hand_scene::Scene;
 
 /// Wall time spent in each stage of a run (s).
@@ -245,7 +244,7 @@ impl FrameLoop {
                     skin,
                     settings: &plan.scene.render.settings,
                 });
-                let tubes = HandGeometry::new(model, plan.meshes.clone()).rest_tubes();
+                let tubes = plan.geometry().rest_tubes();
                 hand_output::export::gltf::write(path, model, &plan.meshes, &tubes, skin, r)?;
             }
             if let Some(path) = outputs.exports[1] {

@@ -9,7 +9,7 @@ use hand_model::pose::RigidTransform;
 use hand_model::{BodyId, Mesh, Model, Skin};
 use hand_render_gpu::camera::HAND_FOV_DEG;
 use hand_render_gpu::follow::{ViewBox, follow};
-use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, SkinMode};
+use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, HandGeometry, SkinMode};
 use hand_sim::{ControlParams, HandSim, PoseSnapshot, SimParams};
 
 use crate::pipeline::signals::StopRequest;
@@ -84,6 +84,16 @@ impl<'a> RunPlan<'a> {
             skin,
             hand,
         })
+    }
+
+    /// What is drawn of the hand: its bones and muscle tubes, the tubes kept under the skin
+    /// where the scene draws one.
+    pub fn geometry(&self) -> HandGeometry {
+        let geometry = HandGeometry::new(self.model, self.meshes.clone());
+        match &self.skin {
+            Some(skin) => geometry.with_skin(skin),
+            None => geometry,
+        }
     }
 
     /// The simulator's state, its bodies' motions as the drawn hand makes them.

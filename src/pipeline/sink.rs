@@ -78,7 +78,7 @@ impl FrameSink {
             pattern: outputs.pattern.as_written().to_owned(),
         };
         let entries = frames_already_there(dir, outputs, &identity)?;
-        let mut geometry = HandGeometry::new(plan.model, plan.meshes.clone());
+        let mut geometry = plan.geometry();
         if scene.render.muscle_color == MuscleColor::Anatomy {
             geometry = geometry.with_tendon_color(TENDON_PALE);
         }

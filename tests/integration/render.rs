@@ -316,27 +316,70 @@ fn the_studio_look_draws_alike_through_opengl() {
     }
 }
 
+/// A scene that takes `model` from rest through every library pose it fits, each reached in
+/// 0.5 s and held 0.5 s, a frame at the end of each hold (fps 1: frame k + 1 shows pose k),
+/// seen from `preset` with an opaque skin in pure green; and the poses' names.
+fn every_pose_scene(model: &str, preset: &str) -> (String, Vec<String>) {
+    let loaded = match model {
+        "thesis" => hand_model::thesis_model(),
+        _ => hand_model::hand25_model(),
+    }
+    .unwrap();
+    let library = hand_model::poses::PoseLibrary::built_in(&loaded).unwrap();
+    let poses: Vec<String> = library
+        .names()
+        .filter(|n| matches!(library.get(n), Some(Ok(_))))
+        .map(str::to_string)
+        .collect();
+    let mut keys = String::from("  - {t: 0.0, pose: rest}\n");
+    for (k, pose) in poses.iter().enumerate() {
+        for t in [k as f32 + 0.5, k as f32 + 1.0] {
+            keys.push_str(&format!("  - {{t: {t:.1}, pose: {pose}}}\n"));
+        }
+    }
+    let scene = format!(
+        "duration: {}\nfps: 1\nresolution: [480, 270]\nskin: opaque\nskin_color: \"#00ff00\"\n\
+         model: {model}\ncamera: {preset}\nposes:\n{keys}",
+        poses.len()
+    );
+    (scene, poses)
+}
+
+/// With an opaque skin no pixel of a muscle shows, in any library pose from any preset, on
+/// either hand: the skin is pure green, and a muscle pixel (the activation map runs slate blue
+/// to red) is one whose red or blue exceeds its green by more than 40, which no lit green skin,
+/// ivory bone or background pixel does. Before tubes were kept under the skin (and the
+/// 25-degree hand had its own skin) 951 such pixels showed on the thesis hand and 26 859 on
+/// the 25-degree hand in these views, slivers between curled fingers and whole tendons across
+/// the thumb's web.
 #[test]
-fn an_opaque_skin_hides_the_muscles() {
+fn no_muscle_shows_through_an_opaque_skin_in_any_library_pose() {
     let dir = Scratch::new("render-opaque-skin");
-    let bare = open(&render(&dir, "a", &scene("muscle_color: activation\n"))[0]);
-    let skinned = open(&render(&dir, "b", &scene("skin: opaque\n"))[0]);
-    // Active muscles are red, relaxed ones slate blue: blue-dominant pixels are muscle.
-    let blue = |img: &image::RgbaImage| {
-        img.pixels()
-            .filter(|p| i32::from(p[2]) > i32::from(p[0]) + 40)
-            .count()
-    };
-    assert!(
-        blue(&bare) > 300,
-        "{} muscle pixels without a skin",
-        blue(&bare)
-    );
-    assert!(
-        blue(&skinned) * 20 < blue(&bare),
-        "{} muscle pixels show through an opaque skin",
-        blue(&skinned)
-    );
+    let mut showing = Vec::new();
+    let mut views = 0;
+    for model in ["thesis", "hand25"] {
+        for (preset, _) in hand_render_gpu::Preset::ALL {
+            let (scene, poses) = every_pose_scene(model, preset);
+            let frames = render(&dir, &format!("{model}-{preset}"), &scene);
+            assert_eq!(frames.len(), poses.len() + 1, "{model} {preset}");
+            for (pose, frame) in poses.iter().zip(&frames[1..]) {
+                views += 1;
+                let img = open(frame);
+                let muscle = img
+                    .pixels()
+                    .filter(|p| {
+                        let [r, g, b] = [p[0], p[1], p[2]].map(i32::from);
+                        r > g + 40 || b > g + 40
+                    })
+                    .count();
+                if muscle > 0 {
+                    showing.push(format!("{model} {pose} from {preset}: {muscle} pixels"));
+                }
+            }
+        }
+    }
+    assert!(views > 100, "{views} views");
+    assert!(showing.is_empty(), "{}", showing.join("\n"));
 }
 
 #[test]

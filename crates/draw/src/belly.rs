@@ -99,6 +99,16 @@ impl BellyProfile {
         self.fibre_length
     }
 
+    /// The musculotendinous junction as a model file's `junction` gives it: the fibres'
+    /// share of the rest path.
+    pub fn junction(&self) -> f32 {
+        if self.rest_length > 0.0 {
+            self.fibre_length / self.rest_length
+        } else {
+            DEFAULT_JUNCTION
+        }
+    }
+
     /// How much a belly swells when its path is `length` mm long: the tendon does not stretch,
     /// so the fibres take the whole change, and keep their volume.
     pub fn swell(&self, length: f32) -> f32 {

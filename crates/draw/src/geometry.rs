@@ -4,9 +4,10 @@
 use glam::{Quat, Vec3};
 use hand_model::mesh::{bounds, ring_strip_indices};
 use hand_model::pose::{RigidTransform, muscle_points};
-use hand_model::{BodyId, Mesh, Model, Muscle};
+use hand_model::{BodyId, Mesh, Model, Muscle, Skin};
 
 use crate::belly::BellyProfile;
+use crate::skin_clearance::SkinClearance;
 use crate::tube_occlusion::TubeOcclusion;
 
 /// One vertex: world position, normal, linear colour and ambient factor.
@@ -55,6 +56,8 @@ pub struct HandGeometry {
     radii: Vec<f32>,
     /// Scratch: this frame's tube segments, which shade the bones under them.
     tubes: TubeOcclusion,
+    /// The skin drawn over the tubes, which keeps them under it; `None` draws them whole.
+    clearance: Option<SkinClearance>,
 }
 
 impl HandGeometry {
@@ -93,6 +96,7 @@ impl HandGeometry {
             samples: Vec::new(),
             radii: Vec::new(),
             tubes: TubeOcclusion::default(),
+            clearance: None,
         };
         let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
         for (i, muscle) in model.muscles.iter().enumerate() {
@@ -108,6 +112,20 @@ impl HandGeometry {
     pub fn with_tendon_color(mut self, color: [f32; 3]) -> Self {
         self.tendon_color = Some(Vec3::from(color));
         self
+    }
+
+    /// Keeps every tube under `skin` (bound to this model's bodies) as each pose deforms it:
+    /// a ring is no thicker than its centre's depth under the skin less
+    /// [`crate::skin_clearance::CLEARANCE_MM`] (see [`SkinClearance`]).
+    pub fn with_skin(mut self, skin: &Skin) -> Self {
+        self.clearance = Some(SkinClearance::new(skin.clone()));
+        self
+    }
+
+    /// Per muscle (model order), where its belly ends and its tendon begins as drawn: the
+    /// fibres' share of its rest path.
+    pub fn junctions(&self) -> Vec<f32> {
+        self.profiles.iter().map(BellyProfile::junction).collect()
     }
 
     /// The triangle list's indices (the same every frame).
@@ -155,6 +173,7 @@ impl HandGeometry {
     pub fn fill(&mut self, bodies: &[RigidTransform], colors: &[[f32; 3]], out: &mut Vec<Vertex>) {
         out.clear();
         self.tubes.clear();
+        self.pose_skin(bodies);
         out.reserve(self.vertex_count);
         for ((bone, mesh), ambient) in self.model.bones.iter().zip(&self.meshes).zip(&self.ambient)
         {
@@ -245,6 +264,7 @@ impl HandGeometry {
     /// Every muscle's tube at rest (model order), as it is drawn at rest.
     pub fn rest_tubes(&mut self) -> Vec<RestTube> {
         let rest = vec![RigidTransform::IDENTITY; self.model.bodies.len()];
+        self.pose_skin(&rest);
         (0..self.model.muscles.len())
             .map(|i| {
                 self.sample_tube(i, &rest);
@@ -274,6 +294,7 @@ impl HandGeometry {
     /// Every muscle's tube with bodies at `bodies`, model order: the centreline's samples
     /// (insertion first) and the tube's radius at each (mm).
     pub fn muscle_tubes(&mut self, bodies: &[RigidTransform]) -> Vec<(Vec<Vec3>, Vec<f32>)> {
+        self.pose_skin(bodies);
         (0..self.model.muscles.len())
             .map(|i| {
                 self.sample_tube(i, bodies);
@@ -282,12 +303,23 @@ impl HandGeometry {
             .collect()
     }
 
-    /// Samples muscle `i`'s centreline and radii for bodies at `bodies` into the scratch
-    /// buffers.
+    /// Deforms the skin that keeps the tubes under it, if there is one, for bodies at
+    /// `bodies`.
+    fn pose_skin(&mut self, bodies: &[RigidTransform]) {
+        if let Some(clearance) = &mut self.clearance {
+            clearance.pose(bodies);
+        }
+    }
+
+    /// Samples muscle `i`'s centreline and radii for bodies at `bodies` (the skin, if any,
+    /// already posed there) into the scratch buffers.
     fn sample_tube(&mut self, i: usize, bodies: &[RigidTransform]) {
         self.sample_muscle(i, bodies);
         let length = polyline_length(&self.samples);
         self.profiles[i].radii(length, &mut self.radii);
+        if let Some(clearance) = &self.clearance {
+            clearance.clamp(&self.samples, &mut self.radii);
+        }
     }
 
     /// Samples muscle `i`'s path for bodies at `bodies` into the scratch buffers.

@@ -15,6 +15,7 @@ pub mod floor;
 pub mod follow;
 pub mod geometry;
 pub mod settings;
+pub mod skin_clearance;
 pub mod tube_occlusion;
 
 pub use camera::{Camera, CameraTrack, Framing, HandBox, Preset};

@@ -49,12 +49,15 @@ pub fn hand25_model_yaml() -> &'static str {
 /// bone order); `None` when the model file names no skin.
 ///
 /// Like a bone mesh, the path is read relative to the model file, with the built-in copy
-/// standing in for `../skin/skin.obj` where no such file exists.
+/// standing in for a shipped `../skin/NAME.obj` where no such file exists.
 pub fn load_skin(model: &Model, bones: &[Mesh]) -> Result<Option<Skin>, InputError> {
     let Some(path) = &model.skin else {
         return Ok(None);
     };
-    let embedded = EMBEDDED_SKIN.filter(|(p, _)| p == path).map(|(_, t)| t);
+    let embedded = EMBEDDED_SKINS
+        .iter()
+        .find(|(p, _)| p == path)
+        .map(|(_, t)| *t);
     let mesh = read_mesh(model, path, "skin", embedded, "the skin")?;
     if !mesh.is_watertight() {
         return Err(InputError::new(

@@ -109,10 +109,9 @@ pub fn bone_targets(model: &Model) -> Result<Vec<BoneTarget>, String> {
         .map(|bone| {
             let part = bone.part.to_lowercase();
             let digit = DIGITS.iter().position(|d| part.contains(d));
-            let body = &model.bodies[bone.body];
-            let role = if body.parent.is_some() && !body.name.starts_with("palm") {
+            let role = if let Some(segment) = phalanx_segment(&part) {
                 let digit = digit.ok_or(format!("phalanx of no digit: {}", bone.part))?;
-                return phalanx(model, bone.body, digit);
+                return phalanx(model, bone.body, digit, segment);
             } else if part.contains("metacarpal") {
                 BoneRole::Metacarpal {
                     digit: digit.ok_or(format!("metacarpal of no digit: {}", bone.part))?,
@@ -150,8 +149,30 @@ pub fn bone_targets(model: &Model) -> Result<Vec<BoneTarget>, String> {
         .collect()
 }
 
-/// A phalanx from its own pivot to its child's, or to the fingertip estimate.
-fn phalanx(model: &Model, body: BodyId, digit: usize) -> Result<BoneTarget, String> {
+/// Which phalanx a bone's (lower-case) part names, if it names one: "Index : Proximal
+/// Phalanx" is the index's proximal one.
+fn phalanx_segment(part: &str) -> Option<Segment> {
+    if !part.contains("phalanx") {
+        return None;
+    }
+    [
+        ("proximal", Segment::Proximal),
+        ("intermediate", Segment::Intermediate),
+        ("distal", Segment::Distal),
+    ]
+    .into_iter()
+    .find(|(word, _)| part.contains(word))
+    .map(|(_, segment)| segment)
+}
+
+/// A phalanx from its own pivot to its child's, or (the distal phalanx) to the fingertip
+/// estimate.
+fn phalanx(
+    model: &Model,
+    body: BodyId,
+    digit: usize,
+    segment: Segment,
+) -> Result<BoneTarget, String> {
     let pivot = |b: BodyId| {
         model.bodies[b]
             .joints
@@ -160,25 +181,25 @@ fn phalanx(model: &Model, body: BodyId, digit: usize) -> Result<BoneTarget, Stri
             .ok_or(format!("body {} has no joint", model.bodies[b].name))
     };
     let start = pivot(body)?;
-    let child = model
-        .body_ids()
-        .find(|&b| model.bodies[b].parent == Some(body));
-    let parent = model.bodies[body]
-        .parent
-        .ok_or("a phalanx without parent")?;
-    let (segment, end) = match child {
-        Some(child) if model.bodies[parent].name.starts_with("palm") => {
-            (Segment::Proximal, pivot(child)?)
-        }
-        Some(child) => (Segment::Intermediate, pivot(child)?),
-        None => {
-            // The distal phalanx: extend the previous segment as the model tool does.
+    let end = match segment {
+        Segment::Distal => {
+            // Extend the previous segment as the model tool does.
+            let parent = model.bodies[body]
+                .parent
+                .ok_or("a phalanx without parent")?;
             let fraction = if digit == 0 {
                 THUMB_DISTAL_FRACTION
             } else {
                 DISTAL_FRACTION
             };
-            (Segment::Distal, start + (start - pivot(parent)?) * fraction)
+            start + (start - pivot(parent)?) * fraction
+        }
+        _ => {
+            let child = model
+                .body_ids()
+                .find(|&b| model.bodies[b].parent == Some(body))
+                .ok_or(format!("phalanx {} has no child", model.bodies[body].name))?;
+            pivot(child)?
         }
     };
     Ok(BoneTarget {

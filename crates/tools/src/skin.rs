@@ -15,7 +15,7 @@ use hand_model::frame::HandFrame;
 use hand_model::mesh::bounds;
 use hand_model::mesh_query::closest_on_triangle;
 use hand_model::pose::RigidTransform;
-use hand_model::{Mesh, Model};
+use hand_model::{Mesh, Model, Muscle};
 
 use crate::decimate::{compact, decimate, order_for_drawing};
 use crate::quality::improve;
@@ -139,22 +139,30 @@ impl Skin {
 
 /// The skin of `model` around its bone `meshes` (bone order) at rest.
 pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
+    generate_over(model, meshes, None)
+}
+
+/// The skin of `model` around its bone `meshes` (bone order) at rest, grown over `base`'s
+/// where one is given: every muscle `base` has is taken as `base` draws it and as its bodies
+/// part it (a model derived from `base`, whose sheaths move a tendon's points onto other
+/// bodies, keeps `base`'s skin there), and `model`'s own muscles are added; so the skin
+/// holds `base`'s and grows only where the new muscles need it.
+pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Result<Skin> {
     let frame = HandFrame::of(model)?;
     let targets = bone_targets(model).map_err(|e| anyhow!(e))?;
-    let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
-    let tubes = HandGeometry::new(model, meshes.to_vec()).muscle_tubes(&rest);
     let part_of_body = body_parts(model, &targets);
-
+    let mut sources = muscle_sources(model, meshes, &part_of_body);
+    if let Some(base) = base {
+        let base_parts = body_parts(base, &bone_targets(base).map_err(|e| anyhow!(e))?);
+        sources.retain(|m| base.muscle(&m.muscle.id).is_none());
+        sources.extend(muscle_sources(base, meshes, &base_parts));
+    }
     // Muscle origins reach past the bones (above the elbow): the grid holds both.
     let (lo, hi) = bounds(
         meshes
             .iter()
             .flat_map(|m| m.positions.iter().copied())
-            .chain(
-                tubes
-                    .iter()
-                    .flat_map(|(samples, _)| samples.iter().copied()),
-            ),
+            .chain(sources.iter().flat_map(|m| m.tube.0.iter().copied())),
     );
     let reach = 15.0 + BLEND_WRIST;
     let grid = Grid::around(lo, hi, reach, VOXEL_MM);
@@ -179,20 +187,41 @@ pub fn generate(model: &Model, meshes: &[Mesh]) -> Result<Skin> {
         let (region, field) = bone_field(&grid, mesh, band, thickness);
         blend_into(&grid, &mut parts, part, &region, &field);
     }
-    add_muscle_fields(&grid, &mut parts, model, &tubes, &part_of_body);
+    add_muscle_fields(&grid, &mut parts, &sources);
     skin_surface(&grid, parts, reach)
+}
+
+/// A muscle the skin grows around: its tube at rest and the part of the hand each of its
+/// control points' bodies belongs to.
+struct MuscleSource {
+    muscle: Muscle,
+    /// Centreline samples and radii at rest, as the renderer draws them.
+    tube: (Vec<Vec3>, Vec<f32>),
+    /// Per body of the muscle's model, its part.
+    parts: Vec<Part>,
+}
+
+/// Every muscle of `model` as a source, its bodies parted by `part_of_body`.
+fn muscle_sources(model: &Model, meshes: &[Mesh], part_of_body: &[Part]) -> Vec<MuscleSource> {
+    let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
+    let tubes = HandGeometry::new(model, meshes.to_vec()).muscle_tubes(&rest);
+    model
+        .muscles
+        .iter()
+        .zip(tubes)
+        .map(|(muscle, tube)| MuscleSource {
+            muscle: muscle.clone(),
+            tube,
+            parts: part_of_body.to_vec(),
+        })
+        .collect()
 }
 
 /// Blends every muscle's tube into `parts`, each segment into the part of the body its
 /// nearest control point rides on.
-fn add_muscle_fields(
-    grid: &Grid,
-    parts: &mut [Vec<f32>],
-    model: &Model,
-    tubes: &[(Vec<Vec3>, Vec<f32>)],
-    part_of_body: &[Part],
-) {
-    for (muscle, (samples, radii)) in model.muscles.iter().zip(tubes) {
+fn add_muscle_fields(grid: &Grid, parts: &mut [Vec<f32>], sources: &[MuscleSource]) {
+    for source in sources {
+        let (muscle, (samples, radii)) = (&source.muscle, &source.tube);
         // Each segment belongs to the part of the body its nearest control point rides on.
         let part_of = |p: Vec3| {
             let nearest = muscle
@@ -200,7 +229,7 @@ fn add_muscle_fields(
                 .iter()
                 .min_by(|a, b| a.rest.distance(p).total_cmp(&b.rest.distance(p)))
                 .expect("a muscle has control points");
-            part_of_body[nearest.body.index()]
+            source.parts[nearest.body.index()]
         };
         let segments: Vec<(usize, Part)> = (0..samples.len().saturating_sub(1))
             .map(|k| (k, part_of((samples[k] + samples[k + 1]) / 2.0)))

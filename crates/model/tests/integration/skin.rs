@@ -191,7 +191,7 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
     let (model, bones, skin) = shipped();
     let wrong: Vec<String> = measure(&model, &bones, &skin, &poses(&model))
         .iter()
-        .filter_map(|m| m.wrong(0))
+        .filter_map(|m| m.wrong(0, BONE_INSIDE))
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
@@ -199,14 +199,20 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 /// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
 /// allows, as measured (pose, triangles turned over, share of bone vertices inside): at the
 /// ends of the wrist's and the forearm's ranges and of the palm's cupping, where the thesis
-/// hand folds none in its poses. Each is held at its measured worst so that it cannot grow
+/// hand folds none in its poses; and in the cleft between the middle and ring fingers where
+/// one flexes and the other does not (`asl6`, `asl8`, `tripod`), where the skin is grown round
+/// the third dorsal interosseous, whose MyoHand site on the proximal phalanx lies 14.5 mm
+/// palmar of the bone's axis. Each is held at its measured worst so that it cannot grow
 /// unseen.
-const FOLDS: [(&str, usize, f64); 5] = [
+const FOLDS: [(&str, usize, f64); 8] = [
+    ("asl6", 1, 1.0),
+    ("asl8", 7, 1.0),
+    ("tripod", 6, 1.0),
     ("wrist flexed 80 deg", 15, 0.9995),
-    ("forearm.pronation at -69.9 deg", 1, 0.9831),
-    ("forearm.pronation at 90.1 deg", 30, 0.9950),
+    ("forearm.pronation at -69.9 deg", 0, 0.9847),
+    ("forearm.pronation at 90.1 deg", 21, 0.9983),
     ("ring.cmc at 10 deg", 12, 1.0),
-    ("little.cmc at 25 deg", 3, 1.0),
+    ("little.cmc at 25 deg", 1, 1.0),
 ];
 
 /// On the 25-degree hand, in every library pose and with each of its new joints at both
@@ -230,17 +236,9 @@ fn the_default_hands_skin_follows_its_new_joints() {
     let mut wrong = Vec::new();
     for m in measure(&model, &bones, &skin, &poses) {
         match FOLDS.iter().find(|f| f.0 == m.pose) {
-            None => wrong.extend(m.wrong(0)),
+            None => wrong.extend(m.wrong(0, BONE_INSIDE)),
             Some(&(_, inverted, inside)) => {
-                wrong.extend(m.wrong(inverted));
-                if m.inside < inside - 5e-4 {
-                    wrong.push(format!(
-                        "{}: {:.2} % of bone vertices inside, listed at {:.2}",
-                        m.pose,
-                        100.0 * m.inside,
-                        100.0 * inside
-                    ));
-                }
+                wrong.extend(m.wrong(inverted, inside - 5e-4));
                 if m.inverted < inverted {
                     wrong.push(format!(
                         "{}: folds {} triangles, listed at {inverted}: shorten the list",
@@ -271,9 +269,9 @@ struct SkinMeasure {
 }
 
 impl SkinMeasure {
-    /// What is wrong with it, where up to `inverted` triangles may turn over (and then the
-    /// bone may leave the skin as far as the caller allows).
-    fn wrong(&self, inverted: usize) -> Option<String> {
+    /// What is wrong with it, where up to `inverted` triangles may turn over and at least
+    /// `inside` of the bone vertices must stay inside.
+    fn wrong(&self, inverted: usize, inside: f64) -> Option<String> {
         let name = &self.pose;
         if self.change.abs() >= VOLUME_CHANGE {
             return Some(format!(
@@ -284,10 +282,11 @@ impl SkinMeasure {
         if self.inverted > inverted {
             return Some(format!("{name}: {} triangles inverted", self.inverted));
         }
-        (inverted == 0 && self.inside < BONE_INSIDE).then(|| {
+        (self.inside < inside).then(|| {
             format!(
-                "{name}: {:.2} % of bone vertices inside",
-                100.0 * self.inside
+                "{name}: {:.2} % of bone vertices inside, at least {:.2} expected",
+                100.0 * self.inside,
+                100.0 * inside
             )
         })
     }
@@ -396,39 +395,15 @@ impl PosedBones {
 }
 
 /// Muscles whose centrelines leave the 25-degree hand's skin by more than 1 mm in some library
-/// pose, and why; each one's worst excursion (mm) is held so that it cannot grow unseen.
-const OUTSIDE_THE_SKIN: [(&str, f32, &str); 6] = [
-    (
-        "pt",
-        16.6,
-        "its origin is on the humerus's medial epicondyle, beyond the skin's end at the elbow",
-    ),
-    (
-        "bic",
-        8.2,
-        "its last point stands for the line of pull up the arm, beyond the skin's end",
-    ),
-    (
-        "adp",
-        12.7,
-        "its path crosses the thumb's web, which the thesis's skin leaves concave (10.3 until the sign-language poses opened the web)",
-    ),
-    (
-        "di3",
-        4.2,
-        "between the middle finger's skin and bone: moved under the skin, it went into the bone",
-    ),
-    (
-        "mla011c",
-        1.3,
-        "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
-    ),
-    (
-        "mla012l",
-        1.2,
-        "the thesis's path (the index finger's superficial flexor) in a fist",
-    ),
-];
+/// pose, and why; each one's worst excursion (mm) is held so that it cannot grow unseen. (Its
+/// own skin, grown round all 48 muscles, holds the new muscles that left the thesis's by up
+/// to 16.6 mm: pronator teres's origin beyond the skin's end at the elbow, the biceps's line
+/// of pull, adductor pollicis across the thumb's web, the third dorsal interosseous.)
+const OUTSIDE_THE_SKIN: [(&str, f32, &str); 1] = [(
+    "mla011c",
+    1.3,
+    "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
+)];
 
 /// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
 /// samples it) lies under the skin or within 1 mm outside it, but the listed ones, and no

@@ -45,13 +45,19 @@ const HEADER: &str =
 #   joint's turn (`share`, 0 at the sheath's proximal end to 1 at its distal end), so the
 #   tendon bends round the joint at its rest distance instead of cutting the chord; rest
 #   positions, and so rest lengths, are the thesis's (crates/tools/src/hand25/sheaths.rs has
-#   the lengths and their sources; each muscle's comment says how many points each holds).
+#   the lengths and their sources; each muscle's comment says how many points each holds);
+# - its own skin (`../skin/hand25.obj`), grown by `make-skin` around these bones and all 48
+#   muscles' tubes as the thesis's is around its 25, so the new muscles lie under it too.
 # New hinges' passive stiffness (N mm/rad) is the thesis value of the nearest kind of joint
 # (crates/tools/src/hand25/bodies.rs says which); their ranges are clinical norms from rest.
 # Those but the cupping ones are `held_in_activation_scenes`: a scene keyed by activations
 # holds them at rest with the muscles it does not key, unless its `hold:` lists others (the
 # thesis's muscles move them too, which its scenes never meant).
 ";
+
+/// The 25-degree hand's skin, relative to its model file: `make-skin` grows it around this
+/// model's bones and muscles (`make-skin assets/hand/hand25.yaml assets/skin/hand25.obj`).
+pub const HAND25_SKIN: &str = "../skin/hand25.obj";
 
 /// The model file text.
 pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> String {
@@ -60,8 +66,7 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
     let _ = writeln!(
         o,
         "\nname: left-hand-25dof\nbone_density: {:e}\nskin: {}\n\nbones:",
-        thesis.bone_density,
-        thesis.skin.as_deref().unwrap_or("../skin/skin.obj")
+        thesis.bone_density, HAND25_SKIN
     );
     for b in &thesis.bones {
         let body = body_of_bone(&thesis.bodies[b.body].name, &b.part);
@@ -131,6 +136,14 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
         }
         if let Some((area, source)) = &m.pcsa {
             let _ = writeln!(o, "    pcsa: {area:.3} # {source}");
+        }
+        if let Some(junction) = m.junction {
+            let why = if m.name.is_empty() {
+                "where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)"
+            } else {
+                "the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)"
+            };
+            let _ = writeln!(o, "    junction: {junction:.4} # {why}");
         }
         if let Some(k_c) = m.passive_k_c {
             let _ = writeln!(

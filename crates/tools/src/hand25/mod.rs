@@ -131,6 +131,7 @@ pub fn generate(sources: &Sources) -> Result<String> {
     let bodies = bodies::bodies(sources)?;
     let mut muscles = muscles::muscles(sources)?;
     under_skin::keep_under_skin(sources, &mut muscles);
+    muscles::end_bellies_at_the_mcp(sources, &mut muscles)?;
     let sheaths = sheaths::sheaths(sources, &bodies)?;
     sheaths::hold_tendons(sources, &bodies, &sheaths, &mut muscles)?;
     Ok(emit::model_yaml(sources, &bodies, &muscles))

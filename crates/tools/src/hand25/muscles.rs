@@ -58,6 +58,10 @@ pub struct NewMuscle {
     /// The passive curve's shape `k_c` where it is not the thesis's (see
     /// [`NEW_MUSCLE_PASSIVE_K_C`]).
     pub passive_k_c: Option<f32>,
+    /// Where the drawn belly ends (the fibres' share of the path) where it is set: a thesis
+    /// muscle keeps the thesis model's, which the renderer places by where the path leaves
+    /// the forearm, and the sheaths take points onto the carpus.
+    pub junction: Option<f32>,
     /// Where the path came from, and for a thesis muscle how its forearm points were split.
     pub note: String,
 }
@@ -476,6 +480,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
             peak_force: Some(peak_force(s, *strength)?),
             pcsa: Some(pcsa(s, *strength)?),
             passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),
+            junction: None,
             note: format!(
                 "path on landmarks of the registered bones ({ANATOMY_SOURCE}): {}",
                 names.join("; ")
@@ -556,10 +561,12 @@ fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
         .iter()
         .map(|v| v.dot(distal));
     let (head, end) = along.fold((f32::MAX, f32::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    let junctions = hand_draw::HandGeometry::new(&s.thesis, s.meshes.clone()).junctions();
     s.thesis
         .muscles
         .iter()
-        .map(|m| {
+        .enumerate()
+        .map(|(i, m)| {
             let (mut on_ulna, mut turning, mut on_radius) = (0, 0, 0);
             let (points, shares) = m
                 .points
@@ -590,12 +597,58 @@ fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
                 peak_force: None,
                 pcsa,
                 passive_k_c: None,
+                junction: Some(junctions[i]),
                 note: format!(
                     "the thesis's path; forearm points: {on_ulna} on the ulna (proximal of the radial head), {turning} turning with the radius by their share of the way to its distal end, {on_radius} on the radius"
                 ),
             })
         })
         .collect()
+}
+
+/// The interossei and the lumbricals (by their ids' prefixes), whose bellies end at their
+/// finger's MCP joint: their tendons pass it, the interossei's dorsal and the lumbricals'
+/// palmar of the deep transverse metacarpal ligament that joins the metacarpal heads
+/// (Gray's Anatomy, 41st ed., ch. 50). Drawn with the renderer's default junction (half the
+/// path), the third dorsal interosseous's 4.7 mm belly ran 16 mm along the middle finger's
+/// proximal phalanx, and the skin grown round it webbed the cleft to the ring finger, which
+/// folded (11 triangles) when one finger flexed and the other did not (`asl8`, `tripod`).
+const ENDS_AT_THE_MCP: [&str; 3] = ["di", "pi", "lu"];
+
+/// Sets the junction of each muscle of [`ENDS_AT_THE_MCP`] at its finger's MCP: the share of
+/// its control polygon, from the origin, to the polygon's point nearest that joint's pivot
+/// (the finger is the one its insertion's bone belongs to).
+pub fn end_bellies_at_the_mcp(s: &Sources, muscles: &mut [NewMuscle]) -> Result<()> {
+    for m in muscles
+        .iter_mut()
+        .filter(|m| ENDS_AT_THE_MCP.iter().any(|p| m.id.starts_with(p)))
+    {
+        let (insertion, _) = m.points[0];
+        let part = s.thesis.bones[insertion].part.to_lowercase();
+        let digit = ["index", "middle", "ring", "little"]
+            .into_iter()
+            .find(|d| part.starts_with(d))
+            .ok_or(anyhow!("{} inserts on no finger ({part})", m.id))?;
+        let (_, mcp) = s
+            .thesis
+            .joint(&format!("{digit}.mcp"))
+            .ok_or(anyhow!("the thesis model has no {digit}.mcp"))?;
+        // Walk the polygon from the origin (the last point), keeping the nearest approach.
+        let origin_first: Vec<Vec3> = m.points.iter().rev().map(|(_, p)| *p).collect();
+        let (mut along, mut best) = (0.0f32, (f32::MAX, 0.0f32));
+        for w in origin_first.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let length = a.distance(b);
+            let t = ((mcp.position - a).dot(b - a) / (length * length).max(1e-6)).clamp(0.0, 1.0);
+            let d = (a + (b - a) * t).distance(mcp.position);
+            if d < best.0 {
+                best = (d, along + t * length);
+            }
+            along += length;
+        }
+        m.junction = Some(best.1 / along);
+    }
+    Ok(())
 }
 
 /// The resolution of a forearm point's share of the radius's turn (it is written with three
@@ -631,6 +684,7 @@ fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<New
         pcsa: Some(myohand_pcsa(force.0)),
         peak_force: Some(force),
         passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),
+        junction: None,
         note: format!(
             "{MYOHAND_SOURCE} tendon {actuator}_tendon: {sites} sites carried by the per-bone registration{}",
             if sites < MIN_CONTROL_POINTS {

@@ -27,15 +27,21 @@ fn model_file_is_regenerated_identically() {
 }
 
 #[test]
-fn skin_is_regenerated_identically() {
-    let model = hand_model::Model::load(&root().join("assets/hand/model.yaml")).unwrap();
-    let meshes = hand_model::load_meshes(&model).unwrap();
-    let generated = hand_tools::skin::generate(&model, &meshes)
-        .unwrap()
-        .obj(&model);
-    let shipped = std::fs::read_to_string(root().join("assets/skin/skin.obj")).unwrap();
-    assert!(
-        generated == shipped,
-        "assets/skin/skin.obj is stale: run `cargo run --release -p hand-tools --bin make-skin`"
-    );
+fn skins_are_regenerated_identically() {
+    let thesis = hand_model::Model::load(&root().join("assets/hand/model.yaml")).unwrap();
+    let hand25 = hand_model::Model::load(&root().join("assets/hand/hand25.yaml")).unwrap();
+    for (model, base, shipped) in [
+        (&thesis, None, "assets/skin/skin.obj"),
+        (&hand25, Some(&thesis), "assets/skin/hand25.obj"),
+    ] {
+        let meshes = hand_model::load_meshes(model).unwrap();
+        let generated = hand_tools::skin::generate_over(model, &meshes, base)
+            .unwrap()
+            .obj(model);
+        let text = std::fs::read_to_string(root().join(shipped)).unwrap();
+        assert!(
+            generated == text,
+            "{shipped} is stale: run `cargo run --release -p hand-tools --bin make-skin`"
+        );
+    }
 }
