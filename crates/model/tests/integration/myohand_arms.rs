@@ -55,9 +55,23 @@ enum Cause {
     /// MyoHand has one long segment from the epicondyle to the distal radius: a few mm either
     /// side of MyoHand's small arm.
     ThesisForearmPath,
-    /// The thesis's palmar tendons cross the wrist 9-16 mm ulnar of MyoHand's, and FCU is a
-    /// weak flexor, with nothing holding them (no flexor retinaculum: issue 23).
-    NoCarpalTunnel,
+    /// The thesis's tendons cross the wrist where the thesis drew them: its palmar tendons
+    /// 9-16 mm ulnar of MyoHand's (moving them would change the thesis's rest lengths, which
+    /// its tables hold), and FCU inserts on the pisiform 5 mm palmar of the wrist's axis, a
+    /// weak flexor (7 mm against MyoHand's 18-20).
+    ThesisWristCrossing,
+    /// The retinacula and extensor hoods hold a tendon at its rest distance from the joint
+    /// through the joint's range, so our arm stays near its rest value and keeps its sign
+    /// (flexors flex, extensors extend, as anatomy has them), where MyoHand's wraps let its
+    /// arm double at full flexion or change sign (its FDS extends the wrist past -63 degrees,
+    /// its EDC and FCR turn over at 72).
+    SheathArc,
+    /// The palmar tendons at the finger and thumb joints keep the thesis's chords, with no
+    /// digital pulleys: an arm that grows as the chord bowstrings, then shrinks or changes
+    /// sign near full flexion where the chord cuts behind the joint, where MyoHand's pulleys
+    /// hold its arm (held to an arc in make-hand, the arm stayed at its rest value and the
+    /// fist went 10 degrees out of reach).
+    NoDigitalPulley,
     /// Thesis tendons cross the MCP off the finger's midline, with no sagittal bands or flexor
     /// sheath to centre them (issue 23).
     NoTendonSheath,
@@ -129,18 +143,18 @@ const OUTSIDE_AT_REST: [(&str, &str, Cause); 57] = {
         ("mla013", "thumb.cmc_flexion", ThumbCmc),
         ("mla008_thumb", "thumb.cmc_abduction", ThumbCmc),
         ("op", "thumb.cmc_flexion", ThumbCmc),
-        ("mla008_wrist", "wrist.abduction", NoCarpalTunnel),
-        ("mla010", "wrist.abduction", NoCarpalTunnel),
-        ("mla011a", "wrist.abduction", NoCarpalTunnel),
-        ("mla011b", "wrist.abduction", NoCarpalTunnel),
-        ("mla011c", "wrist.abduction", NoCarpalTunnel),
-        ("mla011d", "wrist.abduction", NoCarpalTunnel),
-        ("mla012a", "wrist.abduction", NoCarpalTunnel),
-        ("mla012k", "wrist.abduction", NoCarpalTunnel),
-        ("mla012l", "wrist.abduction", NoCarpalTunnel),
-        ("mla012u", "wrist.abduction", NoCarpalTunnel),
-        ("mla013", "wrist.abduction", NoCarpalTunnel),
-        ("mla010", "wrist.flexion", NoCarpalTunnel),
+        ("mla008_wrist", "wrist.abduction", ThesisWristCrossing),
+        ("mla010", "wrist.abduction", ThesisWristCrossing),
+        ("mla011a", "wrist.abduction", ThesisWristCrossing),
+        ("mla011b", "wrist.abduction", ThesisWristCrossing),
+        ("mla011c", "wrist.abduction", ThesisWristCrossing),
+        ("mla011d", "wrist.abduction", ThesisWristCrossing),
+        ("mla012a", "wrist.abduction", ThesisWristCrossing),
+        ("mla012k", "wrist.abduction", ThesisWristCrossing),
+        ("mla012l", "wrist.abduction", ThesisWristCrossing),
+        ("mla012u", "wrist.abduction", ThesisWristCrossing),
+        ("mla013", "wrist.abduction", ThesisWristCrossing),
+        ("mla010", "wrist.flexion", ThesisWristCrossing),
     ]
 };
 
@@ -189,4 +203,177 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         rows.len(),
         100.0 * share
     );
+}
+
+/// Every pair outside a factor of 2 (or 2 mm) of MyoHand's somewhere in the sweeps (rest, the
+/// middle and 90 % of each side of each joint's range), a sign change among them, and why.
+const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 131] = {
+    use Cause::*;
+    [
+        ("mha007a", "forearm.pronation", ThesisForearmPath),
+        ("mha007c", "forearm.pronation", ThesisForearmPath),
+        ("mla002", "forearm.pronation", ThesisForearmPath),
+        ("mla003", "forearm.pronation", ThesisForearmPath),
+        ("mla004", "forearm.pronation", ThesisForearmPath),
+        ("mla005c", "forearm.pronation", ThesisForearmPath),
+        ("mla005g", "forearm.pronation", ThesisForearmPath),
+        ("mla005k", "forearm.pronation", ThesisForearmPath),
+        ("mla005n", "forearm.pronation", ThesisForearmPath),
+        ("mla005p", "forearm.pronation", ThesisForearmPath),
+        ("mla005r", "forearm.pronation", ThesisForearmPath),
+        ("mla008_wrist", "forearm.pronation", ThesisForearmPath),
+        ("mla011b", "forearm.pronation", ThesisForearmPath),
+        ("mla011d", "forearm.pronation", ThesisForearmPath),
+        ("mla012a", "forearm.pronation", ThesisForearmPath),
+        ("mla012k", "forearm.pronation", ThesisForearmPath),
+        ("mla012l", "forearm.pronation", ThesisForearmPath),
+        ("mla012u", "forearm.pronation", ThesisForearmPath),
+        ("pq", "forearm.pronation", NoWrap),
+        ("pt", "forearm.pronation", NoWrap),
+        ("mla005r", "index.dip", ExtensorSlip),
+        ("mla011d", "index.dip", NoDigitalPulley),
+        ("di1", "index.mcp", NoWrap),
+        ("lu1", "index.mcp", NoWrap),
+        ("mla005k", "index.mcp", SheathArc),
+        ("mla005r", "index.mcp", SheathArc),
+        ("mla011d", "index.mcp", NoDigitalPulley),
+        ("pi1", "index.mcp", NoWrap),
+        ("di1", "index.mcp_abduction", NoWrap),
+        ("lu1", "index.mcp_abduction", NoWrap),
+        ("mla005k", "index.mcp_abduction", NoTendonSheath),
+        ("mla005r", "index.mcp_abduction", NoTendonSheath),
+        ("mla011d", "index.mcp_abduction", NoTendonSheath),
+        ("mla012l", "index.mcp_abduction", NoTendonSheath),
+        ("lu1", "index.pip", NoWrap),
+        ("pi1", "index.pip", NoWrap),
+        ("mha007a", "little.dip", ExtensorSlip),
+        ("lu4", "little.mcp", NoWrap),
+        ("mha007a", "little.mcp", SheathArc),
+        ("mha007c", "little.mcp", SheathArc),
+        ("mha007a", "little.mcp_abduction", NoTendonSheath),
+        ("mha007c", "little.mcp_abduction", NoTendonSheath),
+        ("mla011b", "little.mcp_abduction", NoTendonSheath),
+        ("mla012u", "little.mcp_abduction", NoTendonSheath),
+        ("pi3", "little.mcp_abduction", NoWrap),
+        ("lu4", "little.pip", NoWrap),
+        ("mha007c", "little.pip", ExtensorSlip),
+        ("mla012u", "little.pip", NoDigitalPulley),
+        ("mla005c", "middle.dip", ExtensorSlip),
+        ("mla005g", "middle.dip", ExtensorSlip),
+        ("mla011a", "middle.dip", NoDigitalPulley),
+        ("di2", "middle.mcp", NoWrap),
+        ("di3", "middle.mcp", NoWrap),
+        ("lu2", "middle.mcp", NoWrap),
+        ("mla005c", "middle.mcp", SheathArc),
+        ("mla005g", "middle.mcp", SheathArc),
+        ("mla011a", "middle.mcp", NoDigitalPulley),
+        ("mla012a", "middle.mcp", NoDigitalPulley),
+        ("mla012a", "middle.mcp_abduction", NoTendonSheath),
+        ("di3", "middle.pip", NoWrap),
+        ("lu2", "middle.pip", NoWrap),
+        ("mla011a", "middle.pip", NoDigitalPulley),
+        ("mla012a", "middle.pip", NoDigitalPulley),
+        ("mla005p", "ring.dip", ExtensorSlip),
+        ("mla011c", "ring.dip", NoDigitalPulley),
+        ("di4", "ring.mcp", NoExtensorHood),
+        ("lu3", "ring.mcp", NoWrap),
+        ("mla005n", "ring.mcp", SheathArc),
+        ("mla005p", "ring.mcp", SheathArc),
+        ("mla012k", "ring.mcp", NoDigitalPulley),
+        ("di4", "ring.mcp_abduction", NoExtensorHood),
+        ("mla005n", "ring.mcp_abduction", NoTendonSheath),
+        ("mla005p", "ring.mcp_abduction", NoTendonSheath),
+        ("mla011c", "ring.mcp_abduction", NoTendonSheath),
+        ("mla012k", "ring.mcp_abduction", NoTendonSheath),
+        ("di4", "ring.pip", NoExtensorHood),
+        ("lu3", "ring.pip", NoWrap),
+        ("mla011c", "ring.pip", NoDigitalPulley),
+        ("mla012k", "ring.pip", NoDigitalPulley),
+        ("mha003", "thumb.cmc_abduction", ThumbCmc),
+        ("mla008_thumb", "thumb.cmc_abduction", ThumbCmc),
+        ("mla013", "thumb.cmc_abduction", ThumbCmc),
+        ("op", "thumb.cmc_abduction", AnatomySaysOtherwise),
+        ("apl", "thumb.cmc_flexion", ThumbCmc),
+        ("mla007", "thumb.cmc_flexion", ThumbCmc),
+        ("mla008_thumb", "thumb.cmc_flexion", ThumbCmc),
+        ("mla013", "thumb.cmc_flexion", ThumbCmc),
+        ("op", "thumb.cmc_flexion", ThumbCmc),
+        ("mla007", "thumb.ip", SheathArc),
+        ("mla013", "thumb.ip", NoDigitalPulley),
+        ("mla007", "thumb.mcp", SheathArc),
+        ("mla013", "thumb.mcp", NoDigitalPulley),
+        ("mla005c", "wrist.abduction", ThesisWristCrossing),
+        ("mla005g", "wrist.abduction", ThesisWristCrossing),
+        ("mla005k", "wrist.abduction", ThesisWristCrossing),
+        ("mla005r", "wrist.abduction", ThesisWristCrossing),
+        ("mla008_wrist", "wrist.abduction", ThesisWristCrossing),
+        ("mla010", "wrist.abduction", ThesisWristCrossing),
+        ("mla011a", "wrist.abduction", ThesisWristCrossing),
+        ("mla011b", "wrist.abduction", ThesisWristCrossing),
+        ("mla011c", "wrist.abduction", ThesisWristCrossing),
+        ("mla011d", "wrist.abduction", ThesisWristCrossing),
+        ("mla012a", "wrist.abduction", ThesisWristCrossing),
+        ("mla012k", "wrist.abduction", ThesisWristCrossing),
+        ("mla012l", "wrist.abduction", ThesisWristCrossing),
+        ("mla012u", "wrist.abduction", ThesisWristCrossing),
+        ("mla013", "wrist.abduction", ThesisWristCrossing),
+        ("apl", "wrist.flexion", NoWrap),
+        ("mha003", "wrist.flexion", SheathArc),
+        ("mha007a", "wrist.flexion", SheathArc),
+        ("mha007c", "wrist.flexion", SheathArc),
+        ("mla002", "wrist.flexion", SheathArc),
+        ("mla004", "wrist.flexion", SheathArc),
+        ("mla005c", "wrist.flexion", SheathArc),
+        ("mla005g", "wrist.flexion", SheathArc),
+        ("mla005k", "wrist.flexion", SheathArc),
+        ("mla005n", "wrist.flexion", SheathArc),
+        ("mla005p", "wrist.flexion", SheathArc),
+        ("mla005r", "wrist.flexion", SheathArc),
+        ("mla008_thumb", "wrist.flexion", SheathArc),
+        ("mla008_wrist", "wrist.flexion", SheathArc),
+        ("mla010", "wrist.flexion", ThesisWristCrossing),
+        ("mla011a", "wrist.flexion", SheathArc),
+        ("mla011b", "wrist.flexion", SheathArc),
+        ("mla011c", "wrist.flexion", SheathArc),
+        ("mla011d", "wrist.flexion", SheathArc),
+        ("mla012a", "wrist.flexion", SheathArc),
+        ("mla012k", "wrist.flexion", SheathArc),
+        ("mla012l", "wrist.flexion", SheathArc),
+        ("mla012u", "wrist.flexion", SheathArc),
+        ("mla013", "wrist.flexion", SheathArc),
+    ]
+};
+
+/// Of the 182 muscle-joint pairs both models have, every one that leaves a factor of 2 of
+/// MyoHand's (or 2 mm) at any sampled angle is listed with its cause, and every listed one
+/// still does, so that the list stays the measured truth.
+#[test]
+fn hand25_moment_arms_through_the_range_are_within_a_factor_of_2_of_myohands_but_the_listed_pairs()
+{
+    let model = hand25_model().unwrap();
+    let mut outside: Vec<(String, String)> = myohand_rows()
+        .iter()
+        .filter(|r| !agree(ours(&model, r), r.theirs))
+        .map(|r| (r.muscle.clone(), r.joint.clone()))
+        .collect();
+    outside.sort();
+    outside.dedup();
+    let listed = |m: &str, j: &str| OUTSIDE_IN_THE_RANGE.iter().any(|e| e.0 == m && e.1 == j);
+    let mut wrong: Vec<String> = outside
+        .iter()
+        .filter(|(m, j)| !listed(m, j))
+        .map(|(m, j)| format!("{m} {j}: outside a factor of 2 of MyoHand's, not listed"))
+        .collect();
+    wrong.extend(
+        OUTSIDE_IN_THE_RANGE
+            .iter()
+            .filter(|e| !outside.iter().any(|(m, j)| m == e.0 && j == e.1))
+            .map(|e| {
+                format!(
+                    "{} {}: agrees everywhere now; take it off the list ({:?})",
+                    e.0, e.1, e.2
+                )
+            }),
+    );
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
