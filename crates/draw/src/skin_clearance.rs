@@ -47,12 +47,27 @@ impl SkinClearance {
     pub fn pose(&mut self, bodies: &[RigidTransform]) {
         self.motions.clear();
         self.motions.extend(bodies.iter().map(DualQuat::from_rigid));
-        let rest = &self.skin.mesh;
-        for (v, influence) in self.skin.influences.iter().enumerate() {
-            let t = self.skin.blended(&self.motions, influence);
-            self.positions[v] = t.apply(rest.positions[v]);
-            self.normals[v] = t.rotation * rest.normals[v];
-        }
+        // The vertices split between the cores, as the bones' tube shading is.
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
+        let chunk = self.positions.len().div_ceil(threads).max(1);
+        let (skin, motions) = (&self.skin, &self.motions);
+        std::thread::scope(|scope| {
+            for (k, (positions, normals)) in self
+                .positions
+                .chunks_mut(chunk)
+                .zip(self.normals.chunks_mut(chunk))
+                .enumerate()
+            {
+                scope.spawn(move || {
+                    let first = k * chunk;
+                    for (v, (p, n)) in positions.iter_mut().zip(normals).enumerate() {
+                        let t = skin.blended(motions, &skin.influences[first + v]);
+                        *p = t.apply(skin.mesh.positions[first + v]);
+                        *n = t.rotation * skin.mesh.normals[first + v];
+                    }
+                });
+            }
+        });
         self.grid.rebuild(&self.positions, &self.skin.mesh.indices);
     }
 
@@ -81,19 +96,10 @@ impl SkinClearance {
     /// surface lies within `reach` of it.
     fn depth_within(&self, p: Vec3, reach: f32) -> Option<f32> {
         let indices = &self.skin.mesh.indices;
-        let mut best: Option<(f32, usize, Vec3)> = None;
-        let mut nearest = reach * reach;
-        self.grid
-            .visit(p - Vec3::splat(reach), p + Vec3::splat(reach), |t| {
-                let [a, b, c] = triangle(indices, t).map(|i| self.positions[i]);
-                let q = closest_on_triangle(p, a, b, c);
-                let d = q.distance_squared(p);
-                if d < nearest {
-                    nearest = d;
-                    best = Some((d, t, q));
-                }
-            });
-        let (d, t, q) = best?;
+        let (d, t, q) = self.grid.nearest(p, reach, |t| {
+            let [a, b, c] = triangle(indices, t).map(|i| self.positions[i]);
+            closest_on_triangle(p, a, b, c)
+        })?;
         let corners = triangle(indices, t);
         let [a, b, c] = corners.map(|i| self.positions[i]);
         let normal = barycentric(q, a, b, c)
@@ -142,6 +148,8 @@ struct TriangleGrid {
     /// Per cell, where its triangles start in `items` (one more entry than cells).
     starts: Vec<u32>,
     items: Vec<u32>,
+    /// Per triangle, a sphere round it (centroid, radius), to pass over far ones cheaply.
+    spheres: Vec<(Vec3, f32)>,
 }
 
 impl TriangleGrid {
@@ -151,62 +159,66 @@ impl TriangleGrid {
             dims: [0; 3],
             starts: Vec::new(),
             items: Vec::new(),
+            spheres: Vec::new(),
         };
         grid.rebuild(positions, indices);
         grid
     }
 
-    /// Files every triangle of the mesh (`positions` as posed) by a counting sort.
+    /// Files every triangle of the mesh (`positions` as posed), in a counting sort.
     fn rebuild(&mut self, positions: &[Vec3], indices: &[u32]) {
         let (lo, hi) = hand_model::mesh::bounds(positions.iter().copied());
         self.origin = lo;
         let size = ((hi - lo) / CELL_MM).floor();
         self.dims = [size.x, size.y, size.z].map(|s| s as usize + 1);
         let cells = self.dims.iter().product::<usize>();
+        let triangles = indices.len() / 3;
+        self.spheres.clear();
+        self.spheres.extend((0..triangles).map(|t| {
+            let corners = triangle(indices, t).map(|i| positions[i]);
+            let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+            let radius = corners
+                .iter()
+                .map(|c| c.distance(centre))
+                .fold(0.0, f32::max);
+            (centre, radius)
+        }));
+        // Each triangle in every cell its bounding box overlaps.
+        let mut filed: Vec<(u32, u32)> = Vec::with_capacity(6 * triangles);
+        for t in 0..triangles {
+            let corners = triangle(indices, t).map(|i| positions[i]);
+            let (a, b) = (
+                self.cell_of(corners[0].min(corners[1]).min(corners[2])),
+                self.cell_of(corners[0].max(corners[1]).max(corners[2])),
+            );
+            for z in a[2]..=b[2] {
+                for y in a[1]..=b[1] {
+                    for x in a[0]..=b[0] {
+                        filed.push((self.index([x, y, z]) as u32, t as u32));
+                    }
+                }
+            }
+        }
         self.starts.clear();
         self.starts.resize(cells + 1, 0);
-        let triangles = indices.len() / 3;
-        for t in 0..triangles {
-            self.for_cells_of(positions, indices, t, |cell, starts| starts[cell + 1] += 1);
+        for &(cell, _) in &filed {
+            self.starts[cell as usize + 1] += 1;
         }
         for cell in 0..cells {
             self.starts[cell + 1] += self.starts[cell];
         }
         self.items.clear();
-        self.items.resize(self.starts[cells] as usize, 0);
-        // Fill each cell from its start, then shift the starts back.
+        self.items.resize(filed.len(), 0);
         let mut next = self.starts.clone();
-        let mut items = std::mem::take(&mut self.items);
-        for t in 0..triangles {
-            self.for_cells_of(positions, indices, t, |cell, _| {
-                items[next[cell] as usize] = t as u32;
-                next[cell] += 1;
-            });
+        for &(cell, t) in &filed {
+            self.items[next[cell as usize] as usize] = t;
+            next[cell as usize] += 1;
         }
-        self.items = items;
     }
 
-    /// Calls `f` with every cell index that triangle `t`'s bounding box overlaps (and the cell
-    /// starts, for counting).
-    fn for_cells_of(
-        &mut self,
-        positions: &[Vec3],
-        indices: &[u32],
-        t: usize,
-        mut f: impl FnMut(usize, &mut [u32]),
-    ) {
-        let corners = triangle(indices, t).map(|i| positions[i]);
-        let lo = corners[0].min(corners[1]).min(corners[2]);
-        let hi = corners[0].max(corners[1]).max(corners[2]);
-        let (a, b) = (self.cell_of(lo), self.cell_of(hi));
-        for z in a[2]..=b[2] {
-            for y in a[1]..=b[1] {
-                for x in a[0]..=b[0] {
-                    let cell = x + self.dims[0] * (y + self.dims[1] * z);
-                    f(cell, &mut self.starts);
-                }
-            }
-        }
+    /// The index of cell `c`.
+    fn index(&self, c: [usize; 3]) -> usize {
+        c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
     }
 
     /// The cell holding `p`, clamped into the grid.
@@ -219,21 +231,57 @@ impl TriangleGrid {
         cell
     }
 
-    /// Calls `f` with every triangle filed in a cell that the box `lo`-`hi` overlaps (a
-    /// triangle in several such cells more than once).
-    fn visit(&self, lo: Vec3, hi: Vec3, mut f: impl FnMut(usize)) {
-        let (a, b) = (self.cell_of(lo), self.cell_of(hi));
+    /// The triangle nearest `p` within `reach` of it: its squared distance, index and
+    /// nearest point, where `closest` gives a triangle's point nearest `p`. Cells farther than
+    /// the best so far are passed over, the cell holding `p` read first, and a triangle whose
+    /// bounding sphere lies farther is not measured.
+    fn nearest(
+        &self,
+        p: Vec3,
+        reach: f32,
+        closest: impl Fn(usize) -> Vec3,
+    ) -> Option<(f32, usize, Vec3)> {
+        let mut best: Option<(f32, usize, Vec3)> = None;
+        let mut nearest = reach * reach;
+        let mut read_cell = |cell: usize, nearest: &mut f32| {
+            let (s, e) = (self.starts[cell] as usize, self.starts[cell + 1] as usize);
+            for &t in &self.items[s..e] {
+                let t = t as usize;
+                let (centre, radius) = self.spheres[t];
+                let gap = p.distance(centre) - radius;
+                if gap > 0.0 && gap * gap >= *nearest {
+                    continue;
+                }
+                let q = closest(t);
+                let d = q.distance_squared(p);
+                if d < *nearest {
+                    *nearest = d;
+                    best = Some((d, t, q));
+                }
+            }
+        };
+        let home = self.cell_of(p);
+        read_cell(self.index(home), &mut nearest);
+        let (a, b) = (
+            self.cell_of(p - Vec3::splat(reach)),
+            self.cell_of(p + Vec3::splat(reach)),
+        );
         for z in a[2]..=b[2] {
             for y in a[1]..=b[1] {
                 for x in a[0]..=b[0] {
-                    let cell = x + self.dims[0] * (y + self.dims[1] * z);
-                    let (s, e) = (self.starts[cell] as usize, self.starts[cell + 1] as usize);
-                    for &t in &self.items[s..e] {
-                        f(t as usize);
+                    let cell = [x, y, z];
+                    if cell == home {
+                        continue;
+                    }
+                    let lo = self.origin + Vec3::new(x as f32, y as f32, z as f32) * CELL_MM;
+                    let gap = (lo - p).max(p - lo - Vec3::splat(CELL_MM)).max(Vec3::ZERO);
+                    if gap.length_squared() < nearest {
+                        read_cell(self.index(cell), &mut nearest);
                     }
                 }
             }
         }
+        best
     }
 }
 
