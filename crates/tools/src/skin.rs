@@ -172,8 +172,14 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
         let part = part_of_body[bone.body.index()];
         let tissue = tissue(target.role);
         let body = &model.bodies[bone.body];
-        // Dorsal is long x hinge axis for a phalanx (its axis is dorsal x long).
-        let dorsal = match (target.role, body.joints.first()) {
+        // Dorsal is long x flexion axis for a phalanx (its axis is dorsal x long); an MCP's
+        // other hinge spreads the finger.
+        let flexion = body
+            .joints
+            .iter()
+            .find(|j| !j.name.ends_with("_abduction"))
+            .or(body.joints.first());
+        let dorsal = match (target.role, flexion) {
             (BoneRole::Phalanx { .. }, Some(j)) => target.axis().cross(j.axis).normalize(),
             _ => frame.dorsal,
         };
@@ -187,8 +193,79 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
         let (region, field) = bone_field(&grid, mesh, band, thickness);
         blend_into(&grid, &mut parts, part, &region, &field);
     }
+    add_finger_fill(&grid, &mut parts, model, meshes, &targets, &part_of_body);
     add_muscle_fields(&grid, &mut parts, &sources);
     skin_surface(&grid, parts, reach)
+}
+
+/// The share of a phalanx's vertices near each end whose distance from its axis sets the round
+/// of soft tissue there ([`add_finger_fill`]).
+const FINGER_FILL_PERCENTILE: f32 = 0.85;
+
+/// How much of a distal phalanx, from its base, the finger's round fill covers.
+const DISTAL_FILL_SHARE: f32 = 0.5;
+
+/// Rounds each finger's phalanges out to a tapered cylinder about its
+/// axis, as wide at each end as the bone's head or base (the [`FINGER_FILL_PERCENTILE`] of its
+/// vertices' distances from the axis in that end's third) plus the dorsal tissue: the soft
+/// tissue round a phalanx's shaft (the flexor sheath, the extensor apparatus, the neurovascular
+/// bundles and fat) fills it out to a round finger, where an offset of the bone alone left the
+/// fingers knobby at the joints (the heads and bases are wider than the shafts) and ridged over
+/// each tendon.
+fn add_finger_fill(
+    grid: &Grid,
+    parts: &mut [Vec<f32>],
+    model: &Model,
+    meshes: &[Mesh],
+    targets: &[crate::skeleton::BoneTarget],
+    part_of_body: &[Part],
+) {
+    for ((bone, mesh), target) in model.bones.iter().zip(meshes).zip(targets) {
+        let BoneRole::Phalanx { segment, .. } = target.role else {
+            continue;
+        };
+        // A distal phalanx is filled over its base's part, short of the pulp and the nail.
+        let reach = if segment == Segment::Distal {
+            DISTAL_FILL_SHARE
+        } else {
+            1.0
+        };
+        let axis = target.axis();
+        let length = target.length() * reach;
+        let mut thirds: [Vec<f32>; 2] = [Vec::new(), Vec::new()];
+        for p in &mesh.positions {
+            let along = (*p - target.start).dot(axis) / length;
+            let radial = (*p - target.start - axis * (along * length)).length();
+            if (0.0..1.0 / 3.0).contains(&along) {
+                thirds[0].push(radial);
+            } else if (2.0 / 3.0..=1.0).contains(&along) {
+                thirds[1].push(radial);
+            }
+        }
+        let radii: Vec<f32> = thirds
+            .iter_mut()
+            .map(|d| {
+                d.sort_by(f32::total_cmp);
+                d.get(
+                    ((d.len() as f32 * FINGER_FILL_PERCENTILE) as usize)
+                        .min(d.len().saturating_sub(1)),
+                )
+                .copied()
+                .unwrap_or(0.0)
+            })
+            .collect();
+        let part = part_of_body[bone.body.index()];
+        let cover = tissue(target.role).dorsal;
+        let (region, field) = tube_field(
+            grid,
+            &[target.start, target.start + axis * length],
+            &radii,
+            &[0],
+            cover,
+            part.blend(),
+        );
+        blend_into(grid, parts, part, &region, &field);
+    }
 }
 
 /// A muscle the skin grows around: its tube at rest and the part of the hand each of its

@@ -199,20 +199,16 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 /// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
 /// allows, as measured (pose, triangles turned over, share of bone vertices inside): at the
 /// ends of the wrist's and the forearm's ranges and of the palm's cupping, where the thesis
-/// hand folds none in its poses; and in the cleft between the middle and ring fingers where
-/// one flexes and the other does not (`asl6`, `asl8`, `tripod`), where the skin is grown round
-/// the third dorsal interosseous, whose MyoHand site on the proximal phalanx lies 14.5 mm
-/// palmar of the bone's axis. Each is held at its measured worst so that it cannot grow
-/// unseen.
-const FOLDS: [(&str, usize, f64); 8] = [
+/// hand folds none in its poses; and in `asl6`, in the cleft between the ring and little
+/// fingers (one flexed, the other not). Each is held at its measured worst so that it cannot
+/// grow unseen.
+const FOLDS: [(&str, usize, f64); 6] = [
     ("asl6", 1, 1.0),
-    ("asl8", 7, 1.0),
-    ("tripod", 6, 1.0),
-    ("wrist flexed 80 deg", 15, 0.9995),
-    ("forearm.pronation at -69.9 deg", 0, 0.9847),
-    ("forearm.pronation at 90.1 deg", 21, 0.9983),
-    ("ring.cmc at 10 deg", 12, 1.0),
-    ("little.cmc at 25 deg", 1, 1.0),
+    ("wrist flexed 80 deg", 19, 0.9995),
+    ("forearm.pronation at -69.9 deg", 0, 0.9845),
+    ("forearm.pronation at 90.1 deg", 30, 0.9985),
+    ("ring.cmc at 10 deg", 2, 1.0),
+    ("little.cmc at 25 deg", 4, 1.0),
 ];
 
 /// On the 25-degree hand, in every library pose and with each of its new joints at both
@@ -400,9 +396,9 @@ impl PosedBones {
 /// to 16.6 mm: pronator teres's origin beyond the skin's end at the elbow, the biceps's line
 /// of pull, adductor pollicis across the thumb's web, the third dorsal interosseous.)
 const OUTSIDE_THE_SKIN: [(&str, f32, &str); 1] = [(
-    "mla011c",
-    1.3,
-    "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
+    "mla012l",
+    1.05,
+    "the thesis's path (the index finger's superficial flexor) in the fist-like poses, which the thesis model keeps",
 )];
 
 /// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
