@@ -94,96 +94,6 @@ enum Cause {
     NoWrap,
 }
 
-/// Every pair outside a factor of 2 (or 2 mm) of MyoHand's at rest, and why.
-const OUTSIDE_AT_REST: [(&str, &str, Cause); 57] = {
-    use Cause::*;
-    [
-        ("mha007a", "forearm.pronation", ThesisForearmPath),
-        ("mha007c", "forearm.pronation", ThesisForearmPath),
-        ("mla002", "forearm.pronation", ThesisForearmPath),
-        ("mla003", "forearm.pronation", ThesisForearmPath),
-        ("mla004", "forearm.pronation", ThesisForearmPath),
-        ("mla005c", "forearm.pronation", ThesisForearmPath),
-        ("mla005g", "forearm.pronation", ThesisForearmPath),
-        ("mla005k", "forearm.pronation", ThesisForearmPath),
-        ("mla005n", "forearm.pronation", ThesisForearmPath),
-        ("mla005p", "forearm.pronation", ThesisForearmPath),
-        ("mla005r", "forearm.pronation", ThesisForearmPath),
-        ("mla008_wrist", "forearm.pronation", ThesisForearmPath),
-        ("mla012a", "forearm.pronation", ThesisForearmPath),
-        ("mla012l", "forearm.pronation", ThesisForearmPath),
-        ("mla012u", "forearm.pronation", ThesisForearmPath),
-        ("mla011d", "forearm.pronation", ThesisForearmPath),
-        ("mla005r", "index.dip", ExtensorSlip),
-        ("mla005g", "middle.dip", ExtensorSlip),
-        ("mla005p", "ring.dip", ExtensorSlip),
-        ("mha007a", "little.dip", ExtensorSlip),
-        ("mha007c", "little.pip", ExtensorSlip),
-        ("mla011a", "middle.dip", NoTendonSheath),
-        ("mla011d", "index.mcp_abduction", NoTendonSheath),
-        ("mla012l", "index.mcp_abduction", NoTendonSheath),
-        ("mha007a", "little.mcp_abduction", NoTendonSheath),
-        ("mha007c", "little.mcp_abduction", NoTendonSheath),
-        ("mla011b", "little.mcp_abduction", NoTendonSheath),
-        ("mla012u", "little.mcp_abduction", NoTendonSheath),
-        ("mla011c", "ring.mcp_abduction", NoTendonSheath),
-        ("mla012k", "ring.mcp_abduction", NoTendonSheath),
-        ("di1", "index.mcp", NoWrap),
-        ("lu1", "index.pip", NoWrap),
-        ("pi3", "little.mcp_abduction", NoWrap),
-        ("di2", "middle.mcp", NoWrap),
-        ("di3", "middle.mcp", NoWrap),
-        ("lu2", "middle.mcp", NoWrap),
-        ("di4", "ring.pip", NoExtensorHood),
-        ("op", "thumb.cmc_abduction", AnatomySaysOtherwise),
-        ("mha003", "thumb.cmc_abduction", ThumbCmc),
-        ("mla013", "thumb.cmc_abduction", ThumbCmc),
-        ("apl", "thumb.cmc_flexion", ThumbCmc),
-        ("mla007", "thumb.cmc_flexion", ThumbCmc),
-        ("mla013", "thumb.cmc_flexion", ThumbCmc),
-        ("mla008_thumb", "thumb.cmc_abduction", ThumbCmc),
-        ("op", "thumb.cmc_flexion", ThumbCmc),
-        ("mla008_wrist", "wrist.abduction", ThesisWristCrossing),
-        ("mla010", "wrist.abduction", ThesisWristCrossing),
-        ("mla011a", "wrist.abduction", ThesisWristCrossing),
-        ("mla011b", "wrist.abduction", ThesisWristCrossing),
-        ("mla011c", "wrist.abduction", ThesisWristCrossing),
-        ("mla011d", "wrist.abduction", ThesisWristCrossing),
-        ("mla012a", "wrist.abduction", ThesisWristCrossing),
-        ("mla012k", "wrist.abduction", ThesisWristCrossing),
-        ("mla012l", "wrist.abduction", ThesisWristCrossing),
-        ("mla012u", "wrist.abduction", ThesisWristCrossing),
-        ("mla013", "wrist.abduction", ThesisWristCrossing),
-        ("mla010", "wrist.flexion", ThesisWristCrossing),
-    ]
-};
-
-#[test]
-fn hand25_moment_arms_at_rest_are_within_a_factor_of_2_of_myohands_but_the_listed_pairs() {
-    let model = hand25_model().unwrap();
-    let rows = myohand_rows();
-    let listed = |m: &str, j: &str| OUTSIDE_AT_REST.iter().find(|e| e.0 == m && e.1 == j);
-    let mut wrong = Vec::new();
-    let mut pairs = 0;
-    for row in rows.iter().filter(|r| r.angle_deg == 0.0) {
-        pairs += 1;
-        let o = ours(&model, row);
-        match (agree(o, row.theirs), listed(&row.muscle, &row.joint)) {
-            (false, None) => wrong.push(format!(
-                "{} {}: {o:.1} vs MyoHand's {:.1}, not listed",
-                row.muscle, row.joint, row.theirs
-            )),
-            (true, Some(e)) => wrong.push(format!(
-                "{} {}: {o:.1} vs {:.1} agrees now; take it off the list ({:?})",
-                row.muscle, row.joint, row.theirs, e.2
-            )),
-            _ => {}
-        }
-    }
-    assert_eq!(pairs, 182, "MyoHand's data has {pairs} pairs at rest");
-    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
-}
-
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
 /// share of samples within a factor of 2 of MyoHand's: a floor under today's 60.2 % (55.4 %
 /// before the sheaths held the tendons), so that a change that loses agreement shows.
@@ -351,7 +261,10 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 131] = {
 fn hand25_moment_arms_through_the_range_are_within_a_factor_of_2_of_myohands_but_the_listed_pairs()
 {
     let model = hand25_model().unwrap();
-    let mut outside: Vec<(String, String)> = myohand_rows()
+    let rows = myohand_rows();
+    let pairs = rows.iter().filter(|r| r.angle_deg == 0.0).count();
+    assert_eq!(pairs, 182, "MyoHand's data has {pairs} pairs at rest");
+    let mut outside: Vec<(String, String)> = rows
         .iter()
         .filter(|r| !agree(ours(&model, r), r.theirs))
         .map(|r| (r.muscle.clone(), r.joint.clone()))
