@@ -202,10 +202,7 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
 /// of soft tissue there ([`add_finger_fill`]).
 const FINGER_FILL_PERCENTILE: f32 = 0.85;
 
-/// How much of a distal phalanx, from its base, the finger's round fill covers.
-const DISTAL_FILL_SHARE: f32 = 0.5;
-
-/// Rounds each finger's phalanges out to a tapered cylinder about its
+/// Rounds each finger's proximal and intermediate phalanges out to a tapered cylinder about its
 /// axis, as wide at each end as the bone's head or base (the [`FINGER_FILL_PERCENTILE`] of its
 /// vertices' distances from the axis in that end's third) plus the dorsal tissue: the soft
 /// tissue round a phalanx's shaft (the flexor sheath, the extensor apparatus, the neurovascular
@@ -224,14 +221,12 @@ fn add_finger_fill(
         let BoneRole::Phalanx { segment, .. } = target.role else {
             continue;
         };
-        // A distal phalanx is filled over its base's part, short of the pulp and the nail.
-        let reach = if segment == Segment::Distal {
-            DISTAL_FILL_SHARE
-        } else {
-            1.0
-        };
+        // The distal phalanx keeps its own shape: the pulp and the nail bed.
+        if segment == Segment::Distal {
+            continue;
+        }
         let axis = target.axis();
-        let length = target.length() * reach;
+        let length = target.length();
         let mut thirds: [Vec<f32>; 2] = [Vec::new(), Vec::new()];
         for p in &mesh.positions {
             let along = (*p - target.start).dot(axis) / length;

@@ -117,7 +117,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's somewhere in the sweeps (rest, the
 /// middle and 90 % of each side of each joint's range), a sign change among them, and why.
-const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 131] = {
+const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -173,6 +173,7 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 131] = {
         ("mla011a", "middle.dip", NoDigitalPulley),
         ("di2", "middle.mcp", NoWrap),
         ("di3", "middle.mcp", NoWrap),
+        ("di3", "middle.mcp_abduction", NoWrap),
         ("lu2", "middle.mcp", NoWrap),
         ("mla005c", "middle.mcp", SheathArc),
         ("mla005g", "middle.mcp", SheathArc),

@@ -203,12 +203,12 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 /// fingers (one flexed, the other not). Each is held at its measured worst so that it cannot
 /// grow unseen.
 const FOLDS: [(&str, usize, f64); 6] = [
-    ("asl6", 1, 1.0),
+    ("asl6", 2, 1.0),
     ("wrist flexed 80 deg", 19, 0.9995),
     ("forearm.pronation at -69.9 deg", 0, 0.9845),
-    ("forearm.pronation at 90.1 deg", 30, 0.9985),
-    ("ring.cmc at 10 deg", 2, 1.0),
-    ("little.cmc at 25 deg", 4, 1.0),
+    ("forearm.pronation at 90.1 deg", 24, 0.9982),
+    ("ring.cmc at 10 deg", 7, 1.0),
+    ("little.cmc at 25 deg", 3, 1.0),
 ];
 
 /// On the 25-degree hand, in every library pose and with each of its new joints at both
@@ -395,11 +395,18 @@ impl PosedBones {
 /// own skin, grown round all 48 muscles, holds the new muscles that left the thesis's by up
 /// to 16.6 mm: pronator teres's origin beyond the skin's end at the elbow, the biceps's line
 /// of pull, adductor pollicis across the thumb's web, the third dorsal interosseous.)
-const OUTSIDE_THE_SKIN: [(&str, f32, &str); 1] = [(
-    "mla012l",
-    1.05,
-    "the thesis's path (the index finger's superficial flexor) in the fist-like poses, which the thesis model keeps",
-)];
+const OUTSIDE_THE_SKIN: [(&str, f32, &str); 2] = [
+    (
+        "mla011c",
+        1.05,
+        "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
+    ),
+    (
+        "mla012l",
+        1.05,
+        "the thesis's path (the index finger's superficial flexor) in the fist-like poses",
+    ),
+];
 
 /// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
 /// samples it) lies under the skin or within 1 mm outside it, but the listed ones, and no
