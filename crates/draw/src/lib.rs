@@ -1,5 +1,6 @@
 //! The CPU side of drawing the hand, with no graphics API: where the cameras stand and what
-//! they frame, the colour maps, the vertices of bones, muscle bellies and tendons for a pose,
+//! they frame, the colour maps, the vertices of bones, muscle bellies and tendons for a pose
+//! (the tubes kept under the skin where one is drawn),
 //! the ambient occlusion baked into the bones and cast by the tubes, the rectangle of the
 //! frame the anatomy covers, the floor behind the hand, and the settings that say how a frame
 //! looks. `hand-render-gpu` draws what this crate computes; the scene language and the tools
