@@ -7,7 +7,7 @@
 use glam::Vec3;
 use hand_model::mesh_query::closest_on_triangle;
 use hand_model::pose::RigidTransform;
-use hand_model::skin::{DualQuat, Skin};
+use hand_model::skin::Skin;
 
 /// How far under the drawn skin (mm) a drawn tube's surface stays at least: a margin over the
 /// renderer's depth precision (a 24-bit depth buffer resolves about 0.01 mm at the hand's
@@ -21,7 +21,6 @@ const CELL_MM: f32 = 4.0;
 /// The skin, deformed to one pose at a time, with a grid of its triangles for depth queries.
 pub struct SkinClearance {
     skin: Skin,
-    motions: Vec<DualQuat>,
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     grid: TriangleGrid,
@@ -35,7 +34,6 @@ impl SkinClearance {
         let grid = TriangleGrid::new(&positions, &skin.mesh.indices);
         Self {
             skin,
-            motions: Vec::new(),
             positions,
             normals,
             grid,
@@ -45,29 +43,8 @@ impl SkinClearance {
     /// Deforms the skin for bodies at `bodies` (each body's motion from rest), as the renderer
     /// skins it: by dual-quaternion blending.
     pub fn pose(&mut self, bodies: &[RigidTransform]) {
-        self.motions.clear();
-        self.motions.extend(bodies.iter().map(DualQuat::from_rigid));
-        // The vertices split between the cores, as the bones' tube shading is.
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(4));
-        let chunk = self.positions.len().div_ceil(threads).max(1);
-        let (skin, motions) = (&self.skin, &self.motions);
-        std::thread::scope(|scope| {
-            for (k, (positions, normals)) in self
-                .positions
-                .chunks_mut(chunk)
-                .zip(self.normals.chunks_mut(chunk))
-                .enumerate()
-            {
-                scope.spawn(move || {
-                    let first = k * chunk;
-                    for (v, (p, n)) in positions.iter_mut().zip(normals).enumerate() {
-                        let t = skin.blended(motions, &skin.influences[first + v]);
-                        *p = t.apply(skin.mesh.positions[first + v]);
-                        *n = t.rotation * skin.mesh.normals[first + v];
-                    }
-                });
-            }
-        });
+        self.skin
+            .deform_into(bodies, &mut self.positions, &mut self.normals);
         self.grid.rebuild(&self.positions, &self.skin.mesh.indices);
     }
 
@@ -150,6 +127,9 @@ struct TriangleGrid {
     items: Vec<u32>,
     /// Per triangle, a sphere round it (centroid, radius), to pass over far ones cheaply.
     spheres: Vec<(Vec3, f32)>,
+    /// Scratch of each rebuild: (cell, triangle) pairs, and each cell's next free slot.
+    filed: Vec<(u32, u32)>,
+    next: Vec<u32>,
 }
 
 impl TriangleGrid {
@@ -160,6 +140,8 @@ impl TriangleGrid {
             starts: Vec::new(),
             items: Vec::new(),
             spheres: Vec::new(),
+            filed: Vec::new(),
+            next: Vec::new(),
         };
         grid.rebuild(positions, indices);
         grid
@@ -184,7 +166,8 @@ impl TriangleGrid {
             (centre, radius)
         }));
         // Each triangle in every cell its bounding box overlaps.
-        let mut filed: Vec<(u32, u32)> = Vec::with_capacity(6 * triangles);
+        let mut filed = std::mem::take(&mut self.filed);
+        filed.clear();
         for t in 0..triangles {
             let corners = triangle(indices, t).map(|i| positions[i]);
             let (a, b) = (
@@ -209,11 +192,13 @@ impl TriangleGrid {
         }
         self.items.clear();
         self.items.resize(filed.len(), 0);
-        let mut next = self.starts.clone();
+        self.next.clear();
+        self.next.extend_from_slice(&self.starts);
         for &(cell, t) in &filed {
-            self.items[next[cell as usize] as usize] = t;
-            next[cell as usize] += 1;
+            self.items[self.next[cell as usize] as usize] = t;
+            self.next[cell as usize] += 1;
         }
+        self.filed = filed;
     }
 
     /// The index of cell `c`.

@@ -160,19 +160,30 @@ impl Skin {
     /// The skin with bodies moved by `bodies` (each body's motion from rest): positions and
     /// normals by dual-quaternion blending, the triangles unchanged.
     pub fn deform(&self, bodies: &[RigidTransform]) -> Mesh {
-        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
         let mut out = self.mesh.clone();
-        for ((p, n), inf) in out
-            .positions
+        self.deform_into(bodies, &mut out.positions, &mut out.normals);
+        out
+    }
+
+    /// Writes the positions and normals of [`Skin::deform`] into `positions` and `normals`
+    /// (one per vertex), for a caller that deforms the skin every frame.
+    pub fn deform_into(
+        &self,
+        bodies: &[RigidTransform],
+        positions: &mut [Vec3],
+        normals: &mut [Vec3],
+    ) {
+        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+        for (v, ((p, n), inf)) in positions
             .iter_mut()
-            .zip(out.normals.iter_mut())
+            .zip(normals.iter_mut())
             .zip(&self.influences)
+            .enumerate()
         {
             let t = self.blended(&motions, inf);
-            *p = t.apply(*p);
-            *n = t.rotation * *n;
+            *p = t.apply(self.mesh.positions[v]);
+            *n = t.rotation * self.mesh.normals[v];
         }
-        out
     }
 
     /// The blended motion of one vertex's influences.

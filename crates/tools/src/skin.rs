@@ -151,11 +151,14 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
     let frame = HandFrame::of(model)?;
     let targets = bone_targets(model).map_err(|e| anyhow!(e))?;
     let part_of_body = body_parts(model, &targets);
+    let base_parts = base
+        .map(|b| bone_targets(b).map(|targets| body_parts(b, &targets)))
+        .transpose()
+        .map_err(|e| anyhow!(e))?;
     let mut sources = muscle_sources(model, meshes, &part_of_body);
-    if let Some(base) = base {
-        let base_parts = body_parts(base, &bone_targets(base).map_err(|e| anyhow!(e))?);
+    if let (Some(base), Some(base_parts)) = (base, &base_parts) {
         sources.retain(|m| base.muscle(&m.muscle.id).is_none());
-        sources.extend(muscle_sources(base, meshes, &base_parts));
+        sources.extend(muscle_sources(base, meshes, base_parts));
     }
     // Muscle origins reach past the bones (above the elbow): the grid holds both.
     let (lo, hi) = bounds(
@@ -265,16 +268,20 @@ fn add_finger_fill(
 
 /// A muscle the skin grows around: its tube at rest and the part of the hand each of its
 /// control points' bodies belongs to.
-struct MuscleSource {
-    muscle: Muscle,
+struct MuscleSource<'a> {
+    muscle: &'a Muscle,
     /// Centreline samples and radii at rest, as the renderer draws them.
     tube: (Vec<Vec3>, Vec<f32>),
     /// Per body of the muscle's model, its part.
-    parts: Vec<Part>,
+    parts: &'a [Part],
 }
 
 /// Every muscle of `model` as a source, its bodies parted by `part_of_body`.
-fn muscle_sources(model: &Model, meshes: &[Mesh], part_of_body: &[Part]) -> Vec<MuscleSource> {
+fn muscle_sources<'a>(
+    model: &'a Model,
+    meshes: &[Mesh],
+    part_of_body: &'a [Part],
+) -> Vec<MuscleSource<'a>> {
     let rest = vec![RigidTransform::IDENTITY; model.bodies.len()];
     let tubes = HandGeometry::new(model, meshes.to_vec()).muscle_tubes(&rest);
     model
@@ -282,9 +289,9 @@ fn muscle_sources(model: &Model, meshes: &[Mesh], part_of_body: &[Part]) -> Vec<
         .iter()
         .zip(tubes)
         .map(|(muscle, tube)| MuscleSource {
-            muscle: muscle.clone(),
+            muscle,
             tube,
-            parts: part_of_body.to_vec(),
+            parts: part_of_body,
         })
         .collect()
 }
