@@ -5,7 +5,7 @@ duration: 3.0
 camera: dorsal
 poses:
   - { t: 0.0, pose: rest }
-  - { t: 0.6, pose: splay }
+  - { t: 0.8, pose: splay }
   - { t: 1.0, pose: splay }
   - { t: 1.6, pose: flat }
   - { t: 2.0, pose: flat }

@@ -202,7 +202,7 @@ bodies:
       - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-25, 90]}
 
 muscles:
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 1 in the extensor hood over thumb.mcp, 2 in the extensor hood over thumb.ip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 1 in the extensor hood and flexor pulleys of thumb.mcp, 2 in the extensor hood and flexor pulleys of thumb.ip
   - id: mla007
     pcsa: 0.279 # extensor pollicis longus: 39 N / 140 N/cm^2
     junction: 0.3868 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -228,7 +228,7 @@ muscles:
       - {bone: lsul003, at: [620.94, -1564.57, 125.34], share: 0.463}
       - {bone: lsul003, at: [605.73, -1564.02, 124.18], share: 0.411}
       - {bone: lsul003, at: [596.71, -1563.90, 123.15], share: 0.379}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 2 in the extensor hood over thumb.mcp
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 7 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc, 2 in the extensor hood and flexor pulleys of thumb.mcp
   - id: mla008_thumb
     pcsa: 0.336 # extensor pollicis brevis: 47 N / 140 N/cm^2
     junction: 0.3437 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -248,17 +248,17 @@ muscles:
       - {bone: lsul003, at: [685.33, -1582.07, 128.29], share: 0.690}
       - {bone: lsul003, at: [667.14, -1582.92, 125.32], share: 0.627}
       - {bone: lsul003, at: [650.02, -1585.93, 122.45], share: 0.569}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood and flexor pulleys of thumb.mcp, 2 in the extensor hood and flexor pulleys of thumb.ip
   - id: mla013
     pcsa: 0.557 # flexor pollicis longus: 78 N / 140 N/cm^2
     junction: 0.4322 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul027, at: [871.34, -1607.06, 47.86]}
-      - {bone: lsul027, at: [865.46, -1605.87, 50.49]}
-      - {bone: lsul018, at: [853.73, -1610.08, 56.62]}
+      - {bone: lsul027, at: [865.46, -1605.87, 50.49], pulley: true}
+      - {bone: lsul027, at: [853.73, -1610.08, 56.62], pulley: true}
       - {bone: lsul018, at: [845.89, -1612.08, 61.33]}
       - {bone: lsul018, at: [837.82, -1610.45, 65.88]}
-      - {bone: lsul018, at: [832.84, -1607.74, 69.13]}
+      - {bone: lsul018, at: [832.84, -1607.74, 69.13], pulley: true}
       - {bone: lsul013, at: [816.67, -1600.13, 82.21]}
       - {bone: lsul013, at: [808.41, -1592.39, 88.73]}
       - {bone: lsul013, at: [798.70, -1581.59, 97.17]}
@@ -276,7 +276,7 @@ muscles:
       - {bone: lsul003, at: [564.67, -1572.59, 109.41], share: 0.271}
       - {bone: lsul003, at: [548.37, -1571.23, 110.36], share: 0.214}
       - {bone: lsul003, at: [537.20, -1570.81, 111.95], share: 0.176}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 1 in the extensor hood over index.pip, 3 in the extensor hood over index.dip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 1 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
     junction: 0.4599 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -315,7 +315,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 2 in the extensor hood over index.pip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
     junction: 0.4854 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -351,17 +351,17 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
     junction: 0.3897 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul028, at: [953.43, -1598.59, 89.20]}
-      - {bone: lsul028, at: [950.94, -1598.89, 90.71]}
-      - {bone: lsul023, at: [945.04, -1600.09, 93.53]}
-      - {bone: lsul023, at: [938.36, -1600.43, 94.06]}
-      - {bone: lsul023, at: [930.42, -1601.26, 94.53]}
-      - {bone: lsul019, at: [914.60, -1602.40, 100.59]}
+      - {bone: lsul028, at: [950.94, -1598.89, 90.71], pulley: true}
+      - {bone: lsul028, at: [945.04, -1600.09, 93.53], pulley: true}
+      - {bone: lsul028, at: [938.36, -1600.43, 94.06], pulley: true}
+      - {bone: lsul023, at: [930.42, -1601.26, 94.53], pulley: true}
+      - {bone: lsul023, at: [914.60, -1602.40, 100.59], pulley: true}
       - {bone: lsul019, at: [903.17, -1603.30, 104.14]}
       - {bone: lsul019, at: [889.00, -1603.67, 103.93]}
       - {bone: lsul019, at: [877.02, -1603.64, 103.06]}
@@ -385,15 +385,15 @@ muscles:
       - {bone: lsul003, at: [571.28, -1564.49, 114.38], share: 0.292}
       - {bone: lsul003, at: [559.59, -1563.45, 119.71], share: 0.251}
       - {bone: lsul003, at: [550.76, -1562.58, 125.18], share: 0.220}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
     junction: 0.2774 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul023, at: [945.97, -1600.26, 96.09]}
       - {bone: lsul023, at: [938.28, -1600.79, 96.42]}
-      - {bone: lsul023, at: [930.11, -1601.62, 96.88]}
-      - {bone: lsul019, at: [916.82, -1602.32, 101.20]}
+      - {bone: lsul023, at: [930.11, -1601.62, 96.88], pulley: true}
+      - {bone: lsul023, at: [916.82, -1602.32, 101.20], pulley: true}
       - {bone: lsul019, at: [907.77, -1602.58, 102.54]}
       - {bone: lsul019, at: [896.12, -1603.52, 102.42]}
       - {bone: lsul019, at: [886.21, -1603.47, 102.48]}
@@ -415,7 +415,7 @@ muscles:
       - {bone: lsul003, at: [635.86, -1582.99, 102.20], share: 0.519}
       - {bone: lsul003, at: [627.72, -1585.60, 104.75], share: 0.492}
       - {bone: lsul003, at: [622.17, -1589.30, 108.88], share: 0.473}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 2 in the extensor hood over middle.pip, 4 in the extensor hood over middle.dip
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 2 in the extensor hood and flexor pulleys of middle.pip, 4 in the extensor hood and flexor pulleys of middle.dip
   - id: mla005c
     pcsa: 0.393 # extensor digitorum, middle (terminal slip): 55 N / 140 N/cm^2
     junction: 0.4484 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -454,7 +454,7 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 3 in the extensor hood over middle.pip
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 3 in the extensor hood and flexor pulleys of middle.pip
   - id: mla005g
     pcsa: 0.393 # extensor digitorum, middle (central slip): 55 N / 140 N/cm^2
     junction: 0.4807 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -490,16 +490,16 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of middle.pip, 1 in the extensor hood and flexor pulleys of middle.dip
   - id: mla011a
     pcsa: 1.229 # flexor digitorum profundus, middle: 172 N / 140 N/cm^2
     junction: 0.4480 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul029, at: [951.81, -1570.39, 70.57]}
-      - {bone: lsul024, at: [946.46, -1571.55, 75.19]}
+      - {bone: lsul029, at: [946.46, -1571.55, 75.19], pulley: true}
       - {bone: lsul024, at: [935.09, -1572.41, 85.51]}
-      - {bone: lsul024, at: [929.55, -1572.68, 89.81]}
-      - {bone: lsul020, at: [923.75, -1573.47, 94.25]}
+      - {bone: lsul024, at: [929.55, -1572.68, 89.81], pulley: true}
+      - {bone: lsul024, at: [923.75, -1573.47, 94.25], pulley: true}
       - {bone: lsul020, at: [911.59, -1575.21, 103.57]}
       - {bone: lsul020, at: [904.54, -1575.97, 105.76]}
       - {bone: lsul020, at: [889.86, -1577.26, 107.14]}
@@ -525,15 +525,15 @@ muscles:
       - {bone: lsul003, at: [546.05, -1553.76, 119.25], share: 0.202}
       - {bone: lsul003, at: [532.28, -1554.40, 123.87], share: 0.155}
       - {bone: lsul003, at: [522.08, -1556.34, 130.12], share: 0.120}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of middle.pip
   - id: mla012a
     pcsa: 1.850 # flexor digitorum superficialis, middle: 259 N / 140 N/cm^2
     junction: 0.4524 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul024, at: [945.66, -1572.76, 82.47]}
-      - {bone: lsul024, at: [932.70, -1572.83, 90.21]}
-      - {bone: lsul024, at: [928.82, -1572.95, 92.41]}
-      - {bone: lsul020, at: [923.81, -1573.29, 97.31]}
+      - {bone: lsul024, at: [932.70, -1572.83, 90.21], pulley: true}
+      - {bone: lsul024, at: [928.82, -1572.95, 92.41], pulley: true}
+      - {bone: lsul024, at: [923.81, -1573.29, 97.31], pulley: true}
       - {bone: lsul020, at: [914.29, -1574.37, 103.56]}
       - {bone: lsul020, at: [904.40, -1576.05, 105.80]}
       - {bone: lsul020, at: [893.18, -1577.03, 104.59]}
@@ -556,7 +556,7 @@ muscles:
       - {bone: lsul003, at: [585.93, -1573.33, 101.51], share: 0.345}
       - {bone: lsul003, at: [572.26, -1575.49, 105.18], share: 0.298}
       - {bone: lsul003, at: [562.86, -1578.02, 108.13], share: 0.266}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 3 in the extensor hood over ring.pip, 3 in the extensor hood over ring.dip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 3 in the extensor hood and flexor pulleys of ring.pip, 3 in the extensor hood and flexor pulleys of ring.dip
   - id: mla005n
     pcsa: 0.229 # extensor digitorum, ring (terminal slip): 32 N / 140 N/cm^2
     junction: 0.4183 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -596,7 +596,7 @@ muscles:
       - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 2 in the extensor hood over ring.pip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 2 in the extensor hood and flexor pulleys of ring.pip
   - id: mla005p
     pcsa: 0.229 # extensor digitorum, ring (central slip): 32 N / 140 N/cm^2
     junction: 0.4457 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -632,17 +632,17 @@ muscles:
       - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of ring.pip, 3 in the extensor hood and flexor pulleys of ring.dip
   - id: mla011c
     pcsa: 1.071 # flexor digitorum profundus, ring: 150 N / 140 N/cm^2
     junction: 0.3657 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul030, at: [931.55, -1546.76, 63.19]}
-      - {bone: lsul030, at: [930.74, -1546.71, 65.20]}
-      - {bone: lsul025, at: [928.75, -1547.35, 68.73]}
-      - {bone: lsul025, at: [925.05, -1547.87, 76.64]}
-      - {bone: lsul025, at: [917.94, -1548.99, 86.30]}
-      - {bone: lsul021, at: [908.91, -1549.51, 94.08]}
+      - {bone: lsul030, at: [930.74, -1546.71, 65.20], pulley: true}
+      - {bone: lsul030, at: [928.75, -1547.35, 68.73], pulley: true}
+      - {bone: lsul030, at: [925.05, -1547.87, 76.64], pulley: true}
+      - {bone: lsul025, at: [917.94, -1548.99, 86.30], pulley: true}
+      - {bone: lsul025, at: [908.91, -1549.51, 94.08], pulley: true}
       - {bone: lsul021, at: [900.26, -1549.96, 97.17]}
       - {bone: lsul021, at: [884.33, -1551.24, 102.32]}
       - {bone: lsul021, at: [869.48, -1553.10, 104.88]}
@@ -665,16 +665,16 @@ muscles:
       - {bone: lsul003, at: [590.02, -1546.07, 123.45], share: 0.352}
       - {bone: lsul003, at: [578.54, -1550.19, 127.73], share: 0.313}
       - {bone: lsul003, at: [572.17, -1557.70, 131.90], share: 0.293}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 14 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 4 in the extensor hood and flexor pulleys of ring.pip
   - id: mla012k
     pcsa: 1.214 # flexor digitorum superficialis, ring: 170 N / 140 N/cm^2
     junction: 0.4225 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul025, at: [928.26, -1547.48, 74.34]}
-      - {bone: lsul025, at: [923.07, -1548.90, 82.87]}
-      - {bone: lsul025, at: [918.51, -1549.09, 88.49]}
-      - {bone: lsul021, at: [912.84, -1549.01, 93.05]}
-      - {bone: lsul021, at: [907.57, -1549.42, 95.36]}
+      - {bone: lsul025, at: [923.07, -1548.90, 82.87], pulley: true}
+      - {bone: lsul025, at: [918.51, -1549.09, 88.49], pulley: true}
+      - {bone: lsul025, at: [912.84, -1549.01, 93.05], pulley: true}
+      - {bone: lsul025, at: [907.57, -1549.42, 95.36], pulley: true}
       - {bone: lsul021, at: [893.53, -1550.58, 98.01]}
       - {bone: lsul021, at: [884.08, -1551.57, 99.86]}
       - {bone: lsul016, at: [871.22, -1553.21, 102.47]}
@@ -698,7 +698,7 @@ muscles:
       - {bone: lsul003, at: [512.81, -1541.67, 114.50], share: 0.085}
       - {bone: lsul003, at: [501.51, -1543.64, 118.38], share: 0.046}
       - {bone: lsul003, at: [491.77, -1545.83, 122.45], share: 0.013}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip, 2 in the extensor hood over little.dip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 2 in the extensor hood and flexor pulleys of little.dip
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
     junction: 0.4412 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -733,7 +733,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood over little.pip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
     junction: 0.4620 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -765,17 +765,17 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of little.pip, 4 in the extensor hood and flexor pulleys of little.dip
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
     junction: 0.3467 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul031, at: [909.01, -1524.97, 72.16]}
-      - {bone: lsul031, at: [907.21, -1524.69, 73.82]}
-      - {bone: lsul026, at: [903.67, -1524.74, 77.28]}
-      - {bone: lsul026, at: [898.87, -1525.57, 82.13]}
-      - {bone: lsul026, at: [895.47, -1526.29, 84.37]}
-      - {bone: lsul022, at: [886.37, -1527.35, 88.75]}
+      - {bone: lsul031, at: [907.21, -1524.69, 73.82], pulley: true}
+      - {bone: lsul031, at: [903.67, -1524.74, 77.28], pulley: true}
+      - {bone: lsul031, at: [898.87, -1525.57, 82.13], pulley: true}
+      - {bone: lsul031, at: [895.47, -1526.29, 84.37], pulley: true}
+      - {bone: lsul026, at: [886.37, -1527.35, 88.75], pulley: true}
       - {bone: lsul022, at: [877.40, -1528.54, 93.97]}
       - {bone: lsul022, at: [865.32, -1530.50, 96.85]}
       - {bone: lsul022, at: [853.71, -1533.30, 97.57]}
@@ -796,15 +796,15 @@ muscles:
       - {bone: lsul003, at: [618.26, -1545.68, 132.27], share: 0.449}
       - {bone: lsul003, at: [609.61, -1551.20, 133.81], share: 0.421}
       - {bone: lsul003, at: [606.82, -1559.33, 133.18], share: 0.413}
-  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula
+  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
     junction: 0.4506 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul026, at: [903.81, -1524.64, 80.16]}
-      - {bone: lsul026, at: [895.46, -1525.59, 85.80]}
-      - {bone: lsul022, at: [889.09, -1526.70, 88.24]}
-      - {bone: lsul022, at: [879.38, -1528.36, 91.10]}
+      - {bone: lsul026, at: [895.46, -1525.59, 85.80], pulley: true}
+      - {bone: lsul026, at: [889.09, -1526.70, 88.24], pulley: true}
+      - {bone: lsul026, at: [879.38, -1528.36, 91.10], pulley: true}
       - {bone: lsul022, at: [853.69, -1532.56, 97.00]}
       - {bone: lsul017, at: [833.75, -1540.33, 101.22]}
       - {bone: lsul017, at: [822.00, -1549.78, 103.29]}
@@ -1023,7 +1023,7 @@ muscles:
       - {bone: lsul020, at: [864.05, -1586.29, 109.67]}
       - {bone: lsul015, at: [842.62, -1587.33, 108.64]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration; 5 points moved under the skin (1.5 mm deep at least), by up to 4.4 mm; held by sheaths: 1 in the extensor hood over middle.pip
+  # third dorsal interosseous (middle, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB3_tendon: 5 sites carried by the per-bone registration; 5 points moved under the skin (1.5 mm deep at least), by up to 4.4 mm; held by sheaths: 1 in the extensor hood and flexor pulleys of middle.pip
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
@@ -1035,7 +1035,7 @@ muscles:
       - {bone: lsul020, at: [888.91, -1574.24, 102.17]}
       - {bone: lsul015, at: [868.40, -1574.01, 113.97]}
       - {bone: lsul015, at: [832.26, -1576.16, 105.05]}
-  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; held by sheaths: 2 in the extensor hood over index.pip
+  # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; held by sheaths: 2 in the extensor hood and flexor pulleys of index.pip
   - id: pi1
     peak_force: 61.2 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB2
     pcsa: 0.437 # peak force / 140 N/cm^2
@@ -1083,7 +1083,7 @@ muscles:
       - {bone: lsul019, at: [881.00, -1611.64, 107.54]}
       - {bone: lsul014, at: [864.78, -1610.79, 107.49]}
       - {bone: lsul014, at: [837.46, -1588.20, 108.24]}
-  # second lumbrical (middle): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB3_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over middle.pip
+  # second lumbrical (middle): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB3_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood and flexor pulleys of middle.pip
   - id: lu2
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB3
     pcsa: 0.700 # peak force / 140 N/cm^2
@@ -1095,7 +1095,7 @@ muscles:
       - {bone: lsul020, at: [901.87, -1583.98, 112.99]}
       - {bone: lsul015, at: [866.28, -1589.27, 112.82]}
       - {bone: lsul015, at: [832.26, -1576.14, 105.03]}
-  # third lumbrical (ring): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB4_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over ring.pip
+  # third lumbrical (ring): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB4_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood and flexor pulleys of ring.pip
   - id: lu3
     peak_force: 76.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB4
     pcsa: 0.549 # peak force / 140 N/cm^2
@@ -1107,7 +1107,7 @@ muscles:
       - {bone: lsul021, at: [883.76, -1552.78, 107.31]}
       - {bone: lsul016, at: [863.06, -1558.30, 112.34]}
       - {bone: lsul015, at: [833.64, -1563.33, 105.73]}
-  # fourth lumbrical (little): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB5_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood over little.pip
+  # fourth lumbrical (little): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon LU_RB5_tendon: 5 sites carried by the per-bone registration; held by sheaths: 1 in the extensor hood and flexor pulleys of little.pip
   - id: lu4
     peak_force: 47.9 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator LU_RB5
     pcsa: 0.342 # peak force / 140 N/cm^2

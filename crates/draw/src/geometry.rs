@@ -231,7 +231,8 @@ pub struct RestTube {
 /// The bodies a tube ring at a centreline sample follows, with their weights: each control
 /// point's B-spline `weights`, given to its body, or for a point that follows only a share
 /// of its body's turn, split between the body (that share) and the body's parent (the
-/// rest). Linear blending of the two approximates the partial turn. At most four bodies,
+/// rest), or for a pulley's point half each. Linear blending approximates the partial
+/// turn. At most four bodies,
 /// the heaviest, their weights scaled back to a sum of one.
 fn ring_influences(muscle: &Muscle, weights: &[(u32, f32); 4]) -> [(BodyId, f32); 4] {
     let mut bodies: Vec<(BodyId, f32)> = Vec::with_capacity(8);
@@ -241,12 +242,17 @@ fn ring_influences(muscle: &Muscle, weights: &[(u32, f32); 4]) -> [(BodyId, f32)
     };
     for &(point, w) in weights {
         let point = &muscle.points[point as usize];
-        match point.share {
-            None => add(point.body, w),
-            Some(share) => {
+        match (point.share, point.pulley) {
+            (Some(share), _) => {
                 add(point.body, w * share.fraction);
                 add(share.parent, w * (1.0 - share.fraction));
             }
+            // It rides one bone or the other, or the corner between them: half each.
+            (None, Some(pulley)) => {
+                add(point.body, 0.5 * w);
+                add(pulley.parent, 0.5 * w);
+            }
+            (None, None) => add(point.body, w),
         }
     }
     bodies.retain(|&(_, w)| w > 0.0);

@@ -40,7 +40,7 @@ pub use mesh::{Mesh, MeshError};
 pub use mirror::{Mirror, Side};
 pub use model::{
     Body, Bone, ControlPoint, Joint, MAX_COORDINATE_MM, MAX_PCSA_CM2, MIN_AXIS_ANGLE_DEG, Model,
-    Muscle, MuscleGroup, Share, within_bounds,
+    Muscle, MuscleGroup, Pulley, Share, within_bounds,
 };
 pub use skin::Skin;
 pub use spline::SplinePath;

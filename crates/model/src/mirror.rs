@@ -160,6 +160,10 @@ impl Model {
                 if let Some(share) = &mut point.share {
                     share.pivot = mirror.point(share.pivot);
                 }
+                if let Some(pulley) = &mut point.pulley {
+                    pulley.pivot = mirror.point(pulley.pivot);
+                    pulley.along = mirror.direction(pulley.along);
+                }
             }
         }
         model.mirror = match self.mirror {

@@ -120,6 +120,24 @@ pub struct ControlPoint {
     pub rest: Vec3,
     /// Where the point follows only part of its body's turn about the body's hinges (one, or two through one point).
     pub share: Option<Share>,
+    /// Where a pulley holds the point to the bones either side of its body's hinges.
+    pub pulley: Option<Pulley>,
+}
+
+/// A control point of a tendon on the inside of a joint's bend, held by a pulley (the
+/// fingers' flexor pulleys): it lies on the tendon's line along its own body's bone or along
+/// the parent's, whichever bone the tendon runs on at the point, or where the two lines meet
+/// once the joint has flexed past it, so that a flexed joint bends the tendon at the corner
+/// instead of folding the path back behind the joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pulley {
+    /// The body's parent.
+    pub parent: BodyId,
+    /// A point of the hinges' axes at rest (mm).
+    pub pivot: Vec3,
+    /// The tendon's direction at the point at rest (unit, from the parent's bone towards the
+    /// body's).
+    pub along: Vec3,
 }
 
 /// A control point that turns with its body through only a fraction of the body's hinge
@@ -836,14 +854,77 @@ impl Builder<'_> {
             }
             let body = bones[bone.index()].body;
             let share = self.share(p, body, bodies, format!("muscles[{i}].points[{k}].share"))?;
+            let pulley = match &p.pulley {
+                Some(flag) if flag.value => {
+                    let field = format!("muscles[{i}].points[{k}].pulley");
+                    if share.is_some() {
+                        return Err(self.err(
+                            flag,
+                            field,
+                            "a point held by a pulley cannot also take a share of the turn: give one of `share` and `pulley`".to_string(),
+                        ));
+                    }
+                    Some(self.pulley(entry, k, flag, body, bodies, field)?)
+                }
+                _ => None,
+            };
             points.push(ControlPoint {
                 bone,
                 body,
                 rest: Vec3::from(p.at),
                 share,
+                pulley,
             });
         }
         Ok(points)
+    }
+
+    /// A control point's `pulley`: on a body whose hinges to its parent pass through one
+    /// point, between the path's two attachments; its neighbours give the tendon's line at
+    /// it, pointed distally (whichever way the path is written).
+    fn pulley(
+        &self,
+        entry: &MuscleEntry,
+        k: usize,
+        flag: &Spanned<bool>,
+        body: BodyId,
+        bodies: &[Body],
+        field: String,
+    ) -> Result<Pulley, InputError> {
+        let points = &entry.points.value;
+        if k == 0 || k + 1 >= points.len() {
+            return Err(self.err(
+                flag,
+                field,
+                "a pulley holds a tendon between its attachments: the first and last points cannot take one".to_string(),
+            ));
+        }
+        let (parent, pivot) = self.hinge_point(flag, body, bodies, field.clone(), "a pulley")?;
+        let chord = Vec3::from(points[k + 1].at) - Vec3::from(points[k - 1].at);
+        // Distal: from the parent's own pivot to this one, or on to the body's first child's
+        // pivot or its tip where the parent is the root.
+        let beyond = bodies
+            .iter()
+            .find(|b| b.parent == Some(body))
+            .and_then(|b| b.joints.first().map(|j| j.position))
+            .or(bodies[body.index()].tip);
+        let distal = match bodies[parent.index()].joints.first() {
+            Some(j) => pivot - j.position,
+            None => beyond.map_or(chord, |b| b - pivot),
+        };
+        let along = (chord * chord.dot(distal).signum()).normalize_or_zero();
+        if along == Vec3::ZERO {
+            return Err(self.err(
+                flag,
+                field,
+                "the points either side of a pulley's point coincide, so the tendon has no direction there: move one".to_string(),
+            ));
+        }
+        Ok(Pulley {
+            parent,
+            pivot,
+            along,
+        })
     }
 
     /// A control point's `share`: strictly between 0 and 1 (at 0 the point belongs on the
@@ -869,6 +950,24 @@ impl Builder<'_> {
                 ),
             ));
         }
+        let (parent, pivot) = self.hinge_point(at, body, bodies, field, "a share of the turn")?;
+        Ok(Some(Share {
+            fraction,
+            parent,
+            pivot,
+        }))
+    }
+
+    /// The parent of `body` and the point its hinges to the parent pass through, for `what`
+    /// (a share of the turn, a pulley) at `at`; an error where the hinges do not meet.
+    fn hinge_point<T>(
+        &self,
+        at: &Spanned<T>,
+        body: BodyId,
+        bodies: &[Body],
+        field: String,
+        what: &str,
+    ) -> Result<(BodyId, Vec3), InputError> {
         let b = &bodies[body.index()];
         let pivot = b.joints.first().map(|j| j.position);
         let one_pivot = pivot.is_some_and(|p| {
@@ -877,16 +976,12 @@ impl Builder<'_> {
                 .all(|j| j.position.distance(p) <= SHARED_PIVOT_TOLERANCE_MM)
         });
         match (b.parent, pivot) {
-            (Some(parent), Some(pivot)) if one_pivot => Ok(Some(Share {
-                fraction,
-                parent,
-                pivot,
-            })),
+            (Some(parent), Some(pivot)) if one_pivot => Ok((parent, pivot)),
             _ => Err(self.err(
                 at,
                 field,
                 format!(
-                    "body `{}` has {} hinge(s){}; a share of the turn needs a body whose hinges to its parent pass through one point",
+                    "body `{}` has {} hinge(s){}; {what} needs a body whose hinges to its parent pass through one point",
                     b.name,
                     b.joints.len(),
                     if b.joints.len() > 1 { " through different points" } else { "" }

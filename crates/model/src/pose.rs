@@ -101,6 +101,11 @@ pub fn muscle_points(muscle: &Muscle, transforms: &[RigidTransform], out: &mut V
 /// and carried by the parent.
 pub fn point_position(p: &ControlPoint, transforms: &[RigidTransform]) -> Vec3 {
     let own = &transforms[p.body.index()];
+    if let Some(pulley) = p.pulley {
+        let parent = &transforms[pulley.parent.index()];
+        let relative = parent.inverse().then_after(own).rotation;
+        return parent.apply(pulley_held(relative, pulley.pivot, pulley.along, p.rest));
+    }
     let Some(share) = p.share else {
         return own.apply(p.rest);
     };
@@ -114,6 +119,49 @@ pub fn point_position(p: &ControlPoint, transforms: &[RigidTransform]) -> Vec3 {
 /// shared control point lies in its parent's frame when its body has turned by `relative`.
 pub fn partial_turn(relative: Quat, fraction: f32, pivot: Vec3, p: Vec3) -> Vec3 {
     pivot + Quat::IDENTITY.slerp(relative, fraction) * (p - pivot)
+}
+
+/// Where a pulley holds a tendon's point `p` (rest, in its parent's frame) once its body has
+/// turned by `relative` about `pivot`. The tendon runs along the parent's bone through `p` in
+/// the direction `along` and along its own bone on the same line turned: a point proximal of
+/// the pivot at rest keeps to the parent's line and one distal of it to its own, each until
+/// the joint flexes it past the corner where the two lines cross on the inside of the bend,
+/// where it then stays. On the outside of the bend (the lines cross beyond the point) it keeps
+/// to its line. Where the lines are skew (a hinge not square to the tendon) the corner slides
+/// from one line's closest point to the other's as the point passes it, so that the point
+/// moves continuously with the turn.
+pub fn pulley_held(relative: Quat, pivot: Vec3, along: Vec3, p: Vec3) -> Vec3 {
+    let turned = pivot + relative * (p - pivot);
+    let on_parents_line = along.dot(p - pivot) <= 0.0;
+    let turned_along = relative * along;
+    // The closest points p + u along and turned + v turned_along of the two lines.
+    let b = along.dot(turned_along);
+    let denominator = 1.0 - b * b;
+    let (u, v) = if denominator < 1e-8 {
+        (0.0, 0.0)
+    } else {
+        let w = p - turned;
+        let (d, e) = (along.dot(w), turned_along.dot(w));
+        ((b * e - d) / denominator, (e - b * d) / denominator)
+    };
+    // Short of the crossing along its own line, the tendon runs on that line.
+    match on_parents_line {
+        true if u >= 0.0 => p,
+        false if v <= 0.0 => turned,
+        _ => {
+            let on_parent = p + u * along;
+            let on_own = turned + v * turned_along;
+            // How far past the crossing it is on the parent's line against its own: 0 where
+            // it meets the corner from the parent's side, 1 from its own.
+            let gap = v - u;
+            let towards_own = if gap > 1e-9 {
+                (-u / gap).clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
+            on_parent.lerp(on_own, towards_own)
+        }
+    }
 }
 
 /// A muscle's length at the given joint angles.
@@ -156,5 +204,58 @@ mod tests {
         let b = RigidTransform::about_axis(Vec3::X, Vec3::Z, 0.3);
         let p = Vec3::new(2.0, 1.0, 0.0);
         assert!((a.then_after(&b).apply(p) - a.apply(b.apply(p))).length() < 1e-5);
+    }
+
+    /// A flexor 8.75 mm palmar (-y) of a hinge at the origin, running along +x, its distal
+    /// bone flexed by `degrees` (towards -y; negative: extended).
+    fn held(x: f32, degrees: f32) -> Vec3 {
+        let relative = Quat::from_rotation_z(-degrees.to_radians());
+        pulley_held(relative, Vec3::ZERO, Vec3::X, Vec3::new(x, -8.75, 0.0))
+    }
+
+    #[test]
+    fn a_pulley_bends_a_flexed_tendon_at_the_corner_of_its_two_lines() {
+        // At 90 degrees the lines y = -8.75 and x = -8.75 meet at (-8.75, -8.75).
+        let corner = Vec3::new(-8.75, -8.75, 0.0);
+        for x in [-2.0, 3.0, 8.0] {
+            assert!(
+                held(x, 90.0).distance(corner) < 1e-3,
+                "{x}: {}",
+                held(x, 90.0)
+            );
+        }
+        // Short of the corner, a point keeps to its own bone's line.
+        assert!(held(-12.0, 90.0).distance(Vec3::new(-12.0, -8.75, 0.0)) < 1e-3);
+        assert!(held(12.0, 90.0).distance(Vec3::new(-8.75, -12.0, 0.0)) < 1e-3);
+        // At rest every point is where it was written.
+        assert!(held(3.0, 0.0).distance(Vec3::new(3.0, -8.75, 0.0)) < 1e-6);
+    }
+
+    #[test]
+    fn on_the_outside_of_the_bend_a_pulley_s_point_rides_its_own_bone() {
+        let extension = Quat::from_rotation_z(40f32.to_radians());
+        assert!(held(-2.0, -40.0).distance(Vec3::new(-2.0, -8.75, 0.0)) < 1e-4);
+        let turned = extension * Vec3::new(3.0, -8.75, 0.0);
+        assert!(held(3.0, -40.0).distance(turned) < 1e-4);
+    }
+
+    #[test]
+    fn a_pulley_s_point_moves_continuously_through_the_range_even_on_a_skew_hinge() {
+        // The tendon 17 degrees off square to the hinge, so that its two lines are skew.
+        let along = Vec3::new(1.0, 0.0, 0.3).normalize();
+        for x in [-5.0f32, -1.0, 1.0, 5.0] {
+            let p = Vec3::new(x, -8.75, 0.0);
+            let at = |degrees: f32| {
+                let relative = Quat::from_rotation_z(-degrees.to_radians());
+                pulley_held(relative, Vec3::ZERO, along, p)
+            };
+            let mut last = at(-45.0);
+            for step in 1..=290 {
+                let now = at(-45.0 + 0.5 * step as f32);
+                // 0.5 degrees at up to 20 mm from the axis moves a point 0.17 mm.
+                assert!(now.distance(last) < 0.25, "{x} at {step}: {last} to {now}");
+                last = now;
+            }
+        }
     }
 }

@@ -139,6 +139,9 @@ pub struct PointEntry {
     /// The fraction of its body's hinge angle it turns through, if not all of it.
     #[serde(default)]
     pub share: Option<Spanned<f32>>,
+    /// Whether a pulley holds it to the bones either side of its body's hinges.
+    #[serde(default)]
+    pub pulley: Option<Spanned<bool>>,
 }
 
 /// Per-muscle Hill parameters (each optional).

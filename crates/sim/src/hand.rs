@@ -14,7 +14,9 @@ use crate::peak_forces::peak_force;
 use crate::snapshot::{MuscleState, PoseSnapshot};
 use crate::timeline::Timeline;
 use crate::world::{HingeReadout, NEWTON, World};
+use pulley::{PulleyPoint, sliding_torque, sliding_velocity};
 
+mod pulley;
 mod tracking;
 use crate::{SimError, SimErrorKind};
 
@@ -56,6 +58,8 @@ struct MuscleDrive {
     /// For each control point that turns through only a share of its body's hinge angle,
     /// how it does.
     shares: Vec<Option<SharedPoint>>,
+    /// For each control point a pulley holds, how it does.
+    pulleys: Vec<Option<PulleyPoint>>,
     /// Length, activation and tension at the current pose.
     state: MuscleState,
 }
@@ -98,6 +102,9 @@ struct PathMeasure {
     points: Vec<Vec3>,
     /// `dL/dP` per control point.
     grad: Vec<Vec3>,
+    /// Per control point a pulley holds, how it slides per unit turn of its body against
+    /// the parent about each sim axis (zero for the others).
+    sliding: Vec<[Vec3; 3]>,
     /// Length (mm).
     length: f32,
     /// Lengthening rate (mm/s).
@@ -415,10 +422,20 @@ impl HandSim {
         let rb_of = |b: &Option<BodyId>| b.map(|b| &bodies[handles[b.index()]]);
         for (m, g) in self.muscles.iter().zip(&mut self.scratch.paths) {
             g.points.clear();
-            for ((body, local), share) in m.bodies.iter().zip(&m.local).zip(&m.shares) {
+            g.sliding.clear();
+            g.sliding.resize(m.local.len(), [Vec3::ZERO; 3]);
+            for (k, ((body, local), share)) in
+                m.bodies.iter().zip(&m.local).zip(&m.shares).enumerate()
+            {
                 let carried = |b: &Option<BodyId>, p: Vec3| {
                     rb_of(b).map_or(p, |rb| rb.position().transform_point(p))
                 };
+                if let (Some(pulley), Some(own)) = (&m.pulleys[k], rb_of(body)) {
+                    let place = pulley.place(rb_of(&pulley.parent), own);
+                    g.points.push(place.position);
+                    g.sliding[k] = place.motion;
+                    continue;
+                }
                 g.points.push(match share {
                     None => carried(body, *local),
                     Some(s) => {
@@ -437,6 +454,13 @@ impl HandSim {
             g.rate = 0.0;
             for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
                 let velocity = |b: &Option<BodyId>| rb_of(b).map(|rb| rb.velocity_at_point(*p));
+                if let Some(pulley) = &m.pulleys[k] {
+                    let spin = |b: &Option<BodyId>| rb_of(b).map_or(Vec3::ZERO, |rb| rb.angvel());
+                    let turn_rate = spin(&m.bodies[k]) - spin(&pulley.parent);
+                    let carried = velocity(&pulley.parent).unwrap_or(Vec3::ZERO);
+                    g.rate += grad.dot(carried + sliding_velocity(&g.sliding[k], turn_rate));
+                    continue;
+                }
                 g.rate += match &m.shares[k] {
                     None => velocity(&m.bodies[k]).map_or(0.0, |v| grad.dot(v)),
                     Some(s) => {
@@ -479,19 +503,26 @@ impl HandSim {
             // the insertion, so each body it crosses feels its share.
             for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
                 let force = -t * NEWTON * *grad;
-                let mut push = |body: Option<BodyId>, force: Vec3| {
+                let mut push = |body: Option<BodyId>, force: Vec3, torque: Vec3| {
                     let Some(b) = body else { return };
                     let rb = &self.world.bodies[self.handles[b.index()]];
                     let w = &mut scratch.wrench[b.index()];
                     w.0 += force;
-                    w.1 += (*p - rb.center_of_mass()).cross(force);
+                    w.1 += (*p - rb.center_of_mass()).cross(force) + torque;
                 };
+                if let Some(pulley) = &m.pulleys[k] {
+                    // Carried by the parent; its sliding's work is a torque pair on the joint.
+                    let torque = sliding_torque(&g.sliding[k], force);
+                    push(pulley.parent, force, -torque);
+                    push(m.bodies[k], Vec3::ZERO, torque);
+                    continue;
+                }
                 match &m.shares[k] {
-                    None => push(m.bodies[k], force),
+                    None => push(m.bodies[k], force, Vec3::ZERO),
                     // A shared point's pull goes to its body and its parent in proportion.
                     Some(s) => {
-                        push(m.bodies[k], force * s.fraction);
-                        push(s.parent, force * (1.0 - s.fraction));
+                        push(m.bodies[k], force * s.fraction, Vec3::ZERO);
+                        push(s.parent, force * (1.0 - s.fraction), Vec3::ZERO);
                     }
                 }
             }
@@ -646,12 +677,23 @@ impl MuscleDrive {
                 })
             })
             .collect();
+        let pulleys = m
+            .points
+            .iter()
+            .map(|p| {
+                p.pulley.map(|h| {
+                    let (parent, local) = in_frame(h.parent, p.rest);
+                    PulleyPoint::new(parent, local, in_frame(h.parent, h.pivot).1, h.along)
+                })
+            })
+            .collect();
         Ok(Self {
             hill: hill_params(m)?,
             path: m.path.clone(),
             bodies,
             local,
             shares,
+            pulleys,
             state: MuscleState::default(),
         })
     }

@@ -8,7 +8,9 @@ use hand_model::{Model, Muscle};
 /// tension `tension` (N), at joint angles `angles` (rad): the sum over control points of the
 /// point force `-T dL/dP` (the force the simulator applies) dotted with the point's velocity
 /// per unit joint rate, `axis x (p - pivot)`, for every joint between the point's body and the
-/// root. For a consistent model it equals `-T dL/dq`: tension times moment arm.
+/// root. For a consistent model it equals `-T dL/dq`: tension times moment arm. Every point
+/// is taken to ride its body rigidly, as the thesis model's do (a `share` or `pulley` point
+/// moves otherwise: the simulator's own test of those is the controller's moment arms).
 pub fn muscle_joint_torques(
     model: &Model,
     muscle: &Muscle,

@@ -170,7 +170,7 @@ fn each_fingertip_pulp_lies_just_outside_its_distal_phalanx() {
 
 /// The thesis muscles' moment arms at rest are the thesis's, but where a sheath holds the
 /// muscle at the joint (a point of its path on the joint's body turning through a share of the
-/// joint's turn): there they move a little, and keep their sign wherever they are over 3 mm.
+/// joint's turn, or held by a pulley): there they move a little, and keep their sign wherever they are over 3 mm.
 #[test]
 fn thesis_muscles_keep_their_moment_arms_at_rest_but_where_a_sheath_holds_them() {
     let (model, thesis): (Model, Model) = (hand25_model().unwrap(), thesis_model().unwrap());
@@ -189,7 +189,7 @@ fn thesis_muscles_keep_their_moment_arms_at_rest_but_where_a_sheath_holds_them()
             let sheathed = ours
                 .points
                 .iter()
-                .any(|p| p.body == joint.body && p.share.is_some());
+                .any(|p| p.body == joint.body && (p.share.is_some() || p.pulley.is_some()));
             assert!(
                 sheathed,
                 "{} about {}: {a} vs {b}, with no sheath there",

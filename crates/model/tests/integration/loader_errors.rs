@@ -257,6 +257,60 @@ fn a_share_of_a_turn_lies_strictly_between_0_and_1_on_a_body_turning_about_one_p
 }
 
 #[test]
+fn a_pulley_holds_a_point_between_the_attachments_without_a_share_on_a_body_turning_about_one_point()
+ {
+    let (thumb_tip, next) = (
+        "{bone: lsul027, at: [866.56, -1617.04, 49.32]}",
+        "{bone: lsul027, at: [864.58, -1618.53, 50.52]}",
+    );
+    let with_pulley = |point: &str, extra: &str| {
+        let held = format!("{}, pulley: true{extra}}}", point.trim_end_matches('}'));
+        edited(point, &held)
+    };
+    let text = with_pulley(thumb_tip, "");
+    let e = load(&text);
+    assert_eq!(e.field, "muscles[0].points[0].pulley", "{e}");
+    assert_eq!(e.pos.line, line_of(&text, "pulley: true"));
+    assert!(e.message.contains("first and last points"), "{e}");
+    let e = load(&with_pulley(next, ", share: 0.5"));
+    assert_eq!(e.field, "muscles[0].points[1].pulley", "{e}");
+    assert!(
+        e.message.contains("give one of `share` and `pulley`"),
+        "{e}"
+    );
+    // The palm turns on the wrist's two hinges: moved apart, a pulley about which point?
+    let palm = "{bone: lsul015, at: [876.65, -1578.60, 126.73]}";
+    let apart = with_pulley(palm, "").replacen(
+        "{name: wrist.abduction, position: [772.689,",
+        "{name: wrist.abduction, position: [773.689,",
+        1,
+    );
+    let e = load(&apart);
+    assert!(e.field.ends_with(".pulley"), "{e}");
+    assert!(
+        e.message
+            .contains("has 2 hinge(s) through different points; a pulley needs"),
+        "{e}"
+    );
+    // Accepted, it holds the point to the thumb's proximal phalanx about the IP, in the
+    // direction from its neighbours, and rests where it is written.
+    let model = Model::from_yaml(Path::new("ok.yaml"), &with_pulley(next, "")).unwrap();
+    let p = model.muscles[0].points[1];
+    let pulley = p.pulley.expect("a pulley");
+    let (_, ip) = model.joint("thumb.ip").unwrap();
+    assert_eq!(pulley.pivot, ip.position);
+    assert_eq!(pulley.parent, model.body("thumb.proximal").unwrap());
+    let rest = model.muscles[0]
+        .points
+        .iter()
+        .map(|p| p.rest)
+        .collect::<Vec<_>>();
+    assert!(pulley.along.distance((rest[0] - rest[2]).normalize()) < 1e-6);
+    let transforms = hand_model::pose::body_transforms(&model, &vec![0.0; model.dof()]);
+    assert!(hand_model::pose::point_position(&p, &transforms).distance(p.rest) < 1e-4);
+}
+
+#[test]
 fn only_the_first_of_two_hinges_tightens_and_by_a_factor_of_at_least_1() {
     let wrist = "range: [-70, 80]}";
     let text = edited(wrist, "range: [-70, 80], tightens_in_flexion: 0.5}");

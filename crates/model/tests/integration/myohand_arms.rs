@@ -66,12 +66,35 @@ enum Cause {
     /// arm double at full flexion or change sign (its FDS extends the wrist past -63 degrees,
     /// its EDC and FCR turn over at 72).
     SheathArc,
-    /// The palmar tendons at the finger and thumb joints keep the thesis's chords, with no
-    /// digital pulleys: an arm that grows as the chord bowstrings, then shrinks or changes
-    /// sign near full flexion where the chord cuts behind the joint, where MyoHand's pulleys
-    /// hold its arm (held to an arc in make-hand, the arm stayed at its rest value and the
-    /// fist went 10 degrees out of reach).
-    NoDigitalPulley,
+    /// With the joint hyperextended, a flexor is on the outside of the bend, where the
+    /// digital pulleys keep each of its points on its own bone's line and the path crosses
+    /// the joint's palmar plate as a chord: our arm stays near its rest value where MyoHand's
+    /// falls towards zero (FDP at the ring's DIP, 3.8 mm against 0.8 at -22.5 degrees), or
+    /// falls where MyoHand's holds (FPL at the thumb's IP, 4.2 against 8.7 at -18).
+    PulleyInExtension,
+    /// No pulley holds the finger flexors at the MCP (the A1 pulley), so the thesis's chord
+    /// cuts behind the flexed MCP (the middle finger's FDS -8.1 mm at 81 degrees, against
+    /// MyoHand's +16.6) and stays off the joint in hyperextension. Held there like the other
+    /// joints, every finger flexor kept its MCP arm and sign (the middle FDS 24 mm at 81
+    /// degrees), but the ring finger's PIP fell 11 degrees short in the 11 library poses that
+    /// curl it: its FDS then flexed the MCP twice as hard as the PIP, and the extensor's MCP
+    /// arm in flexion (`HoodWithoutHeadPoint`) is too weak to hold the MCP back.
+    NoA1Pulley,
+    /// The extensor's path has no control point over the metacarpal head (the thesis's
+    /// nearest lies 37 mm proximal of the ring finger's MCP), so the hood's arc holds only its
+    /// distal side and the spline cuts the chord over the flexed head: the ring finger's arm
+    /// falls from -7.6 mm at rest to -3.1 at 45 degrees and +0.8 at 81 (the little finger's
+    /// +0.3, the index's -1.7), where MyoHand's stays between -6 and -8.
+    HoodWithoutHeadPoint,
+    /// The thesis's flexor runs twice as far palmar of the joint at rest as MyoHand's (FDP at
+    /// the middle DIP 5.5 mm against 2.7, FDS at the ring PIP 6.2 against 3.1), a distance the
+    /// digital pulleys keep.
+    ThesisPalmarDistance,
+    /// The pulley bends the tendon where its lines along the two bones meet, a point that
+    /// moves away from the joint as it flexes (the arm grows as sec^2 of half the angle),
+    /// where MyoHand's FDS of the index at the PIP (4.9 mm at 90 degrees) and FPL at the thumb's
+    /// MCP (4.2 at 45) fall with flexion.
+    PulleyCorner,
     /// Thesis tendons cross the MCP off the finger's midline, with no sagittal bands or flexor
     /// sheath to centre them (issue 23).
     NoTendonSheath,
@@ -95,8 +118,9 @@ enum Cause {
 }
 
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
-/// share of samples within a factor of 2 of MyoHand's: a floor under today's 60.2 % (55.4 %
-/// before the sheaths held the tendons), so that a change that loses agreement shows.
+/// share of samples within a factor of 2 of MyoHand's: a floor under today's 61.1 % (60.2 %
+/// before the digital pulleys, 55.4 % before the sheaths held the tendons), so that a change
+/// that loses agreement shows.
 #[test]
 fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today() {
     let model = hand25_model().unwrap();
@@ -108,7 +132,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         .count();
     let share = agreeing as f32 / rows.len() as f32;
     assert!(
-        share >= 0.595,
+        share >= 0.61,
         "{agreeing} of {} samples agree ({:.1} %)",
         rows.len(),
         100.0 * share
@@ -117,7 +141,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's somewhere in the sweeps (rest, the
 /// middle and 90 % of each side of each joint's range), a sign change among them, and why.
-const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
+const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 128] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -141,12 +165,11 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
         ("pq", "forearm.pronation", NoWrap),
         ("pt", "forearm.pronation", NoWrap),
         ("mla005r", "index.dip", ExtensorSlip),
-        ("mla011d", "index.dip", NoDigitalPulley),
         ("di1", "index.mcp", NoWrap),
         ("lu1", "index.mcp", NoWrap),
-        ("mla005k", "index.mcp", SheathArc),
-        ("mla005r", "index.mcp", SheathArc),
-        ("mla011d", "index.mcp", NoDigitalPulley),
+        ("mla005k", "index.mcp", HoodWithoutHeadPoint),
+        ("mla005r", "index.mcp", HoodWithoutHeadPoint),
+        ("mla011d", "index.mcp", NoA1Pulley),
         ("pi1", "index.mcp", NoWrap),
         ("di1", "index.mcp_abduction", NoWrap),
         ("lu1", "index.mcp_abduction", NoWrap),
@@ -155,11 +178,12 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
         ("mla011d", "index.mcp_abduction", NoTendonSheath),
         ("mla012l", "index.mcp_abduction", NoTendonSheath),
         ("lu1", "index.pip", NoWrap),
+        ("mla012l", "index.pip", PulleyCorner),
         ("pi1", "index.pip", NoWrap),
         ("mha007a", "little.dip", ExtensorSlip),
         ("lu4", "little.mcp", NoWrap),
-        ("mha007a", "little.mcp", SheathArc),
-        ("mha007c", "little.mcp", SheathArc),
+        ("mha007a", "little.mcp", HoodWithoutHeadPoint),
+        ("mha007c", "little.mcp", HoodWithoutHeadPoint),
         ("mha007a", "little.mcp_abduction", NoTendonSheath),
         ("mha007c", "little.mcp_abduction", NoTendonSheath),
         ("mla011b", "little.mcp_abduction", NoTendonSheath),
@@ -167,30 +191,27 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
         ("pi3", "little.mcp_abduction", NoWrap),
         ("lu4", "little.pip", NoWrap),
         ("mha007c", "little.pip", ExtensorSlip),
-        ("mla012u", "little.pip", NoDigitalPulley),
         ("mla005c", "middle.dip", ExtensorSlip),
         ("mla005g", "middle.dip", ExtensorSlip),
-        ("mla011a", "middle.dip", NoDigitalPulley),
+        ("mla011a", "middle.dip", ThesisPalmarDistance),
         ("di2", "middle.mcp", NoWrap),
         ("di3", "middle.mcp", NoWrap),
         ("di3", "middle.mcp_abduction", NoWrap),
         ("lu2", "middle.mcp", NoWrap),
         ("mla005c", "middle.mcp", SheathArc),
         ("mla005g", "middle.mcp", SheathArc),
-        ("mla011a", "middle.mcp", NoDigitalPulley),
-        ("mla012a", "middle.mcp", NoDigitalPulley),
+        ("mla011a", "middle.mcp", NoA1Pulley),
+        ("mla012a", "middle.mcp", NoA1Pulley),
         ("mla012a", "middle.mcp_abduction", NoTendonSheath),
         ("di3", "middle.pip", NoWrap),
         ("lu2", "middle.pip", NoWrap),
-        ("mla011a", "middle.pip", NoDigitalPulley),
-        ("mla012a", "middle.pip", NoDigitalPulley),
         ("mla005p", "ring.dip", ExtensorSlip),
-        ("mla011c", "ring.dip", NoDigitalPulley),
+        ("mla011c", "ring.dip", PulleyInExtension),
         ("di4", "ring.mcp", NoExtensorHood),
         ("lu3", "ring.mcp", NoWrap),
-        ("mla005n", "ring.mcp", SheathArc),
-        ("mla005p", "ring.mcp", SheathArc),
-        ("mla012k", "ring.mcp", NoDigitalPulley),
+        ("mla005n", "ring.mcp", HoodWithoutHeadPoint),
+        ("mla005p", "ring.mcp", HoodWithoutHeadPoint),
+        ("mla012k", "ring.mcp", NoA1Pulley),
         ("di4", "ring.mcp_abduction", NoExtensorHood),
         ("mla005n", "ring.mcp_abduction", NoTendonSheath),
         ("mla005p", "ring.mcp_abduction", NoTendonSheath),
@@ -198,8 +219,7 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
         ("mla012k", "ring.mcp_abduction", NoTendonSheath),
         ("di4", "ring.pip", NoExtensorHood),
         ("lu3", "ring.pip", NoWrap),
-        ("mla011c", "ring.pip", NoDigitalPulley),
-        ("mla012k", "ring.pip", NoDigitalPulley),
+        ("mla012k", "ring.pip", ThesisPalmarDistance),
         ("mha003", "thumb.cmc_abduction", ThumbCmc),
         ("mla008_thumb", "thumb.cmc_abduction", ThumbCmc),
         ("mla013", "thumb.cmc_abduction", ThumbCmc),
@@ -210,9 +230,9 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 132] = {
         ("mla013", "thumb.cmc_flexion", ThumbCmc),
         ("op", "thumb.cmc_flexion", ThumbCmc),
         ("mla007", "thumb.ip", SheathArc),
-        ("mla013", "thumb.ip", NoDigitalPulley),
+        ("mla013", "thumb.ip", PulleyInExtension),
         ("mla007", "thumb.mcp", SheathArc),
-        ("mla013", "thumb.mcp", NoDigitalPulley),
+        ("mla013", "thumb.mcp", PulleyCorner),
         ("mla005c", "wrist.abduction", ThesisWristCrossing),
         ("mla005g", "wrist.abduction", ThesisWristCrossing),
         ("mla005k", "wrist.abduction", ThesisWristCrossing),

@@ -6,6 +6,7 @@ use glam::{Quat, Vec3};
 use hand_model::{JointId, MuscleId};
 
 use super::HandSim;
+use super::pulley::sliding_velocity;
 use crate::control::{BoxQp, ControlParams};
 use crate::targets::PoseTargets;
 use crate::world::NEWTON;
@@ -39,10 +40,12 @@ pub(super) struct Tracking {
 }
 
 /// A muscle whose path a hinge bends, with the share of the hinge's turn each of its control
-/// points turns through (fixed by the model: found once, when tracking starts).
+/// points turns through, and whether the hinge slides it through a pulley (fixed by the
+/// model: found once, when tracking starts).
 struct Crossing {
     muscle: MuscleId,
     shares: Vec<f32>,
+    slides: Vec<bool>,
 }
 
 impl Tracking {
@@ -223,17 +226,33 @@ impl HandSim {
 
     /// The muscles whose path hinge `h` bends: its control points do not all turn through the
     /// same share of the hinge's angle (a path it turns rigidly, or not at all, keeps its
-    /// length).
+    /// length), or it slides one through a pulley.
     fn crossing(&self, h: JointId) -> Vec<Crossing> {
         MuscleId::all(self.muscles.len())
-            .map(|m| Crossing {
-                muscle: m,
-                shares: (0..self.muscles[m.index()].bodies.len())
-                    .map(|k| self.share_of_turn(m, k, h))
-                    .collect(),
+            .map(|m| {
+                let points = 0..self.muscles[m.index()].bodies.len();
+                Crossing {
+                    muscle: m,
+                    shares: points
+                        .clone()
+                        .map(|k| self.share_of_turn(m, k, h))
+                        .collect(),
+                    slides: points.map(|k| self.slides(m, k, h)).collect(),
+                }
             })
-            .filter(|c| c.shares.iter().any(|&s| s != c.shares[0]))
+            .filter(|c| c.shares.iter().any(|&s| s != c.shares[0]) || c.slides.contains(&true))
             .collect()
+    }
+
+    /// Whether hinge `h` turns the body of muscle `m`'s control point `k` against the parent
+    /// whose pulley holds the point.
+    fn slides(&self, m: MuscleId, k: usize, h: JointId) -> bool {
+        let moves = &self.hinges[h.index()].moves;
+        let drive = &self.muscles[m.index()];
+        let moved = |b: Option<hand_model::BodyId>| b.is_some_and(|b| moves[b.index()]);
+        drive.pulleys[k]
+            .as_ref()
+            .is_some_and(|p| moved(drive.bodies[k]) && !moved(p.parent))
     }
 
     /// The share of hinge `h`'s turn that muscle `m`'s control point `k` turns through: the
@@ -248,6 +267,10 @@ impl HandSim {
                 0.0
             }
         };
+        if let Some(p) = &drive.pulleys[k] {
+            // Carried by the parent; how the hinge slides it is `slides`.
+            return part(p.parent, 1.0);
+        }
         match &drive.shares[k] {
             None => part(drive.bodies[k], 1.0),
             Some(s) => part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction),
@@ -259,9 +282,18 @@ impl HandSim {
     fn moment_arm(&self, c: &Crossing, pivot: Vec3, axis: Vec3) -> f32 {
         let path = &self.scratch.paths[c.muscle.index()];
         let mut sum = 0.0;
-        for ((p, g), &share) in path.points.iter().zip(&path.grad).zip(&c.shares) {
+        for (k, ((p, g), &share)) in path
+            .points
+            .iter()
+            .zip(&path.grad)
+            .zip(&c.shares)
+            .enumerate()
+        {
             if share != 0.0 {
                 sum += share * g.dot(axis.cross(*p - pivot));
+            }
+            if c.slides[k] {
+                sum += g.dot(sliding_velocity(&path.sliding[k], axis));
             }
         }
         -sum
@@ -300,5 +332,67 @@ impl HandSim {
                 (rb.center_of_mass() - pivot).cross(rb.mass() * g).dot(axis)
             })
             .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::targets::TargetTrack;
+    use crate::timeline::Timeline;
+    use crate::{SimOptions, SimParams};
+    use hand_model::poses::PoseLibrary;
+    use hand_model::{hand25_model, load_meshes, pose};
+
+    /// In the 25-degree hand's fist, where the digital pulleys bend the flexors at the curled
+    /// joints' corners, the moment arm the controller works with about every tracked hinge is
+    /// the model's (a central difference of the muscle's length at the sim's pose).
+    #[test]
+    fn the_controllers_moment_arms_are_the_models_in_a_fist() {
+        let model = hand25_model().unwrap();
+        let meshes = load_meshes(&model).unwrap();
+        let library = PoseLibrary::built_in(&model).unwrap();
+        let fist = library.poses.iter().find(|p| p.name == "fist").unwrap();
+        let targets = PoseTargets {
+            joints: fist
+                .angles_deg
+                .iter()
+                .map(|goal| {
+                    Some(TargetTrack::minimum_jerk(vec![
+                        (0.0, 0.0),
+                        (0.6, goal.to_radians()),
+                    ]))
+                })
+                .collect(),
+            ..PoseTargets::default()
+        };
+        let (params, options) = (SimParams::default(), SimOptions::default());
+        let idle = Timeline::new(model.muscles.len());
+        let mut sim = HandSim::new(&model, &meshes, &params, &options, idle).unwrap();
+        sim.track(targets, ControlParams::default()).unwrap();
+        for _ in 0..24 {
+            sim.step_frame().unwrap();
+        }
+        let angles = sim.snapshot().joint_angles;
+        let tracking = sim.tracking.as_ref().unwrap();
+        let (mut wrong, mut checked) = (Vec::new(), 0);
+        for (&h, crossing) in tracking.tracked.iter().zip(&tracking.crossing) {
+            let (pivot, axis) = sim.hinge_line(h);
+            for c in crossing {
+                let muscle = &model.muscles[c.muscle.index()];
+                let ours = sim.moment_arm(c, pivot, axis);
+                let theirs = pose::moment_arm(&model, muscle, h.index(), &angles);
+                checked += 1;
+                if (ours - theirs).abs() > 0.3 + 0.05 * theirs.abs() {
+                    let joint = &model.joints().nth(h.index()).unwrap().1.name;
+                    wrong.push(format!(
+                        "{} about {joint}: {ours:.2} vs {theirs:.2}",
+                        muscle.id
+                    ));
+                }
+            }
+        }
+        assert!(checked > 150, "{checked} pairs");
+        assert!(wrong.is_empty(), "{}", wrong.join("\n"));
     }
 }

@@ -154,9 +154,10 @@ pub fn model_yaml(s: &Sources, bodies: &[NewBody], muscles: &[NewMuscle]) -> Str
         }
         let _ = writeln!(o, "    points:");
         for (k, (bone, at)) in m.points.iter().enumerate() {
-            let share = match m.shares.get(k).copied().flatten() {
-                Some(f) => format!(", share: {f:.3}"),
-                None => String::new(),
+            let share = match (m.shares.get(k).copied().flatten(), m.pulleys.get(k)) {
+                (Some(f), _) => format!(", share: {f:.3}"),
+                (None, Some(true)) => ", pulley: true".to_string(),
+                _ => String::new(),
             };
             let _ = writeln!(
                 o,

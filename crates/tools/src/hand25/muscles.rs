@@ -51,6 +51,8 @@ pub struct NewMuscle {
     /// Per control point, the share of the forearm's rotation it turns through where it
     /// turns through only part of it (empty where every point rides rigidly).
     pub shares: Vec<Option<f32>>,
+    /// Per control point, whether a digital flexor pulley holds it (empty where none does).
+    pub pulleys: Vec<bool>,
     /// Peak isometric force (N) and its source, for a muscle the simulator has no default for.
     pub peak_force: Option<(f32, String)>,
     /// PCSA (cm^2) and its source.
@@ -477,6 +479,7 @@ pub fn muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
             name: (*name).into(),
             points,
             shares: Vec::new(),
+            pulleys: Vec::new(),
             peak_force: Some(peak_force(s, *strength)?),
             pcsa: Some(pcsa(s, *strength)?),
             passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),
@@ -594,6 +597,7 @@ fn thesis_muscles(s: &Sources) -> Result<Vec<NewMuscle>> {
                 name: String::new(),
                 points,
                 shares,
+                pulleys: Vec::new(),
                 peak_force: None,
                 pcsa,
                 passive_k_c: None,
@@ -681,6 +685,7 @@ fn from_myohand(s: &Sources, id: &str, name: &str, actuator: &str) -> Result<New
         name: name.into(),
         points,
         shares: Vec::new(),
+        pulleys: Vec::new(),
         pcsa: Some(myohand_pcsa(force.0)),
         peak_force: Some(force),
         passive_k_c: Some(NEW_MUSCLE_PASSIVE_K_C),

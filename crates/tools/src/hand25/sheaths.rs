@@ -1,5 +1,7 @@
 //! What holds the 25-degree hand's tendons to the bones where they cross a joint: the wrist's
-//! retinacula, and the extensor hoods over the finger and thumb joints' heads.
+//! retinacula, the extensor hoods over the finger and thumb joints' heads, and the digital
+//! flexor pulleys, which bend the long flexors at a flexed joint's corner (a
+//! [`hand_model::Pulley`]) instead of letting the thesis's chord fold back behind the joint.
 //!
 //! A sheath is a stretch of a tendon's path either side of a joint, a [`Hold`]'s lengths along
 //! the tendon from the joint's pivot. A control point inside it turns with the joint by how far
@@ -51,13 +53,33 @@ pub const FLEXOR_HOLD_MM: Hold = Hold {
 };
 
 /// How far an extensor hood holds the dorsal tendons either side of a finger or thumb joint's
-/// pivot (mm): about the joint head's radius. Palmar tendons at those joints keep the
-/// thesis's paths, whose flexor moment arms grow with flexion as MyoHand's do (held to an arc,
-/// they stayed at their rest value and left the fist out of reach).
+/// pivot (mm): about the joint head's radius.
 pub const EXTENSOR_HOOD_MM: Hold = Hold {
     proximal_mm: 8.0,
     distal_mm: 8.0,
 };
+
+/// How far either side of a finger's PIP or DIP pivot, or the thumb's MCP's or IP's, the digital
+/// flexor pulleys hold a long flexor's points (mm along the tendon): each such point becomes
+/// a [`hand_model::Pulley`]'s, which keeps to the tendon's line along one phalanx or the next
+/// and meets the other line at the flexed joint's corner, instead of folding the path back
+/// behind the joint. The annular pulleys hold the tendons to the phalanges' shafts (A2, A4)
+/// and over the joints' palmar plates (A1, A3, A5; Doyle 1988, J. Hand Surg. 13A: 473-484),
+/// so the tendon bends where the two bones' lines meet. A tendon `d` palmar of the pivot
+/// (the thesis's: 8-9 mm at the PIP) meets the other line `d tan(theta/2)` from the pivot:
+/// 12 mm reaches past every point that would fold before 107 degrees of flexion.
+///
+/// The fingers' MCPs (the A1 pulley) are left out: held there too, every finger flexor kept
+/// its MCP arm and sign, but the ring finger's superficial flexor then flexed its MCP twice
+/// as hard as its PIP, which the extensor (whose MCP arm falls to -3.1 mm at 45 degrees: no
+/// control point of the thesis's lies over the metacarpal head) could not hold back, and the
+/// ring's PIP fell 11 degrees short of `poses --check` in the 11 poses that curl it.
+pub const DIGITAL_PULLEY_REACH_MM: f32 = 12.0;
+
+/// The tendons that run in the fingers' and thumb's flexor sheaths, which the digital pulleys
+/// hold (by id prefix): flexor digitorum profundus (`mla011`), superficialis (`mla012`) and
+/// flexor pollicis longus (`mla013`). The intrinsic muscles pass the MCPs outside the sheath.
+pub const SHEATHED_FLEXORS: [&str; 3] = ["mla011", "mla012", "mla013"];
 
 /// Up to how far distal of a joint's pivot (mm) a point the thesis hung on the proximal bone,
 /// beyond the sheath's distal end, is taken onto the distal one: the thesis puts the flexors'
@@ -110,11 +132,14 @@ pub struct Sheath {
     pub dorsal: Hold,
     /// Its hold on palmar tendons, or none where it holds only dorsal ones.
     pub palmar: Option<Hold>,
+    /// Whether digital flexor pulleys hold the sheathed flexors' points at the joint.
+    pub pulleys: bool,
 }
 
-/// The sheaths of the 25-degree hand: the wrist's retinacula, and an extensor hood over every
+/// The sheaths of the 25-degree hand: the wrist's retinacula, an extensor hood over every
 /// finger and thumb joint but the cupping ones (whose metacarpals' tendons run free in the
-/// palm).
+/// palm), and the digital flexor pulleys at the fingers' PIPs and DIPs and the thumb's MCP
+/// and IP (see [`DIGITAL_PULLEY_REACH_MM`]).
 pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
     let by_name: HashMap<&str, &NewBody> = bodies.iter().map(|b| (b.name.as_str(), b)).collect();
     let pivot = |b: &NewBody| {
@@ -140,6 +165,11 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
             continue;
         }
         let at = pivot(b)?;
+        let joint = joint_of(b);
+        // None at the thumb's CMC, nor at the fingers' MCPs (see the reach).
+        let pulleys = b.name != "palm"
+            && joint != "thumb.cmc"
+            && (joint == "thumb.mcp" || !joint.ends_with(".mcp"));
         let (name, along, palmar, dorsal) = if b.name == "palm" {
             (
                 "the wrist's retinacula".to_string(),
@@ -163,12 +193,11 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
                 .or(b.tip)
                 .ok_or(anyhow!("body {} has no child and no fingertip", b.name))?;
             let along = ((at - from).normalize() + (next - at).normalize()).normalize();
-            (
-                format!("the extensor hood over {}", joint_of(b)),
-                along,
-                None,
-                EXTENSOR_HOOD_MM,
-            )
+            let name = match pulleys {
+                true => format!("the extensor hood and flexor pulleys of {joint}"),
+                false => format!("the extensor hood over {joint}"),
+            };
+            (name, along, None, EXTENSOR_HOOD_MM)
         };
         out.push(Sheath {
             name,
@@ -178,6 +207,7 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
             palmar_direction: flexion_axis(b)?.cross(along).normalize(),
             dorsal,
             palmar,
+            pulleys,
         });
     }
     Ok(out)
@@ -194,7 +224,8 @@ fn joint_of(b: &NewBody) -> String {
 
 /// Gives each muscle's points inside a sheath it crosses their share of the sheath's joint's
 /// turn, and takes onto the distal body the points the thesis hung on the proximal one beyond
-/// the sheath's distal end; notes on each muscle how many points each kind of sheath holds.
+/// the sheath's distal end; hands a sheathed flexor's points near a finger or thumb joint to
+/// its pulleys; notes on each muscle how many points each kind of sheath holds.
 pub fn hold_tendons(
     s: &Sources,
     bodies: &[NewBody],
@@ -204,6 +235,8 @@ pub fn hold_tendons(
     let tree = Tree::new(s, bodies);
     for m in muscles.iter_mut() {
         m.shares.resize(m.points.len(), None);
+        m.pulleys.resize(m.points.len(), false);
+        let sheathed = SHEATHED_FLEXORS.iter().any(|p| m.id.starts_with(p));
         let mut held: Vec<(String, usize)> = Vec::new();
         for sheath in sheaths {
             let crosses = |k: usize| tree.is_within(tree.body_of(m.points[k].0), &sheath.body);
@@ -217,7 +250,16 @@ pub fn hold_tendons(
                 let body = tree.body_of(bone);
                 let offset = at - sheath.pivot;
                 let along = offset.dot(sheath.along);
-                let hold = if offset.dot(sheath.palmar_direction) > 0.0 {
+                let palmar = offset.dot(sheath.palmar_direction) > 0.0;
+                if sheath.pulleys && sheathed && palmar {
+                    if along.abs() < DIGITAL_PULLEY_REACH_MM {
+                        m.points[k].0 = tree.nearest_bone(&sheath.body, at)?;
+                        m.pulleys[k] = true;
+                        count += 1;
+                    }
+                    continue;
+                }
+                let hold = if palmar {
                     match sheath.palmar {
                         Some(h) => h,
                         None => continue,
@@ -255,6 +297,9 @@ pub fn hold_tendons(
         }
         if m.shares.iter().all(Option::is_none) {
             m.shares.clear();
+        }
+        if !m.pulleys.contains(&true) {
+            m.pulleys.clear();
         }
     }
     Ok(())
