@@ -556,7 +556,7 @@ muscles:
       - {bone: lsul003, at: [585.93, -1573.33, 101.51], share: 0.345}
       - {bone: lsul003, at: [572.26, -1575.49, 105.18], share: 0.298}
       - {bone: lsul003, at: [562.86, -1578.02, 108.13], share: 0.266}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 3 in the extensor hood and flexor pulleys of ring.pip, 3 in the extensor hood and flexor pulleys of ring.dip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood over ring.mcp (1 added over the head), 3 in the extensor hood and flexor pulleys of ring.pip, 3 in the extensor hood and flexor pulleys of ring.dip
   - id: mla005n
     pcsa: 0.229 # extensor digitorum, ring (terminal slip): 32 N / 140 N/cm^2
     junction: 0.4183 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -574,6 +574,7 @@ muscles:
       - {bone: lsul021, at: [882.15, -1553.22, 118.34]}
       - {bone: lsul021, at: [875.03, -1553.82, 120.31]}
       - {bone: lsul021, at: [868.29, -1555.09, 121.57], share: 0.686}
+      - {bone: lsul021, at: [860.87, -1555.70, 122.09], share: 0.223}
       - {bone: lsul016, at: [831.08, -1558.55, 124.59]}
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}
@@ -596,7 +597,7 @@ muscles:
       - {bone: lsul003, at: [496.04, -1591.05, 120.73], share: 0.038}
       - {bone: lsul004, at: [482.34, -1589.00, 118.80]}
       - {bone: lsul004, at: [474.07, -1587.26, 116.71]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over ring.mcp, 2 in the extensor hood and flexor pulleys of ring.pip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood over ring.mcp (1 added over the head), 2 in the extensor hood and flexor pulleys of ring.pip
   - id: mla005p
     pcsa: 0.229 # extensor digitorum, ring (central slip): 32 N / 140 N/cm^2
     junction: 0.4457 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -610,6 +611,7 @@ muscles:
       - {bone: lsul021, at: [882.15, -1553.22, 118.34]}
       - {bone: lsul021, at: [875.03, -1553.82, 120.31]}
       - {bone: lsul021, at: [868.29, -1555.09, 121.57], share: 0.686}
+      - {bone: lsul021, at: [860.87, -1555.70, 122.09], share: 0.223}
       - {bone: lsul016, at: [831.08, -1558.55, 124.59]}
       - {bone: lsul016, at: [796.32, -1565.01, 130.53]}
       - {bone: lsul016, at: [776.24, -1567.41, 132.13]}

@@ -45,15 +45,24 @@ fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
             j.axis
         );
     }
-    // And its muscles their control points (some now ride on the ulna) and rest lengths
-    // (Tables 5.1-5.6's, to 0.01 %, as the thesis model's).
+    // And its muscles their control points, in order (some now ride on the ulna; an extensor
+    // has one more, on its rest curve, over a metacarpal head that the thesis's path has none
+    // over), and rest lengths (Tables 5.1-5.6's, to 0.01 %, as the thesis model's).
+    let mut added = 0;
     for m in &thesis.muscles {
         let n = &model.muscles[model.muscle(&m.id).unwrap()];
-        let rest: Vec<_> = n.points.iter().map(|p| p.rest).collect();
-        assert_eq!(rest, m.points.iter().map(|p| p.rest).collect::<Vec<_>>());
+        let mut ours = n.points.iter().map(|p| p.rest);
+        assert!(
+            m.points.iter().all(|p| ours.any(|q| q == p.rest)),
+            "{}: the thesis's points, in order",
+            m.id
+        );
+        assert!(n.points.len() <= m.points.len() + 1, "{}", m.id);
+        added += n.points.len() - m.points.len();
         let change = (n.rest_length / m.rest_length - 1.0).abs();
         assert!(change < 1e-4, "{}: {change}", m.id);
     }
+    assert_eq!(added, 2, "the ring finger's two extensor slips");
     // Only the palm's cupping is left free unless a pose names it.
     let free: Vec<&str> = model
         .joints()

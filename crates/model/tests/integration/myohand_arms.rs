@@ -77,14 +77,16 @@ enum Cause {
     /// MyoHand's +16.6) and stays off the joint in hyperextension. Held there like the other
     /// joints, every finger flexor kept its MCP arm and sign (the middle FDS 24 mm at 81
     /// degrees), but the ring finger's PIP fell 11 degrees short in the 11 library poses that
-    /// curl it: its FDS then flexed the MCP twice as hard as the PIP, and the extensor's MCP
-    /// arm in flexion (`HoodWithoutHeadPoint`) is too weak to hold the MCP back.
+    /// curl it: its FDS then flexed the MCP twice as hard as the PIP (13.8 mm against 6.5 in
+    /// the fist), the MCP overshot by 7 degrees, and the controller left the ring's extensor
+    /// idle even with its MCP arm restored (-6.1 mm at 45 degrees), perhaps for its -20 mm arm
+    /// about the cupping joint, which is free and asked for no torque.
     NoA1Pulley,
-    /// The extensor's path has no control point over the metacarpal head (the thesis's
-    /// nearest lies 37 mm proximal of the ring finger's MCP), so the hood's arc holds only its
-    /// distal side and the spline cuts the chord over the flexed head: the ring finger's arm
-    /// falls from -7.6 mm at rest to -3.1 at 45 degrees and +0.8 at 81 (the little finger's
-    /// +0.3, the index's -1.7), where MyoHand's stays between -6 and -8.
+    /// The hood holds the extensor's points within 8 mm of the MCP's pivot, but the spline
+    /// still cuts inside them over the flexed head: the index finger's arm falls from -8.1 mm
+    /// at rest to -1.7 at 81 degrees and the little finger's to +0.3, where MyoHand's stays
+    /// between -6 and -8. (The ring finger's slips, whose thesis path had no point over the
+    /// head, were given one on their rest curve and agree now: -6.1 at 45 degrees, -4.4 at 81.)
     HoodWithoutHeadPoint,
     /// The thesis's flexor runs twice as far palmar of the joint at rest as MyoHand's (FDP at
     /// the middle DIP 5.5 mm against 2.7, FDS at the ring PIP 6.2 against 3.1), a distance the
@@ -118,9 +120,9 @@ enum Cause {
 }
 
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
-/// share of samples within a factor of 2 of MyoHand's: a floor under today's 61.1 % (60.2 %
-/// before the digital pulleys, 55.4 % before the sheaths held the tendons), so that a change
-/// that loses agreement shows.
+/// share of samples within a factor of 2 of MyoHand's: a floor under today's 62.0 % (60.2 %
+/// before the digital pulleys and the ring extensor's head point, 55.4 % before the sheaths
+/// held the tendons), so that a change that loses agreement shows.
 #[test]
 fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today() {
     let model = hand25_model().unwrap();
@@ -132,7 +134,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         .count();
     let share = agreeing as f32 / rows.len() as f32;
     assert!(
-        share >= 0.61,
+        share >= 0.615,
         "{agreeing} of {} samples agree ({:.1} %)",
         rows.len(),
         100.0 * share
@@ -141,7 +143,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's somewhere in the sweeps (rest, the
 /// middle and 90 % of each side of each joint's range), a sign change among them, and why.
-const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 128] = {
+const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 124] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -209,12 +211,8 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 128] = {
         ("mla011c", "ring.dip", PulleyInExtension),
         ("di4", "ring.mcp", NoExtensorHood),
         ("lu3", "ring.mcp", NoWrap),
-        ("mla005n", "ring.mcp", HoodWithoutHeadPoint),
-        ("mla005p", "ring.mcp", HoodWithoutHeadPoint),
         ("mla012k", "ring.mcp", NoA1Pulley),
         ("di4", "ring.mcp_abduction", NoExtensorHood),
-        ("mla005n", "ring.mcp_abduction", NoTendonSheath),
-        ("mla005p", "ring.mcp_abduction", NoTendonSheath),
         ("mla011c", "ring.mcp_abduction", NoTendonSheath),
         ("mla012k", "ring.mcp_abduction", NoTendonSheath),
         ("di4", "ring.pip", NoExtensorHood),

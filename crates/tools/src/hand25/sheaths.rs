@@ -71,9 +71,9 @@ pub const EXTENSOR_HOOD_MM: Hold = Hold {
 ///
 /// The fingers' MCPs (the A1 pulley) are left out: held there too, every finger flexor kept
 /// its MCP arm and sign, but the ring finger's superficial flexor then flexed its MCP twice
-/// as hard as its PIP, which the extensor (whose MCP arm falls to -3.1 mm at 45 degrees: no
-/// control point of the thesis's lies over the metacarpal head) could not hold back, and the
-/// ring's PIP fell 11 degrees short of `poses --check` in the 11 poses that curl it.
+/// as hard as its PIP, the MCP overshot by 7 degrees and the PIP fell 11 short of `poses
+/// --check` in the 11 poses that curl it, with the ring's extensor left idle by the controller
+/// (with or without its head point: see [`add_head_point`]).
 pub const DIGITAL_PULLEY_REACH_MM: f32 = 12.0;
 
 /// The tendons that run in the fingers' and thumb's flexor sheaths, which the digital pulleys
@@ -134,6 +134,9 @@ pub struct Sheath {
     pub palmar: Option<Hold>,
     /// Whether digital flexor pulleys hold the sheathed flexors' points at the joint.
     pub pulleys: bool,
+    /// Whether a dorsal tendon with no control point over the joint's head gets one (the
+    /// fingers' MCPs: see [`add_head_point`]).
+    pub head_point: bool,
 }
 
 /// The sheaths of the 25-degree hand: the wrist's retinacula, an extensor hood over every
@@ -166,6 +169,7 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
         }
         let at = pivot(b)?;
         let joint = joint_of(b);
+        // None at the thumb's CMC, nor at the fingers' MCPs (see the reach).
         // None at the thumb's CMC, nor at the fingers' MCPs (see the reach).
         let pulleys = b.name != "palm"
             && joint != "thumb.cmc"
@@ -208,6 +212,7 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
             dorsal,
             palmar,
             pulleys,
+            head_point: joint != "thumb.mcp" && joint.ends_with(".mcp"),
         });
     }
     Ok(out)
@@ -239,11 +244,14 @@ pub fn hold_tendons(
         let sheathed = SHEATHED_FLEXORS.iter().any(|p| m.id.starts_with(p));
         let mut held: Vec<(String, usize)> = Vec::new();
         for sheath in sheaths {
-            let crosses = |k: usize| tree.is_within(tree.body_of(m.points[k].0), &sheath.body);
+            let crosses =
+                |m: &NewMuscle, k: usize| tree.is_within(tree.body_of(m.points[k].0), &sheath.body);
             let last = m.points.len() - 1;
-            if crosses(0) == crosses(last) {
+            if crosses(m, 0) == crosses(m, last) {
                 continue;
             }
+            let added = sheath.head_point && add_head_point(m, sheath);
+            let last = m.points.len() - 1;
             let mut count = 0;
             for k in 1..last {
                 let (bone, at) = m.points[k];
@@ -288,7 +296,11 @@ pub fn hold_tendons(
                 count += 1;
             }
             if count > 0 {
-                held.push((sheath.name.clone(), count));
+                let name = match added {
+                    true => format!("{} (1 added over the head)", sheath.name),
+                    false => sheath.name.clone(),
+                };
+                held.push((name, count));
             }
         }
         if !held.is_empty() {
@@ -303,6 +315,56 @@ pub fn hold_tendons(
         }
     }
     Ok(())
+}
+
+/// Where on the metacarpal side of a finger's MCP a head point goes (mm proximal of the
+/// pivot along the tendon): half the hood's proximal hold, over the metacarpal head.
+const HEAD_POINT_MM: f32 = 4.0;
+
+/// Gives a dorsal tendon a control point over the joint's head where its path has none
+/// between the hood's proximal end and the pivot (the thesis's extensors run 26-43 mm from
+/// their last metacarpal point to their first over the MCP): a point of its rest curve
+/// [`HEAD_POINT_MM`] proximal of the pivot, which the hood then turns by its share. Without it
+/// the hood's arc held only the joint's distal side and the spline cut the chord over the
+/// flexed head (the ring finger's extensor -7.6 mm at rest, -3.1 at 45 degrees, +0.8 at 81,
+/// where MyoHand's stays between -6 and -8). The point lies on the rest curve, which moves
+/// the rest length by under 0.006 % (a test holds 0.01 %). Whether it added one.
+fn add_head_point(m: &mut NewMuscle, sheath: &Sheath) -> bool {
+    let along = |p: Vec3| (p - sheath.pivot).dot(sheath.along);
+    let dorsal = |p: Vec3| (p - sheath.pivot).dot(sheath.palmar_direction) < 0.0;
+    let within = |p: Vec3| dorsal(p) && (-sheath.dorsal.proximal_mm..0.0).contains(&along(p));
+    if m.points.iter().any(|&(_, p)| within(p)) {
+        return false;
+    }
+    // The stretch from the first point distal of the pivot to the next, proximal of the hood.
+    let Some(k) = (0..m.points.len() - 1).find(|&k| {
+        let (a, b) = (m.points[k].1, m.points[k + 1].1);
+        dorsal(a) && dorsal(b) && along(a) >= 0.0 && along(b) < -sheath.dorsal.proximal_mm
+    }) else {
+        return false;
+    };
+    let rest: Vec<Vec3> = m.points.iter().map(|p| p.1).collect();
+    let Some(path) = hand_model::SplinePath::new(rest.len()) else {
+        return false;
+    };
+    let mut curve = Vec::new();
+    path.sample(&rest, 20, &mut curve);
+    let between = |p: &&Vec3| along(**p) < along(rest[k]) && along(**p) > along(rest[k + 1]);
+    let Some(&head) = curve
+        .iter()
+        .filter(between)
+        .filter(|p| dorsal(**p))
+        .min_by(|a, b| {
+            let miss = |p: Vec3| (along(p) + HEAD_POINT_MM).abs();
+            miss(**a).total_cmp(&miss(**b))
+        })
+    else {
+        return false;
+    };
+    m.points.insert(k + 1, (m.points[k + 1].0, head));
+    m.shares.insert(k + 1, None);
+    m.pulleys.insert(k + 1, false);
+    true
 }
 
 /// The generated model's body tree, and which body each thesis bone rides.
