@@ -79,8 +79,10 @@ enum Cause {
     /// degrees), but the ring finger's PIP fell 11 degrees short in the 11 library poses that
     /// curl it: its FDS then flexed the MCP twice as hard as the PIP (13.8 mm against 6.5 in
     /// the fist), the MCP overshot by 7 degrees, and the controller left the ring's extensor
-    /// idle even with its MCP arm restored (-6.1 mm at 45 degrees), perhaps for its -20 mm arm
-    /// about the cupping joint, which is free and asked for no torque.
+    /// idle even with its MCP arm restored (-6.1 mm at 45 degrees): its -20 mm arm about the
+    /// cupping joint, free and asked for no torque. With that joint held at rest the extensor
+    /// went to full activation (its two slips 32 N each, against the superficial flexor's
+    /// 170) and the PIP still fell 14.5 degrees short.
     NoA1Pulley,
     /// The hood holds the extensor's points within 8 mm of the MCP's pivot, but the spline
     /// still cuts inside them over the flexed head: the index finger's arm falls from -8.1 mm

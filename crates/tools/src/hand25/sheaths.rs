@@ -72,8 +72,9 @@ pub const EXTENSOR_HOOD_MM: Hold = Hold {
 /// The fingers' MCPs (the A1 pulley) are left out: held there too, every finger flexor kept
 /// its MCP arm and sign, but the ring finger's superficial flexor then flexed its MCP twice
 /// as hard as its PIP, the MCP overshot by 7 degrees and the PIP fell 11 short of `poses
-/// --check` in the 11 poses that curl it, with the ring's extensor left idle by the controller
-/// (with or without its head point: see [`add_head_point`]).
+/// --check` in the 11 poses that curl it: the controller left the ring's extensor idle (with
+/// or without its head point, [`add_head_point`]) for its arm about the free cupping joint,
+/// and with that joint held the extensor (32 N a slip) saturated 14.5 degrees short.
 pub const DIGITAL_PULLEY_REACH_MM: f32 = 12.0;
 
 /// The tendons that run in the fingers' and thumb's flexor sheaths, which the digital pulleys
