@@ -55,13 +55,20 @@ struct MuscleDrive {
     bodies: Vec<Option<BodyId>>,
     /// Each control point in its body's local frame (sim frame for the forearm).
     local: Vec<Vec3>,
-    /// For each control point that turns through only a share of its body's hinge angle,
-    /// how it does.
-    shares: Vec<Option<SharedPoint>>,
-    /// For each control point a pulley holds, how it does.
-    pulleys: Vec<Option<PulleyPoint>>,
+    /// How each control point moves with the bodies.
+    carriers: Vec<Carrier>,
     /// Length, activation and tension at the current pose.
     state: MuscleState,
+}
+
+/// How a control point moves with the bodies.
+enum Carrier {
+    /// Rigidly with its body.
+    Body,
+    /// Through a share of its body's turn against the parent.
+    Shared(SharedPoint),
+    /// Held by a pulley to its parent's bone and its own.
+    Pulley(PulleyPoint),
 }
 
 /// A control point that turns through a share of its body's hinge angle (see
@@ -103,7 +110,7 @@ struct PathMeasure {
     /// `dL/dP` per control point.
     grad: Vec<Vec3>,
     /// Per control point a pulley holds, how it slides per unit turn of its body against
-    /// the parent about each sim axis (zero for the others).
+    /// the parent about each sim axis (zero for the others; written as each is measured).
     sliding: Vec<[Vec3; 3]>,
     /// Length (mm).
     length: f32,
@@ -422,29 +429,27 @@ impl HandSim {
         let rb_of = |b: &Option<BodyId>| b.map(|b| &bodies[handles[b.index()]]);
         for (m, g) in self.muscles.iter().zip(&mut self.scratch.paths) {
             g.points.clear();
-            g.sliding.clear();
             g.sliding.resize(m.local.len(), [Vec3::ZERO; 3]);
-            for (k, ((body, local), share)) in
-                m.bodies.iter().zip(&m.local).zip(&m.shares).enumerate()
+            for (k, ((body, local), carrier)) in
+                m.bodies.iter().zip(&m.local).zip(&m.carriers).enumerate()
             {
                 let carried = |b: &Option<BodyId>, p: Vec3| {
                     rb_of(b).map_or(p, |rb| rb.position().transform_point(p))
                 };
-                if let (Some(pulley), Some(own)) = (&m.pulleys[k], rb_of(body)) {
-                    let place = pulley.place(rb_of(&pulley.parent), own);
-                    g.points.push(place.position);
-                    g.sliding[k] = place.motion;
-                    continue;
-                }
-                g.points.push(match share {
-                    None => carried(body, *local),
-                    Some(s) => {
-                        let rotation = |b: &Option<BodyId>| {
-                            rb_of(b).map_or(Quat::IDENTITY, |rb| rb.position().rotation)
-                        };
+                let rotation = |b: &Option<BodyId>| {
+                    rb_of(b).map_or(Quat::IDENTITY, |rb| rb.position().rotation)
+                };
+                g.points.push(match carrier {
+                    Carrier::Body => carried(body, *local),
+                    Carrier::Shared(s) => {
                         let relative = rotation(&s.parent).inverse() * rotation(body);
                         let turned = partial_turn(relative, s.fraction, s.pivot, s.local);
                         carried(&s.parent, turned)
+                    }
+                    Carrier::Pulley(pulley) => {
+                        let place = pulley.place(rb_of(&pulley.parent), rotation(body));
+                        g.sliding[k] = place.motion;
+                        place.position
                     }
                 });
             }
@@ -454,19 +459,19 @@ impl HandSim {
             g.rate = 0.0;
             for (k, (p, grad)) in g.points.iter().zip(&g.grad).enumerate() {
                 let velocity = |b: &Option<BodyId>| rb_of(b).map(|rb| rb.velocity_at_point(*p));
-                if let Some(pulley) = &m.pulleys[k] {
-                    let spin = |b: &Option<BodyId>| rb_of(b).map_or(Vec3::ZERO, |rb| rb.angvel());
-                    let turn_rate = spin(&m.bodies[k]) - spin(&pulley.parent);
-                    let carried = velocity(&pulley.parent).unwrap_or(Vec3::ZERO);
-                    g.rate += grad.dot(carried + sliding_velocity(&g.sliding[k], turn_rate));
-                    continue;
-                }
-                g.rate += match &m.shares[k] {
-                    None => velocity(&m.bodies[k]).map_or(0.0, |v| grad.dot(v)),
-                    Some(s) => {
+                g.rate += match &m.carriers[k] {
+                    Carrier::Body => velocity(&m.bodies[k]).map_or(0.0, |v| grad.dot(v)),
+                    Carrier::Shared(s) => {
                         let own = velocity(&m.bodies[k]).unwrap_or(Vec3::ZERO);
                         let parent = velocity(&s.parent).unwrap_or(Vec3::ZERO);
                         grad.dot(own * s.fraction + parent * (1.0 - s.fraction))
+                    }
+                    Carrier::Pulley(pulley) => {
+                        let spin =
+                            |b: &Option<BodyId>| rb_of(b).map_or(Vec3::ZERO, |rb| rb.angvel());
+                        let turn_rate = spin(&m.bodies[k]) - spin(&pulley.parent);
+                        let carried = velocity(&pulley.parent).unwrap_or(Vec3::ZERO);
+                        grad.dot(carried + sliding_velocity(&g.sliding[k], turn_rate))
                     }
                 };
             }
@@ -510,19 +515,18 @@ impl HandSim {
                     w.0 += force;
                     w.1 += (*p - rb.center_of_mass()).cross(force) + torque;
                 };
-                if let Some(pulley) = &m.pulleys[k] {
-                    // Carried by the parent; its sliding's work is a torque pair on the joint.
-                    let torque = sliding_torque(&g.sliding[k], force);
-                    push(pulley.parent, force, -torque);
-                    push(m.bodies[k], Vec3::ZERO, torque);
-                    continue;
-                }
-                match &m.shares[k] {
-                    None => push(m.bodies[k], force, Vec3::ZERO),
+                match &m.carriers[k] {
+                    Carrier::Body => push(m.bodies[k], force, Vec3::ZERO),
                     // A shared point's pull goes to its body and its parent in proportion.
-                    Some(s) => {
+                    Carrier::Shared(s) => {
                         push(m.bodies[k], force * s.fraction, Vec3::ZERO);
                         push(s.parent, force * (1.0 - s.fraction), Vec3::ZERO);
+                    }
+                    // Carried by the parent; its sliding's work is a torque pair on the joint.
+                    Carrier::Pulley(pulley) => {
+                        let torque = sliding_torque(&g.sliding[k], force);
+                        push(pulley.parent, force, -torque);
+                        push(m.bodies[k], Vec3::ZERO, torque);
                     }
                 }
             }
@@ -662,29 +666,26 @@ impl MuscleDrive {
             }
         };
         let (bodies, local) = m.points.iter().map(|p| in_frame(p.body, p.rest)).unzip();
-        let shares = m
+        // The loader gives a point at most one of a share and a pulley.
+        let carriers = m
             .points
             .iter()
-            .map(|p| {
-                p.share.map(|s| {
+            .map(|p| match (p.share, p.pulley) {
+                (Some(s), _) => {
                     let (parent, local) = in_frame(s.parent, p.rest);
-                    SharedPoint {
+                    Carrier::Shared(SharedPoint {
                         fraction: s.fraction,
                         parent,
                         local,
                         pivot: in_frame(s.parent, s.pivot).1,
-                    }
-                })
-            })
-            .collect();
-        let pulleys = m
-            .points
-            .iter()
-            .map(|p| {
-                p.pulley.map(|h| {
+                    })
+                }
+                (None, Some(h)) => {
                     let (parent, local) = in_frame(h.parent, p.rest);
-                    PulleyPoint::new(parent, local, in_frame(h.parent, h.pivot).1, h.along)
-                })
+                    let pivot = in_frame(h.parent, h.pivot).1;
+                    Carrier::Pulley(PulleyPoint::new(parent, local, pivot, h.along))
+                }
+                (None, None) => Carrier::Body,
             })
             .collect();
         Ok(Self {
@@ -692,8 +693,7 @@ impl MuscleDrive {
             path: m.path.clone(),
             bodies,
             local,
-            shares,
-            pulleys,
+            carriers,
             state: MuscleState::default(),
         })
     }

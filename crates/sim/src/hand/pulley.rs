@@ -41,10 +41,10 @@ impl PulleyPoint {
     }
 
     /// Where the point is with its parent at `parent` (`None`: the fixed root) and its own
-    /// body at `own`.
-    pub(super) fn place(&self, parent: Option<&RigidBody>, own: &RigidBody) -> PulleyPlace {
+    /// body turned by `own_rotation`.
+    pub(super) fn place(&self, parent: Option<&RigidBody>, own_rotation: Quat) -> PulleyPlace {
         let parent_rotation = parent.map_or(Quat::IDENTITY, |rb| rb.position().rotation);
-        let relative = parent_rotation.inverse() * own.position().rotation;
+        let relative = parent_rotation.inverse() * own_rotation;
         let to_sim = |p: Vec3| parent.map_or(p, |rb| rb.position().transform_point(p));
         let held = |relative: Quat| pulley_held(relative, self.pivot, self.along, self.local);
         let motion = std::array::from_fn(|i| {

@@ -5,8 +5,8 @@
 use glam::{Quat, Vec3};
 use hand_model::{JointId, MuscleId};
 
-use super::HandSim;
 use super::pulley::sliding_velocity;
+use super::{Carrier, HandSim};
 use crate::control::{BoxQp, ControlParams};
 use crate::targets::PoseTargets;
 use crate::world::NEWTON;
@@ -250,9 +250,10 @@ impl HandSim {
         let moves = &self.hinges[h.index()].moves;
         let drive = &self.muscles[m.index()];
         let moved = |b: Option<hand_model::BodyId>| b.is_some_and(|b| moves[b.index()]);
-        drive.pulleys[k]
-            .as_ref()
-            .is_some_and(|p| moved(drive.bodies[k]) && !moved(p.parent))
+        match &drive.carriers[k] {
+            Carrier::Pulley(p) => moved(drive.bodies[k]) && !moved(p.parent),
+            Carrier::Body | Carrier::Shared(_) => false,
+        }
     }
 
     /// The share of hinge `h`'s turn that muscle `m`'s control point `k` turns through: the
@@ -267,13 +268,13 @@ impl HandSim {
                 0.0
             }
         };
-        if let Some(p) = &drive.pulleys[k] {
+        match &drive.carriers[k] {
+            Carrier::Body => part(drive.bodies[k], 1.0),
+            Carrier::Shared(s) => {
+                part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction)
+            }
             // Carried by the parent; how the hinge slides it is `slides`.
-            return part(p.parent, 1.0);
-        }
-        match &drive.shares[k] {
-            None => part(drive.bodies[k], 1.0),
-            Some(s) => part(drive.bodies[k], s.fraction) + part(s.parent, 1.0 - s.fraction),
+            Carrier::Pulley(p) => part(p.parent, 1.0),
         }
     }
 
