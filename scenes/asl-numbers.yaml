@@ -1,7 +1,7 @@
 # The American Sign Language numbers 0 to 9, a number each half second: the controller moves
 # to each named pose (asl0 ... asl9 in assets/hand/poses.yaml) in 0.35 s and holds it 0.15 s,
-# seen from the palmar side under the studio look. On the 25-degree hand (the default); 6, 7
-# and 8 oppose the thumb towards the little, ring and middle pads without closing the gap.
+# seen from the palmar side under the studio look. On the 25-degree hand (the default); in 0,
+# 6, 7, 8 and 9 the thumb's pad meets a finger's, within 2 mm skin to skin.
 duration: 5.2
 fps: 24
 camera: palmar

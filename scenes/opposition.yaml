@@ -1,9 +1,9 @@
 # The clinical opposition test: the thumb goes to each fingertip in turn, index to little,
 # and back, half a second each, the other fingers up and spread (the named poses pinch,
-# asl8, asl7 and asl6), seen from the palm under the studio look. On the 25-degree hand. It
-# meets the index's pad (1.5 mm between the pulps) but stops 11 mm short of the middle's and
-# ring's and 17 mm of the little's: the thumb's CMC reaches about 15 degrees of palmar
-# abduction under the muscles, where those pads need 28-49 (README, Contacts between digits).
+# asl8, asl7 and asl6), seen from the palm under the studio look. On the 25-degree hand.
+# With collisions on, the fingertips' pulps stop each other: each pad meets the thumb's
+# within 2 mm, skin to skin (README, Contacts between digits).
+collisions: true
 duration: 4.5
 camera: palmar
 skin: translucent

@@ -122,16 +122,15 @@ count5:
   ring.pip: -4
   little.mcp: -8
   little.pip: -3
-# The 25-degree hand's poses. Where the thumb meets a finger (asl0, asl9, ok, pinch, tripod),
-# its angles were solved so that the two pulps (the `tip` points, on the skin) meet at rest of
-# the target, and then moved to what the muscles reach; the thumb's CMC reaches about 15
-# degrees of palmar abduction, so in asl6-asl8 it opposes towards the little, ring and middle
-# pads without reaching them (the README lists the gaps).
+# The 25-degree hand's poses. Where the thumb's pad meets a finger's (asl0, asl6-asl9, ok,
+# pinch, tripod), the angles are where the muscles settle a pose that overshoots into the
+# contact with collisions on, the two pulps' soft tissue stopping each other: held as targets,
+# the pads then meet, skin to skin, with collisions on or off (the README lists the gaps).
 # ASL 0, the O: the thumb's pad meets the index's, the other fingers curve round beside it.
-asl0: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 30, middle.mcp: 52, middle.pip: 52, middle.dip: 35,
-  ring.mcp_abduction: -4, ring.mcp: 45, ring.pip: 55, ring.dip: 35, little.mcp_abduction: -4,
-  little.mcp: 45, little.pip: 42, little.dip: 40}
+asl0: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 7, thumb.ip: -5,
+  index.mcp: 44, index.pip: 40, index.dip: 25, middle.mcp: 50, middle.pip: 52,
+  middle.dip: 35, ring.mcp_abduction: -7, ring.mcp: 33, ring.pip: 48, ring.dip: 32,
+  little.mcp_abduction: -2, little.mcp: 54, little.pip: 41, little.dip: 42}
 # ASL 1: the index up, the others curled under the thumb.
 asl1: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip: 40,
   index.mcp: 0, index.pip: 0, index.dip: 0, middle.mcp: 55, middle.pip: 58, middle.dip: 45,
@@ -157,47 +156,46 @@ asl5: {thumb.cmc_flexion: -12, thumb.cmc_abduction: 0, thumb.mcp: -5, thumb.ip: 
   middle.pip: -5, middle.dip: -3, ring.mcp_abduction: 12, ring.mcp: -2, ring.pip: -5,
   ring.dip: -3, little.mcp_abduction: 18, little.mcp: -2, little.pip: -5, little.dip: -3}
 # ASL 6: the thumb opposed towards the little finger's pad, the others up and spread.
-asl6: {thumb.cmc_flexion: 15, thumb.cmc_abduction: 15, thumb.mcp: 42, thumb.ip: -5,
-  index.mcp_abduction: 10, index.mcp: -2, index.pip: -5, index.dip: -3, middle.mcp: -2,
+asl6: {thumb.cmc_flexion: 9, thumb.cmc_abduction: 13, thumb.mcp: 38, thumb.ip: -9,
+  index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: -2,
   middle.pip: -5, middle.dip: -3, ring.mcp_abduction: 5, ring.mcp: -2, ring.pip: -5,
-  ring.dip: -3, little.mcp_abduction: -15, little.mcp: 34, little.pip: 38,
-  little.dip: 36}
+  ring.dip: -3, little.mcp_abduction: -12, little.mcp: 35, little.pip: 36, little.dip: 37}
 # ASL 7: the thumb opposed towards the ring finger's pad.
-asl7: {thumb.cmc_flexion: 13, thumb.cmc_abduction: 15, thumb.mcp: 39, thumb.ip: 7,
-  index.mcp_abduction: 10, index.mcp: -2, index.pip: -5, index.dip: -3, middle.mcp: -2,
-  middle.pip: -5, middle.dip: -3, ring.mcp_abduction: -5, ring.mcp: 37,
-  ring.pip: 51, ring.dip: 30, little.mcp_abduction: 15, little.mcp: -2, little.pip: -5,
-  little.dip: -3}
+asl7: {thumb.cmc_flexion: 7, thumb.cmc_abduction: 14, thumb.mcp: 34, thumb.ip: 2,
+  index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: -2,
+  middle.pip: -5, middle.dip: -3, ring.mcp_abduction: -4, ring.mcp: 38, ring.pip: 51,
+  ring.dip: 30, little.mcp_abduction: 15, little.mcp: -2, little.pip: -7, little.dip: -3}
 # ASL 8: the thumb opposed towards the middle finger's pad.
-asl8: {thumb.cmc_flexion: 12, thumb.cmc_abduction: 15, thumb.mcp: 13, thumb.ip: 6,
-  index.mcp_abduction: 10, index.mcp: -2, index.pip: -5, index.dip: -3, middle.mcp: 42,
+asl8: {thumb.cmc_flexion: 7, thumb.cmc_abduction: 13, thumb.mcp: 12, thumb.ip: 2,
+  index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: 42,
   middle.pip: 38, middle.dip: 24, ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5,
-  ring.dip: -3, little.mcp_abduction: 15, little.mcp: -2, little.pip: -5, little.dip: -3}
+  ring.dip: -3, little.mcp_abduction: 15, little.mcp: -2, little.pip: -7, little.dip: -3}
 # ASL 9: the thumb's pad meets the index's, the others up and spread.
-asl9: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 30, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
-  ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3, little.mcp_abduction: 15,
-  little.mcp: -2, little.pip: -5, little.dip: -3}
+asl9: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 8, thumb.ip: -5,
+  index.mcp: 43, index.pip: 39, index.dip: 24, middle.mcp: -2, middle.pip: -5,
+  middle.dip: -3, ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3,
+  little.mcp_abduction: 15, little.mcp: -2, little.pip: -5, little.dip: -3}
 # OK: thumb and index pads in a ring, the other three up and spread (asl9's thumb and index).
-ok: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 30, middle.mcp: -2, middle.pip: -5, middle.dip: -3,
-  ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3, little.mcp_abduction: 15,
-  little.mcp: -2, little.pip: -5, little.dip: -3}
+ok: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 8, thumb.ip: -5,
+  index.mcp: 43, index.pip: 39, index.dip: 24, middle.mcp: -2, middle.pip: -5,
+  middle.dip: -3, ring.mcp_abduction: 10, ring.mcp: -2, ring.pip: -5, ring.dip: -3,
+  little.mcp_abduction: 15, little.mcp: -2, little.pip: -5, little.dip: -3}
 # Peace: the V of asl2.
 peace: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip: 40,
   index.mcp_abduction: 10, index.mcp: 0, index.pip: 0, index.dip: 0, middle.mcp_abduction: -10,
   middle.mcp: 5, middle.pip: 0, middle.dip: 0, ring.mcp: 38, ring.pip: 62, ring.dip: 50,
   little.mcp: 43, little.pip: 47, little.dip: 52}
 # Pinch: thumb and index pads meeting, the others at rest.
-pinch: {thumb.cmc_flexion: 3, thumb.cmc_abduction: 12, thumb.mcp: 5, thumb.ip: 3, index.mcp: 48,
-  index.pip: 50, index.dip: 30}
+pinch: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 8, thumb.ip: -5,
+  index.mcp: 43, index.pip: 39, index.dip: 24}
 # Key grip: the thumb's pad pressed to the radial side of the curled index.
 key_grip: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 0, thumb.mcp: 10, thumb.ip: 15,
   index.mcp: 60, index.pip: 60, index.dip: 45, middle.mcp: 55, middle.pip: 58, middle.dip: 45,
   ring.mcp: 38, ring.pip: 62, ring.dip: 50, little.mcp: 43, little.pip: 47, little.dip: 52}
 # Tripod: thumb, index and middle pads brought together.
-tripod: {thumb.cmc_flexion: 5, thumb.cmc_abduction: 12, thumb.mcp: 10, thumb.ip: 5,
-  index.mcp: 48, index.pip: 50, index.dip: 30, middle.mcp: 45, middle.pip: 42, middle.dip: 25}
+tripod: {thumb.cmc_flexion: 9, thumb.cmc_abduction: 13, thumb.mcp: 6, thumb.ip: -1,
+  index.mcp_abduction: -5, index.mcp: 42, index.pip: 36, index.dip: 19,
+  middle.mcp_abduction: 11, middle.mcp: 39, middle.pip: 33, middle.dip: 34}
 # Splay: every finger extended and spread to near the end of its range, the thumb out.
 splay: {thumb.cmc_flexion: -12, thumb.cmc_abduction: 0, thumb.mcp: -5, thumb.ip: -6,
   index.mcp_abduction: 18, index.mcp: -8, index.pip: -10, index.dip: -5, middle.mcp: -8,

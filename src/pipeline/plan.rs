@@ -10,7 +10,7 @@ use hand_model::{BodyId, Mesh, Model, Skin};
 use hand_render_gpu::camera::HAND_FOV_DEG;
 use hand_render_gpu::follow::{ViewBox, follow};
 use hand_render_gpu::{Camera, CameraTrack, Framing, HandBox, HandGeometry, SkinMode};
-use hand_sim::{ControlParams, HandSim, PoseSnapshot, SimParams};
+use hand_sim::{ControlParams, HandSim, PoseSnapshot, SimOptions, SimParams};
 
 use crate::pipeline::signals::StopRequest;
 use hand_scene::Scene;
@@ -49,6 +49,9 @@ pub struct RunPlan<'a> {
     written_meshes: Option<Vec<Mesh>>,
     /// The skin bound to the bodies, when the scene draws one.
     pub skin: Option<Skin>,
+    /// The simulator's options: the scene's, with the fingertips' pulps in their collision
+    /// hulls where the scene collides.
+    sim_options: SimOptions,
     /// The hand's anatomical frame (cameras are placed by it).
     pub hand: HandFrame,
 }
@@ -71,7 +74,9 @@ impl<'a> RunPlan<'a> {
             SkinMode::Off => None,
             _ => hand_model::load_skin(model, &meshes)?,
         };
-        let sim = build_sim(scene, written, written_meshes.as_ref().unwrap_or(&meshes))?;
+        let sim_meshes = written_meshes.as_ref().unwrap_or(&meshes);
+        let sim_options = sim_options(scene, written, sim_meshes)?;
+        let sim = build_sim(scene, &sim_options, written, sim_meshes)?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
             scene,
@@ -82,6 +87,7 @@ impl<'a> RunPlan<'a> {
             meshes,
             written_meshes,
             skin,
+            sim_options,
             hand,
         })
     }
@@ -186,7 +192,7 @@ impl<'a> RunPlan<'a> {
         mut each: impl FnMut(usize, &[RigidTransform]),
     ) -> Result<()> {
         let meshes = self.written_meshes.as_ref().unwrap_or(&self.meshes);
-        let mut sim = build_sim(self.scene, self.written, meshes)?;
+        let mut sim = build_sim(self.scene, &self.sim_options, self.written, meshes)?;
         let _watching = stop.map(StopRequest::watching);
         for frame in 0..self.frames {
             if stop.is_some_and(|s| s.received().is_some()) {
@@ -272,13 +278,32 @@ fn outline_points(mesh: &Mesh) -> Vec<Vec3> {
         .collect()
 }
 
-/// The simulator of `scene`: at rest, driven by its timeline, tracking its poses if any.
-fn build_sim(scene: &Scene, model: &Model, meshes: &[Mesh]) -> Result<HandSim> {
+/// The scene's simulator options, with each fingertip's pulp (the written model's skin round
+/// its distal phalanx) given its own collision hull when the scene collides: two pads then
+/// meet skin to skin. A model without a skin collides with its bones alone.
+fn sim_options(scene: &Scene, written: &Model, meshes: &[Mesh]) -> Result<SimOptions> {
+    let mut options = scene.options.clone();
+    if options.collisions
+        && let Some(skin) = hand_model::load_skin(written, meshes)?
+    {
+        options.soft_tissue = skin.pulps(written);
+    }
+    Ok(options)
+}
+
+/// The simulator of `scene` with `options`: at rest, driven by its timeline, tracking its
+/// poses if any.
+fn build_sim(
+    scene: &Scene,
+    options: &SimOptions,
+    model: &Model,
+    meshes: &[Mesh],
+) -> Result<HandSim> {
     let mut sim = HandSim::new(
         model,
         meshes,
         &SimParams::default(),
-        &scene.options,
+        options,
         scene.timeline.clone(),
     )
     .with_context(|| format!("{}", model.source.display()))?;

@@ -14,6 +14,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod contact;
 pub mod diagnostic;
 mod embedded;
 pub mod frame;

@@ -42,6 +42,12 @@ pub const CLEFT_BLEND_MM: f32 = 8.0;
 /// alone at either end of its range folded 262 in all, 118 with 4 passes.
 pub const WEIGHT_SMOOTHING_PASSES: usize = 4;
 
+/// The weight by which a skin vertex must follow a fingertip's body to count as its pulp
+/// ([`Skin::pulps`]): half or more, the skin over the distal phalanx up to its joint's crease.
+/// Only the vertices that follow it almost rigidly (0.9) left the pad's proximal part, by the
+/// crease, out of the hull, and in `asl7` that part went 3.5 mm into the thumb's pad.
+pub const PULP_WEIGHT: f32 = 0.5;
+
 /// The bodies a skin vertex follows and how much: weights sum to 1, unused slots weigh 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Influence {
@@ -184,6 +190,34 @@ impl Skin {
             *p = t.apply(self.mesh.positions[v]);
             *n = t.rotation * self.mesh.normals[v];
         }
+    }
+
+    /// Each fingertip's soft tissue: for every body that carries a `tip`, the rest positions
+    /// of the skin's vertices that follow it by [`PULP_WEIGHT`] or more, the pulp and the
+    /// tissue round the distal phalanx.
+    pub fn pulps(&self, model: &Model) -> Vec<(BodyId, Vec<Vec3>)> {
+        model
+            .body_ids()
+            .filter(|&b| model.bodies[b].tip.is_some())
+            .map(|b| (b, self.vertices_following(b, PULP_WEIGHT)))
+            .collect()
+    }
+
+    /// The rest positions of the vertices that follow `body` by at least `min_weight`.
+    pub fn vertices_following(&self, body: BodyId, min_weight: f32) -> Vec<Vec3> {
+        let index = body.index() as u32;
+        self.mesh
+            .positions
+            .iter()
+            .zip(&self.influences)
+            .filter(|(_, inf)| {
+                inf.bodies
+                    .iter()
+                    .zip(inf.weights)
+                    .any(|(&b, w)| b == index && w >= min_weight)
+            })
+            .map(|(p, _)| *p)
+            .collect()
     }
 
     /// The blended motion of one vertex's influences.

@@ -241,6 +241,8 @@ impl Scene {
                 activation_dynamics: raw.activation_dynamics,
                 locked,
                 collisions: raw.collisions,
+                // The binary adds the pulps from the model's skin, which a scene does not load.
+                soft_tissue: Vec::new(),
             },
         })
     }

@@ -9,6 +9,13 @@
 //! A phalanx is the convex hull of its bone mesh. The palm is one hull around its 14 bones and
 //! the tendons that ride on it, since the flexor tendons and the soft tissue around them, not
 //! the metacarpals, are what a closing fingertip meets.
+//!
+//! A body may also carry a hull of its soft tissue, as the caller gives it: a fingertip's
+//! pulp (the skin's vertices that follow its distal phalanx), which collides with the other
+//! pulps only. Two pads pressed together then stop where their skins meet, as real pulps do,
+//! not 6 mm deeper where their bones would (measured on the library's pinches), while a
+//! fingertip closing on the palm still meets the palm's hull with its bone, as before; pulps
+//! that touch at rest never collide, as bones that do.
 
 use std::collections::HashMap;
 
@@ -54,43 +61,59 @@ pub fn thin_for_hull(cloud: &[Vec3]) -> Vec<Vec3> {
     indices.into_iter().map(|i| cloud[i]).collect()
 }
 
-/// The point clouds whose convex hulls make up `body`'s collision shape, in rest-pose model
-/// coordinates: one per bone, or for a body of several bones (the palm) one around all of them
-/// and the muscle control points riding on it (before [`thin_for_hull`]).
-pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: BodyId) -> Vec<Vec<Vec3>> {
+/// What the collision hulls are built from: the model, its bone meshes (bone order) and the
+/// soft tissue whose hulls some bodies also carry ([`crate::SimOptions::soft_tissue`]).
+#[derive(Clone, Copy)]
+pub struct HullSources<'a> {
+    /// The model whose moving bodies get hulls.
+    pub model: &'a Model,
+    /// Its bone meshes.
+    pub meshes: &'a [Mesh],
+    /// Rest-pose points of a body's soft tissue, per body.
+    pub soft_tissue: &'a [(BodyId, Vec<Vec3>)],
+}
+
+/// The point cloud whose convex hull is `body`'s bone collision shape, in rest-pose model
+/// coordinates (before [`thin_for_hull`]): its bone, or for a body of several bones (the palm)
+/// all of them and the muscle control points riding on it.
+pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: BodyId) -> Vec<Vec3> {
     let bones = &model.bodies[body].bones;
-    if bones.len() == 1 {
-        return vec![meshes[bones[0].index()].positions.clone()];
-    }
     let mut cloud: Vec<Vec3> = bones
         .iter()
         .flat_map(|&b| meshes[b.index()].positions.iter().copied())
         .collect();
-    cloud.extend(
-        model
-            .muscles
-            .iter()
-            .flat_map(|m| &m.points)
-            .filter(|p| p.body == body)
-            .map(|p| p.rest),
-    );
-    vec![cloud]
+    if bones.len() > 1 {
+        cloud.extend(
+            model
+                .muscles
+                .iter()
+                .flat_map(|m| &m.points)
+                .filter(|p| p.body == body)
+                .map(|p| p.rest),
+        );
+    }
+    cloud
 }
 
-/// Attaches the collision hulls of every moving body (the fixed root, the forearm, gets none).
+/// The first collision-group bit of the soft-tissue hulls; bone hulls use the bits below it
+/// (the 24th moving body and later share the last of those).
+const SOFT_TISSUE_FIRST_BIT: usize = 24;
+
+/// Attaches the collision hulls of every moving body (the fixed root, the forearm, gets none),
+/// and the soft-tissue hulls of the bodies that have them.
 pub fn add_colliders(
-    model: &Model,
-    meshes: &[Mesh],
+    sources: HullSources,
     handles: &[RigidBodyHandle],
     centres: &[Vec3],
     origin: Vec3,
     colliders: &mut ColliderSet,
     bodies: &mut RigidBodySet,
 ) {
-    let hulls = body_hulls(model, meshes, centres, origin);
-    let groups = rest_contact_groups(&hulls);
-    for (hull, groups) in hulls.into_iter().zip(groups) {
-        for shape in hull.shapes {
+    let bones = bone_hulls(sources, centres, origin);
+    let pads = soft_tissue_hulls(sources, centres, origin);
+    let groups = collision_groups(&bones, &pads);
+    for (hull, groups) in bones.into_iter().chain(pads).zip(groups) {
+        if let Some(shape) = hull.shape {
             // Mass comes from the meshes already; the collider adds shape only.
             let collider = ColliderBuilder::new(shape)
                 .density(0.0)
@@ -102,66 +125,93 @@ pub fn add_colliders(
     }
 }
 
-/// A moving body's convex hulls in its own frame, and where that frame sits at rest.
-struct BodyHulls {
+/// The collision groups of the bone hulls and then the soft-tissue hulls: bones meet bones and
+/// soft tissue meets soft tissue, never each other, and no pair that touches at rest.
+fn collision_groups(bones: &[BodyHull], pads: &[BodyHull]) -> Vec<InteractionGroups> {
+    let bone_bits: Vec<u32> = (0..bones.len())
+        .map(|i| 1 << i.min(SOFT_TISSUE_FIRST_BIT - 1))
+        .collect();
+    let pad_bits: Vec<u32> = (0..pads.len())
+        .map(|i| 1 << (SOFT_TISSUE_FIRST_BIT + i).min(31))
+        .collect();
+    let mut groups = rest_contact_groups(bones, &bone_bits);
+    groups.extend(rest_contact_groups(pads, &pad_bits));
+    groups
+}
+
+/// A moving body's convex hull in its own frame, and where that frame sits at rest.
+struct BodyHull {
     body: BodyId,
-    shapes: Vec<SharedShape>,
+    shape: Option<SharedShape>,
     rest: Pose,
 }
 
-/// Each moving body's hulls, about its rest centre of mass (`centres`, simulation
-/// coordinates, which are model coordinates less `origin`).
-fn body_hulls(model: &Model, meshes: &[Mesh], centres: &[Vec3], origin: Vec3) -> Vec<BodyHulls> {
+impl BodyHull {
+    /// The hull of `cloud` (rest-pose model coordinates) for `body`, about its rest centre of
+    /// mass (`centres`, simulation coordinates, which are model coordinates less `origin`).
+    fn new(body: BodyId, cloud: &[Vec3], centres: &[Vec3], origin: Vec3) -> Self {
+        let offset = origin + centres[body.index()];
+        let local: Vec<Vec3> = thin_for_hull(cloud).iter().map(|p| *p - offset).collect();
+        Self {
+            body,
+            shape: SharedShape::convex_hull(&local),
+            rest: Pose::from_translation(offset),
+        }
+    }
+}
+
+/// Each moving body's bone hull.
+fn bone_hulls(sources: HullSources, centres: &[Vec3], origin: Vec3) -> Vec<BodyHull> {
+    let HullSources { model, meshes, .. } = sources;
     model
         .body_ids()
         .filter(|&b| model.bodies[b].parent.is_some())
         .map(|body| {
-            let offset = origin + centres[body.index()];
-            let shapes = collision_shape_points(model, meshes, body)
-                .iter()
-                .filter_map(|cloud| {
-                    let local: Vec<Vec3> =
-                        thin_for_hull(cloud).iter().map(|p| *p - offset).collect();
-                    SharedShape::convex_hull(&local)
-                })
-                .collect();
-            BodyHulls {
-                body,
-                shapes,
-                rest: Pose::from_translation(offset),
-            }
+            let cloud = collision_shape_points(model, meshes, body);
+            BodyHull::new(body, &cloud, centres, origin)
         })
         .collect()
 }
 
-/// One collision group per body of `hulls` (the 32nd and later share the last), each
-/// filtering out the bodies whose hulls already touch its own at rest.
-fn rest_contact_groups(hulls: &[BodyHulls]) -> Vec<InteractionGroups> {
-    let bit = |i: usize| 1u32 << i.min(31);
-    let touching = |a: &BodyHulls, b: &BodyHulls| {
-        a.shapes.iter().any(|sa| {
-            b.shapes.iter().any(|sb| {
-                rapier3d::parry::query::distance(&a.rest, sa.as_ref(), &b.rest, sb.as_ref())
-                    .is_ok_and(|d| d.distance <= 0.0)
-            })
-        })
+/// The soft tissue's hulls: a fingertip's pulp, which meets the other pulps (a pinch, an
+/// opposition) and nothing else, so that only pads touching pads change from the bones'
+/// contacts.
+fn soft_tissue_hulls(sources: HullSources, centres: &[Vec3], origin: Vec3) -> Vec<BodyHull> {
+    sources
+        .soft_tissue
+        .iter()
+        .filter(|(body, points)| sources.model.bodies[*body].parent.is_some() && !points.is_empty())
+        .map(|(body, points)| BodyHull::new(*body, points, centres, origin))
+        .collect()
+}
+
+/// For hulls with group bits `bits`: each a member of its own, filtering in the others of
+/// `bits` but those whose hulls already touch its own at rest.
+fn rest_contact_groups(hulls: &[BodyHull], bits: &[u32]) -> Vec<InteractionGroups> {
+    let touching = |a: &BodyHull, b: &BodyHull| match (&a.shape, &b.shape) {
+        (Some(sa), Some(sb)) => {
+            rapier3d::parry::query::distance(&a.rest, sa.as_ref(), &b.rest, sb.as_ref())
+                .is_ok_and(|d| d.distance <= 0.0)
+        }
+        _ => false,
     };
+    let all = bits.iter().fold(0, |acc, b| acc | b);
     let mut masks = vec![0u32; hulls.len()];
     for i in 0..hulls.len() {
         for j in i + 1..hulls.len() {
             if touching(&hulls[i], &hulls[j]) {
-                masks[i] |= bit(j);
-                masks[j] |= bit(i);
+                masks[i] |= bits[j];
+                masks[j] |= bits[i];
             }
         }
     }
     masks
         .iter()
-        .enumerate()
-        .map(|(i, &touch)| {
+        .zip(bits)
+        .map(|(&touch, &own)| {
             InteractionGroups::new(
-                Group::from_bits_truncate(bit(i)),
-                Group::from_bits_truncate(!touch),
+                Group::from_bits_truncate(own),
+                Group::from_bits_truncate(all & !touch),
                 InteractionTestMode::And,
             )
         })
@@ -176,13 +226,19 @@ mod tests {
     fn touching(model: &Model) -> Vec<(String, String)> {
         let meshes = hand_model::load_meshes(model).unwrap();
         let centres = vec![Vec3::ZERO; model.bodies.len()];
-        let hulls = body_hulls(model, &meshes, &centres, Vec3::ZERO);
-        let groups = rest_contact_groups(&hulls);
+        let sources = HullSources {
+            model,
+            meshes: &meshes,
+            soft_tissue: &[],
+        };
+        let hulls = bone_hulls(sources, &centres, Vec3::ZERO);
+        let bits: Vec<u32> = (0..hulls.len()).map(|i| 1 << i).collect();
+        let groups = rest_contact_groups(&hulls, &bits);
         let mut pairs = Vec::new();
         for (i, a) in hulls.iter().enumerate() {
             for (j, b) in hulls.iter().enumerate().skip(i + 1) {
                 if !groups[i].test(groups[j]) {
-                    let name = |h: &BodyHulls| model.bodies[h.body].name.clone();
+                    let name = |h: &BodyHull| model.bodies[h.body].name.clone();
                     pairs.push((name(a), name(b)));
                 }
             }
@@ -206,5 +262,41 @@ mod tests {
                 "{a} and {b} touch at rest: {pairs:?}"
             );
         }
+    }
+
+    #[test]
+    fn pulps_meet_pulps_and_never_bones() {
+        let model = hand_model::hand25_model().unwrap();
+        let meshes = hand_model::load_meshes(&model).unwrap();
+        let skin = hand_model::load_skin(&model, &meshes).unwrap().unwrap();
+        let soft_tissue = skin.pulps(&model);
+        let sources = HullSources {
+            model: &model,
+            meshes: &meshes,
+            soft_tissue: &soft_tissue,
+        };
+        let centres = vec![Vec3::ZERO; model.bodies.len()];
+        let bones = bone_hulls(sources, &centres, Vec3::ZERO);
+        let pads = soft_tissue_hulls(sources, &centres, Vec3::ZERO);
+        assert_eq!(pads.len(), 5, "a pulp for each fingertip");
+        let groups = collision_groups(&bones, &pads);
+        let (bone_groups, pad_groups) = groups.split_at(bones.len());
+        let name = |h: &BodyHull| model.bodies[h.body].name.clone();
+        for (pad, group) in pads.iter().zip(pad_groups) {
+            for other in bone_groups {
+                assert!(!group.test(*other), "{}'s pulp meets a bone", name(pad));
+            }
+        }
+        let thumb = pads.iter().position(|p| name(p) == "thumb.distal").unwrap();
+        for (i, pad) in pads.iter().enumerate().filter(|&(i, _)| i != thumb) {
+            assert!(
+                pad_groups[thumb].test(pad_groups[i]),
+                "the thumb's pulp meets {}'s",
+                name(pad)
+            );
+        }
+        // The distal bones still meet each other.
+        let distal = |n: &str| bones.iter().position(|b| name(b) == n).unwrap();
+        assert!(bone_groups[distal("thumb.distal")].test(bone_groups[distal("index.distal")]));
     }
 }

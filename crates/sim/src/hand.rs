@@ -7,6 +7,7 @@ use hand_model::{BodyId, JointId, Mesh, Model, Muscle, MuscleId, SplinePath};
 use rapier3d::prelude::*;
 
 use crate::activation::ActivationState;
+use crate::collision::HullSources;
 use crate::fault::{Fault, SimFault};
 use crate::hill::HillParams;
 use crate::params::SimParams;
@@ -33,6 +34,11 @@ pub struct SimOptions {
     pub locked: Vec<String>,
     /// Bones collide with bones they are not jointed to.
     pub collisions: bool,
+    /// Soft tissue with a collision hull of its own, as rest-pose points (model coordinates)
+    /// per body: a fingertip's pulp from the skin, which with collisions on meets the other
+    /// pulps (not the bones), so that two pads stop where their skins meet rather than where
+    /// their bones would. A body not listed collides with its bone alone.
+    pub soft_tissue: Vec<(BodyId, Vec<Vec3>)>,
 }
 
 impl Default for SimOptions {
@@ -43,6 +49,7 @@ impl Default for SimOptions {
             activation_dynamics: false,
             locked: Vec::new(),
             collisions: false,
+            soft_tissue: Vec::new(),
         }
     }
 }
@@ -185,7 +192,12 @@ impl HandSim {
             &options.locked,
         )?;
         if options.collisions {
-            world.add_colliders(model, meshes, &handles, &rest_centres, origin);
+            let sources = HullSources {
+                model,
+                meshes,
+                soft_tissue: &options.soft_tissue,
+            };
+            world.add_colliders(sources, &handles, &rest_centres, origin);
         }
 
         let muscles = model

@@ -24,7 +24,7 @@ pub mod timeline;
 pub mod virtual_work;
 mod world;
 
-pub use collision::{MAX_HULL_POINTS, collision_shape_points, thin_for_hull};
+pub use collision::{HullSources, MAX_HULL_POINTS, collision_shape_points, thin_for_hull};
 pub use control::ControlParams;
 pub use fault::{Fault, SimFault};
 pub use hand::{HandSim, SimOptions, hill_params};

@@ -3,7 +3,7 @@
 
 use glam::Vec3;
 use hand_model::mass::BodyMass;
-use hand_model::{BodyId, Mesh, Model};
+use hand_model::{BodyId, Model};
 use rapier3d::prelude::*;
 
 use crate::params::SimParams;
@@ -242,15 +242,13 @@ impl World {
     /// Attaches the collision hulls (see [`crate::collision`]).
     pub fn add_colliders(
         &mut self,
-        model: &Model,
-        meshes: &[Mesh],
+        sources: crate::collision::HullSources,
         handles: &[RigidBodyHandle],
         centres: &[Vec3],
         origin: Vec3,
     ) {
         crate::collision::add_colliders(
-            model,
-            meshes,
+            sources,
             handles,
             centres,
             origin,

@@ -28,10 +28,10 @@ fn deepest_fingertip_penetration(collisions: bool) -> f32 {
     };
     let mut sim = HandSim::new(model, meshes, &SimParams::default(), &options, timeline).unwrap();
     let palm = model.body("palm").unwrap();
-    let hulls: Vec<ConvexPolyhedron> = hand_sim::collision_shape_points(model, meshes, palm)
-        .into_iter()
-        .filter_map(|points| ConvexPolyhedron::from_convex_hull(&points))
-        .collect();
+    let hulls: Vec<ConvexPolyhedron> =
+        ConvexPolyhedron::from_convex_hull(&hand_sim::collision_shape_points(model, meshes, palm))
+            .into_iter()
+            .collect();
     let distal: Vec<(&Bone, &Mesh)> = model
         .bones
         .iter()

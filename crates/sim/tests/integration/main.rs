@@ -2,6 +2,7 @@
 
 mod collisions;
 mod common;
+mod contacts;
 mod dynamics;
 mod extension;
 mod time_steps;
