@@ -75,7 +75,9 @@ impl<'a> RunPlan<'a> {
             _ => hand_model::load_skin(model, &meshes)?,
         };
         let sim_meshes = written_meshes.as_ref().unwrap_or(&meshes);
-        let sim_options = sim_options(scene, written, sim_meshes)?;
+        // A left hand simulates the skin it draws; a right hand's is the mirror image.
+        let drawn_skin = skin.as_ref().filter(|_| model.mirror.is_none());
+        let sim_options = sim_options(scene, written, sim_meshes, drawn_skin)?;
         let sim = build_sim(scene, &sim_options, written, sim_meshes)?;
         let hand = HandFrame::of(model).with_context(|| format!("{}", model.source.display()))?;
         Ok(Self {
@@ -281,11 +283,22 @@ fn outline_points(mesh: &Mesh) -> Vec<Vec3> {
 /// The scene's simulator options, with each fingertip's pulp (the written model's skin round
 /// its distal phalanx) given its own collision hull when the scene collides: two pads then
 /// meet skin to skin. A model without a skin collides with its bones alone.
-fn sim_options(scene: &Scene, written: &Model, meshes: &[Mesh]) -> Result<SimOptions> {
+/// `skin` is the written model's, where the caller has it already.
+fn sim_options(
+    scene: &Scene,
+    written: &Model,
+    meshes: &[Mesh],
+    skin: Option<&Skin>,
+) -> Result<SimOptions> {
     let mut options = scene.options.clone();
-    if options.collisions
-        && let Some(skin) = hand_model::load_skin(written, meshes)?
-    {
+    if !options.collisions {
+        return Ok(options);
+    }
+    let loaded = match skin {
+        Some(_) => None,
+        None => hand_model::load_skin(written, meshes)?,
+    };
+    if let Some(skin) = skin.or(loaded.as_ref()) {
         options.soft_tissue = skin.pulps(written);
     }
     Ok(options)
