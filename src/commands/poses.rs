@@ -6,7 +6,7 @@ use std::io::Write;
 use anyhow::Result;
 use hand_model::Model;
 use hand_model::poses::{NamedPose, PoseLibrary};
-use hand_sim::{ControlParams, HandSim, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline};
+use hand_sim::{ControlParams, HandSim, PoseTargets, SimOptions, SimParams, Timeline};
 
 /// When the move to the pose ends (s from rest) and when the error is read (s).
 const MOVE_END: f64 = 0.8;
@@ -104,25 +104,9 @@ fn settle(
         &SimOptions::default(),
         Timeline::new(model.muscles.len()),
     )?;
-    let joints: Vec<Option<TargetTrack>> = pose
-        .angles_deg
-        .iter()
-        .zip(&pose.named)
-        .zip(model.joints())
-        .map(|((q, &named), (_, joint))| {
-            joint
-                .is_tracked(named)
-                .then(|| TargetTrack::minimum_jerk(vec![(0.0, 0.0), (MOVE_END, q.to_radians())]))
-        })
-        .collect();
-    let tracked: Vec<bool> = joints.iter().map(Option::is_some).collect();
-    sim.track(
-        PoseTargets {
-            joints,
-            ..PoseTargets::default()
-        },
-        ControlParams::default(),
-    )?;
+    let targets = PoseTargets::from_rest_to(model, pose, MOVE_END);
+    let tracked: Vec<bool> = targets.joints.iter().map(Option::is_some).collect();
+    sim.track(targets, ControlParams::default())?;
     while sim.time() < SETTLED - 1e-9 {
         sim.step_frame()?;
     }

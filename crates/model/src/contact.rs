@@ -84,39 +84,24 @@ mod tests {
     use super::*;
     use crate::skin::Influence;
 
-    /// A closed box of half-sizes `h` about `centre`, outward-wound, its vertices numbered
-    /// from `first`.
-    fn cuboid(centre: Vec3, h: Vec3, first: u32) -> (Vec<Vec3>, Vec<u32>) {
-        let v = (0..8)
-            .map(|i| {
-                let sign = |bit: u32| if i & bit == 0 { -1.0 } else { 1.0 };
-                centre + Vec3::new(sign(1), sign(2), sign(4)) * h
-            })
-            .collect();
-        // Two triangles a face, counter-clockwise seen from outside.
-        let faces: [[u32; 4]; 6] = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        let indices = faces
-            .iter()
-            .flat_map(|[a, b, c, d]| [a, b, c, a, c, d])
-            .map(|i| i + first)
-            .collect();
-        (v, indices)
+    /// A closed box of half-sizes `h` about `centre`, outward-wound.
+    fn cuboid(centre: Vec3, h: Vec3) -> Mesh {
+        let mut mesh = crate::mesh::tests::cuboid(2.0 * h);
+        for p in &mut mesh.positions {
+            *p += centre - h;
+        }
+        mesh
     }
 
     /// A 20 mm cube following body 0 and a 10 x 10 mm bar following body 1, `gap` mm to
     /// its +x side (negative: that far into it).
     fn two_pads(gap: f32) -> (Skin, Vec<Vec3>) {
-        let (mut positions, mut indices) = cuboid(Vec3::ZERO, Vec3::splat(10.0), 0);
-        let (p2, i2) = cuboid(Vec3::new(15.0 + gap, 0.0, 0.0), Vec3::new(5.0, 5.0, 5.0), 8);
-        positions.extend(p2);
-        indices.extend(i2);
+        let cube = cuboid(Vec3::ZERO, Vec3::splat(10.0));
+        let bar = cuboid(Vec3::new(15.0 + gap, 0.0, 0.0), Vec3::splat(5.0));
+        let mut positions = cube.positions;
+        positions.extend(&bar.positions);
+        let mut indices = cube.indices;
+        indices.extend(bar.indices.iter().map(|i| i + 8));
         let influences = (0..16)
             .map(|v| Influence {
                 bodies: [u32::from(v >= 8), 0, 0, 0],

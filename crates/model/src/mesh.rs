@@ -242,11 +242,11 @@ pub fn ring_strip_indices(first: u32, rings: usize, sides: usize, out: &mut Vec<
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A closed axis-aligned box from 0 to `size`.
-    fn cuboid(size: Vec3) -> Mesh {
+    pub(crate) fn cuboid(size: Vec3) -> Mesh {
         let positions: Vec<Vec3> = (0..8)
             .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) * size)
             .collect();

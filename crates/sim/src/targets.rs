@@ -1,6 +1,9 @@
 //! Target joint angles over time: keyframed poses joined by minimum-jerk moves, or sampled
 //! tracks (captured motion) through a monotone cubic.
 
+use hand_model::Model;
+use hand_model::poses::NamedPose;
+
 /// A joint's target at one instant (radians, rad/s, rad/s^2).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Target {
@@ -158,6 +161,29 @@ pub struct PoseTargets {
     /// its muscles for no torque about each of them (a scene keyed by activations that holds
     /// a few joints, and leaves the others to the muscles it keys).
     pub undisturbed: bool,
+}
+
+impl PoseTargets {
+    /// A move from rest at t = 0 to the named `pose` at `end` (s), minimum-jerk, then held:
+    /// every joint `model` tracks for it (those it names, and those always tracked) gets a
+    /// target, the joints it leaves free stay free.
+    pub fn from_rest_to(model: &Model, pose: &NamedPose, end: f64) -> Self {
+        let joints = pose
+            .angles_deg
+            .iter()
+            .zip(&pose.named)
+            .zip(model.joints())
+            .map(|((q, &named), (_, joint))| {
+                joint
+                    .is_tracked(named)
+                    .then(|| TargetTrack::minimum_jerk(vec![(0.0, 0.0), (end, q.to_radians())]))
+            })
+            .collect();
+        Self {
+            joints,
+            ..Self::default()
+        }
+    }
 }
 
 #[cfg(test)]

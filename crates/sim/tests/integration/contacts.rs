@@ -7,7 +7,7 @@ use hand_model::contact::pad_separation;
 use hand_model::pose::RigidTransform;
 use hand_model::poses::PoseLibrary;
 use hand_model::{Mesh, Model, Skin};
-use hand_sim::{ControlParams, HandSim, PoseTargets, SimOptions, SimParams, TargetTrack, Timeline};
+use hand_sim::{ControlParams, HandSim, PoseTargets, SimOptions, SimParams, Timeline};
 use rapier3d::parry::query::PointQuery;
 use rapier3d::parry::shape::ConvexPolyhedron;
 use rapier3d::prelude::Pose;
@@ -36,21 +36,7 @@ fn settled(
     let pose = library.poses.iter().find(|p| p.name == pose).unwrap();
     let timeline = Timeline::new(model.muscles.len());
     let mut sim = HandSim::new(model, meshes, &SimParams::default(), options, timeline).unwrap();
-    let joints = pose
-        .angles_deg
-        .iter()
-        .zip(&pose.named)
-        .zip(model.joints())
-        .map(|((q, &named), (_, joint))| {
-            joint
-                .is_tracked(named)
-                .then(|| TargetTrack::minimum_jerk(vec![(0.0, 0.0), (0.8, q.to_radians())]))
-        })
-        .collect();
-    let targets = PoseTargets {
-        joints,
-        ..PoseTargets::default()
-    };
+    let targets = PoseTargets::from_rest_to(model, pose, 0.8);
     sim.track(targets, ControlParams::default()).unwrap();
     while sim.time() < 2.0 - 1e-9 {
         sim.step_frame().unwrap();
