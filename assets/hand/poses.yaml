@@ -126,15 +126,16 @@ count5:
 # pinch, tripod), the angles are where the muscles settle a pose that overshoots into the
 # contact with collisions on, the two pulps' soft tissue stopping each other: held as targets,
 # the pads then meet, skin to skin, with collisions on or off (the README lists the gaps).
+# asl1 and key_grip, whose thumbs lie on curled fingers, were settled the same way.
 # ASL 0, the O: the thumb's pad meets the index's, the other fingers curve round beside it.
 asl0: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 7, thumb.ip: -5,
   index.mcp: 44, index.pip: 40, index.dip: 25, middle.mcp: 50, middle.pip: 52,
   middle.dip: 35, ring.mcp_abduction: -7, ring.mcp: 33, ring.pip: 48, ring.dip: 32,
   little.mcp_abduction: -2, little.mcp: 54, little.pip: 41, little.dip: 42}
 # ASL 1: the index up, the others curled under the thumb.
-asl1: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip: 40,
-  index.mcp: 0, index.pip: 0, index.dip: 0, middle.mcp: 55, middle.pip: 58, middle.dip: 45,
-  ring.mcp: 38, ring.pip: 62, ring.dip: 50, little.mcp: 43, little.pip: 47, little.dip: 52}
+asl1: {thumb.cmc_flexion: -8, thumb.cmc_abduction: 0, thumb.mcp: 23, thumb.ip: 56,
+  index.mcp: 0, index.pip: 0, index.dip: 0, middle.mcp: 42, middle.pip: 41, middle.dip: 32,
+  ring.mcp: 38, ring.pip: 59, ring.dip: 50, little.mcp: 48, little.pip: 43, little.dip: 53}
 # ASL 2: index and middle up and apart in a V, the thumb over the curled ring and little.
 asl2: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip: 40,
   index.mcp_abduction: 10, index.mcp: 0, index.pip: 0, index.dip: 0, middle.mcp_abduction: -10,
@@ -189,9 +190,9 @@ peace: {thumb.cmc_flexion: 10, thumb.cmc_abduction: 10, thumb.mcp: 20, thumb.ip:
 pinch: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 9, thumb.mcp: 8, thumb.ip: -5,
   index.mcp: 43, index.pip: 39, index.dip: 24}
 # Key grip: the thumb's pad pressed to the radial side of the curled index.
-key_grip: {thumb.cmc_flexion: 0, thumb.cmc_abduction: 0, thumb.mcp: 10, thumb.ip: 15,
-  index.mcp: 60, index.pip: 60, index.dip: 45, middle.mcp: 55, middle.pip: 58, middle.dip: 45,
-  ring.mcp: 38, ring.pip: 62, ring.dip: 50, little.mcp: 43, little.pip: 47, little.dip: 52}
+key_grip: {thumb.cmc_flexion: -7, thumb.cmc_abduction: -1, thumb.mcp: 6, thumb.ip: 12,
+  index.mcp: 63, index.pip: 70, index.dip: 72, middle.mcp: 51, middle.pip: 58, middle.dip: 45,
+  ring.mcp: 38, ring.pip: 59, ring.dip: 48, little.mcp: 48, little.pip: 43, little.dip: 53}
 # Tripod: thumb, index and middle pads brought together.
 tripod: {thumb.cmc_flexion: 9, thumb.cmc_abduction: 13, thumb.mcp: 6, thumb.ip: -1,
   index.mcp_abduction: -5, index.mcp: 42, index.pip: 36, index.dip: 19,

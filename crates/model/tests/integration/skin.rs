@@ -403,8 +403,9 @@ const OUTSIDE_THE_SKIN: [(&str, f32, &str); 2] = [
     ),
     (
         "mla012l",
-        1.05,
-        "the thesis's path (the index finger's superficial flexor) in the fist-like poses",
+        1.13,
+        "the thesis's path (the index finger's superficial flexor) in the fist-like poses (1.05 \
+         mm) and `key_grip` (1.13), whose index curls its last two joints to 70 and 72 degrees",
     ),
 ];
 
@@ -479,7 +480,7 @@ fn muscle_centrelines_stay_under_the_skin_and_out_of_the_bones() {
         match OUTSIDE_THE_SKIN.iter().find(|e| e.0 == *id) {
             None if *worst > 1.0 => wrong.push(format!("{id}: {worst:.1} mm outside the skin")),
             Some(e) if *worst > e.1 + 0.05 || *worst <= 1.0 => wrong.push(format!(
-                "{id}: {worst:.1} mm outside the skin, listed at {} ({})",
+                "{id}: {worst:.2} mm outside the skin, listed at {} ({})",
                 e.1, e.2
             )),
             _ => {}
