@@ -189,7 +189,8 @@ impl FrameLoop {
             let targets = plan.sim.target_angles();
             self.timings.simulate += t0.elapsed().as_secs_f64();
             if let (Some(targets), Some(watch)) = (&targets, &mut self.shortfall) {
-                watch.observe(snapshot.time, &snapshot.joint_angles, targets);
+                let in_contact = plan.sim.joints_in_contact();
+                watch.observe(snapshot.time, &snapshot.joint_angles, targets, &in_contact);
             }
             if let Some(file) = &mut self.telemetry {
                 file.row(frame, &snapshot, targets.as_deref())?;

@@ -95,6 +95,9 @@ pub fn collision_shape_points(model: &Model, meshes: &[Mesh], body: BodyId) -> V
     cloud
 }
 
+/// The `user_data` of a soft-tissue collider, which tells its contacts from the bones'.
+pub const SOFT_TISSUE_TAG: u128 = 1;
+
 /// The first collision-group bit of the soft-tissue hulls; bone hulls use the bits below it
 /// (the 24th moving body and later share the last of those).
 const SOFT_TISSUE_FIRST_BIT: usize = 24;
@@ -112,13 +115,16 @@ pub fn add_colliders(
     let bones = bone_hulls(sources, centres, origin);
     let pads = soft_tissue_hulls(sources, centres, origin);
     let groups = collision_groups(&bones, &pads);
-    for (hull, groups) in bones.into_iter().chain(pads).zip(groups) {
+    let tags =
+        std::iter::repeat_n(0, bones.len()).chain(std::iter::repeat_n(SOFT_TISSUE_TAG, pads.len()));
+    for ((hull, groups), tag) in bones.into_iter().chain(pads).zip(groups).zip(tags) {
         if let Some(shape) = hull.shape {
             // Mass comes from the meshes already; the collider adds shape only.
             let collider = ColliderBuilder::new(shape)
                 .density(0.0)
                 .friction(0.3)
                 .collision_groups(groups)
+                .user_data(tag)
                 .build();
             colliders.insert_with_parent(collider, handles[hull.body.index()], bodies);
         }

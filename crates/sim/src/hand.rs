@@ -557,6 +557,24 @@ impl HandSim {
         }
     }
 
+    /// Per joint (in `Model::joints` order), whether a soft-tissue contact holds what it
+    /// moves: at the end of the last step a pulp on a body it moves touches a pulp on one it
+    /// does not (collisions on). Bone contacts do not count: the bones of neighbouring
+    /// bodies (across a two-hinge joint, side by side at the knuckles) touch in most poses.
+    pub fn joints_in_contact(&self) -> Vec<bool> {
+        let body = |h: RigidBodyHandle| self.handles.iter().position(|&b| b == h);
+        let pairs: Vec<(usize, usize)> = self
+            .world
+            .soft_tissue_contacts()
+            .into_iter()
+            .filter_map(|(a, b)| Some((body(a)?, body(b)?)))
+            .collect();
+        self.hinges
+            .iter()
+            .map(|h| pairs.iter().any(|&(a, b)| h.moves[a] != h.moves[b]))
+            .collect()
+    }
+
     /// The pose, joint angles and muscle states now.
     pub fn snapshot(&self) -> PoseSnapshot {
         let bodies = self

@@ -257,6 +257,22 @@ impl World {
         );
     }
 
+    /// The pairs of bodies whose soft-tissue colliders (tagged with
+    /// [`crate::collision::SOFT_TISSUE_TAG`]) are in active contact after the last step.
+    pub fn soft_tissue_contacts(&self) -> Vec<(RigidBodyHandle, RigidBodyHandle)> {
+        let soft_body = |c| {
+            let collider: &Collider = self.colliders.get(c)?;
+            (collider.user_data == crate::collision::SOFT_TISSUE_TAG)
+                .then(|| collider.parent())
+                .flatten()
+        };
+        self.narrow_phase
+            .contact_pairs()
+            .filter(|pair| pair.has_any_active_contact())
+            .filter_map(|pair| Some((soft_body(pair.collider1)?, soft_body(pair.collider2)?)))
+            .collect()
+    }
+
     /// Changes the stiffness of the implicit spring of the hinge that moves `child`.
     pub fn set_spring_stiffness(&mut self, child: RigidBodyHandle, stiffness: f32) {
         if let Some((multibody, id)) = hinge_multibody(&mut self.multibody_joints, child)

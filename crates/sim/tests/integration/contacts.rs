@@ -25,13 +25,13 @@ const CONTACTS: [(&str, &[&str]); 8] = [
 ];
 
 /// The body motions 2 s after a move from rest to `pose` that ends at 0.8 s (as `poses
-/// --check` settles it), the wrist free.
+/// --check` settles it), the wrist free, and which joints a contact then holds.
 fn settled(
     model: &Model,
     meshes: &[Mesh],
     options: &SimOptions,
     pose: &str,
-) -> Vec<RigidTransform> {
+) -> (Vec<RigidTransform>, Vec<bool>) {
     let library = PoseLibrary::built_in(model).unwrap();
     let pose = library.poses.iter().find(|p| p.name == pose).unwrap();
     let timeline = Timeline::new(model.muscles.len());
@@ -41,7 +41,7 @@ fn settled(
     while sim.time() < 2.0 - 1e-9 {
         sim.step_frame().unwrap();
     }
-    sim.snapshot().bodies
+    (sim.snapshot().bodies, sim.joints_in_contact())
 }
 
 /// The deepest that any vertex of a thumb bone lies inside a finger bone's convex hull, or a
@@ -99,9 +99,16 @@ fn contact_poses_meet_skin_to_skin() {
             ..SimOptions::default()
         };
         for (pose, fingers) in CONTACTS {
-            let bodies = settled(&model, &meshes, &options, pose);
-            let deformed = skin.deform(&bodies).positions;
+            let (bodies, in_contact) = settled(&model, &meshes, &options, pose);
             let case = format!("{pose}, collisions {collisions}");
+            // What a contact holds: the joints of the digits that touch, and neither the
+            // wrist nor the forearm, which move both sides.
+            let held = |joint: &str| in_contact[model.joint(joint).unwrap().0.index()];
+            let touching = collisions && held("thumb.ip") && held(&format!("{}.dip", fingers[0]));
+            if collisions != touching || held("wrist.flexion") || held("forearm.pronation") {
+                failures.push(format!("{case}: joints held by a contact {in_contact:?}"));
+            }
+            let deformed = skin.deform(&bodies).positions;
             for finger in fingers {
                 let pad = model.body(&format!("{finger}.distal")).unwrap();
                 let gap = pad_separation(&skin, &deformed, thumb, pad).unwrap();
