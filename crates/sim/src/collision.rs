@@ -114,7 +114,7 @@ pub fn add_colliders(
 ) {
     let bones = bone_hulls(sources, centres, origin);
     let pads = soft_tissue_hulls(sources, centres, origin);
-    let groups = collision_groups(&bones, &pads);
+    let groups = collision_groups(sources.model, &bones, &pads);
     let tags =
         std::iter::repeat_n(0, bones.len()).chain(std::iter::repeat_n(SOFT_TISSUE_TAG, pads.len()));
     for ((hull, groups), tag) in bones.into_iter().chain(pads).zip(groups).zip(tags) {
@@ -132,16 +132,25 @@ pub fn add_colliders(
 }
 
 /// The collision groups of the bone hulls and then the soft-tissue hulls: bones meet bones and
-/// soft tissue meets soft tissue, never each other, and no pair that touches at rest.
-fn collision_groups(bones: &[BodyHull], pads: &[BodyHull]) -> Vec<InteractionGroups> {
+/// soft tissue meets soft tissue, never each other, and no pair that touches at rest. Bones
+/// that one joint connects never meet either: the joint is their contact. (Rapier switches
+/// contacts off between the two bodies of a multibody joint, but a two-hinge joint runs
+/// through a light link, so without this a proximal phalanx met the palm at its MCP.)
+fn collision_groups(
+    model: &Model,
+    bones: &[BodyHull],
+    pads: &[BodyHull],
+) -> Vec<InteractionGroups> {
     let bone_bits: Vec<u32> = (0..bones.len())
         .map(|i| 1 << i.min(SOFT_TISSUE_FIRST_BIT - 1))
         .collect();
     let pad_bits: Vec<u32> = (0..pads.len())
         .map(|i| 1 << (SOFT_TISSUE_FIRST_BIT + i).min(31))
         .collect();
-    let mut groups = rest_contact_groups(bones, &bone_bits);
-    groups.extend(rest_contact_groups(pads, &pad_bits));
+    let mut groups = rest_contact_groups(bones, &bone_bits, |a, b| {
+        model.bodies[a].parent == Some(b) || model.bodies[b].parent == Some(a)
+    });
+    groups.extend(rest_contact_groups(pads, &pad_bits, |_, _| false));
     groups
 }
 
@@ -192,8 +201,12 @@ fn soft_tissue_hulls(sources: HullSources, centres: &[Vec3], origin: Vec3) -> Ve
 }
 
 /// For hulls with group bits `bits`: each a member of its own, filtering in the others of
-/// `bits` but those whose hulls already touch its own at rest.
-fn rest_contact_groups(hulls: &[BodyHull], bits: &[u32]) -> Vec<InteractionGroups> {
+/// `bits` but those whose hulls already touch its own at rest and those `jointed` to it.
+fn rest_contact_groups(
+    hulls: &[BodyHull],
+    bits: &[u32],
+    jointed: impl Fn(BodyId, BodyId) -> bool,
+) -> Vec<InteractionGroups> {
     let touching = |a: &BodyHull, b: &BodyHull| match (&a.shape, &b.shape) {
         (Some(sa), Some(sb)) => {
             rapier3d::parry::query::distance(&a.rest, sa.as_ref(), &b.rest, sb.as_ref())
@@ -205,7 +218,7 @@ fn rest_contact_groups(hulls: &[BodyHull], bits: &[u32]) -> Vec<InteractionGroup
     let mut masks = vec![0u32; hulls.len()];
     for i in 0..hulls.len() {
         for j in i + 1..hulls.len() {
-            if touching(&hulls[i], &hulls[j]) {
+            if jointed(hulls[i].body, hulls[j].body) || touching(&hulls[i], &hulls[j]) {
                 masks[i] |= bits[j];
                 masks[j] |= bits[i];
             }
@@ -239,7 +252,7 @@ mod tests {
         };
         let hulls = bone_hulls(sources, &centres, Vec3::ZERO);
         let bits: Vec<u32> = (0..hulls.len()).map(|i| 1 << i).collect();
-        let groups = rest_contact_groups(&hulls, &bits);
+        let groups = rest_contact_groups(&hulls, &bits, |_, _| false);
         let mut pairs = Vec::new();
         for (i, a) in hulls.iter().enumerate() {
             for (j, b) in hulls.iter().enumerate().skip(i + 1) {
@@ -285,7 +298,7 @@ mod tests {
         let bones = bone_hulls(sources, &centres, Vec3::ZERO);
         let pads = soft_tissue_hulls(sources, &centres, Vec3::ZERO);
         assert_eq!(pads.len(), 5, "a pulp for each fingertip");
-        let groups = collision_groups(&bones, &pads);
+        let groups = collision_groups(sources.model, &bones, &pads);
         let (bone_groups, pad_groups) = groups.split_at(bones.len());
         let name = |h: &BodyHull| model.bodies[h.body].name.clone();
         for (pad, group) in pads.iter().zip(pad_groups) {
