@@ -11,40 +11,25 @@ use crate::{BodyId, Mesh, Skin};
 pub const PAD_WEIGHT: f32 = 0.5;
 
 /// A fingertip's skin patch, as deformed: the triangles whose three corners follow its body by
-/// [`PAD_WEIGHT`] or more, and those corners.
-struct Patch {
-    surface: Mesh,
-    corners: Vec<Vec3>,
-}
-
-impl Patch {
-    fn of(skin: &Skin, deformed: &[Vec3], body: BodyId) -> Self {
-        let follows = |v: u32| {
-            let inf = &skin.influences[v as usize];
-            inf.bodies
-                .iter()
-                .zip(inf.weights)
-                .any(|(&b, w)| b as usize == body.index() && w >= PAD_WEIGHT)
-        };
-        let indices: Vec<u32> = skin
-            .mesh
-            .indices
-            .chunks_exact(3)
-            .filter(|t| t.iter().all(|&v| follows(v)))
-            .flatten()
-            .copied()
-            .collect();
-        let mut used: Vec<u32> = indices.clone();
-        used.sort_unstable();
-        used.dedup();
-        Self {
-            corners: used.iter().map(|&v| deformed[v as usize]).collect(),
-            surface: Mesh {
-                positions: deformed.to_vec(),
-                normals: Vec::new(),
-                indices,
-            },
-        }
+/// [`PAD_WEIGHT`] or more, over those corners alone.
+fn patch(skin: &Skin, deformed: &[Vec3], body: BodyId) -> Mesh {
+    let follows = |v: u32| skin.influences[v as usize].follows(body, PAD_WEIGHT);
+    let triangles: Vec<u32> = skin
+        .mesh
+        .indices
+        .chunks_exact(3)
+        .filter(|t| t.iter().all(|&v| follows(v)))
+        .flatten()
+        .copied()
+        .collect();
+    let mut corners = triangles.clone();
+    corners.sort_unstable();
+    corners.dedup();
+    let local = |v: &u32| corners.binary_search(v).unwrap_or_default() as u32;
+    Mesh {
+        positions: corners.iter().map(|&v| deformed[v as usize]).collect(),
+        normals: Vec::new(),
+        indices: triangles.iter().map(local).collect(),
     }
 }
 
@@ -55,17 +40,17 @@ impl Patch {
 /// "inside" is its winding number above one half, which holds near the pad, not at that rim.
 /// `None` when either body has no skin of its own.
 pub fn pad_separation(skin: &Skin, deformed: &[Vec3], a: BodyId, b: BodyId) -> Option<f32> {
-    let (pa, pb) = (Patch::of(skin, deformed, a), Patch::of(skin, deformed, b));
-    if pa.corners.is_empty() || pb.corners.is_empty() {
+    let (pa, pb) = (patch(skin, deformed, a), patch(skin, deformed, b));
+    if pa.positions.is_empty() || pb.positions.is_empty() {
         return None;
     }
     let mut closest = f32::INFINITY;
     let mut deepest = 0.0f32;
     for (mine, other) in [(&pa, &pb), (&pb, &pa)] {
-        for &p in &mine.corners {
-            let d = other.surface.distance_to_surface(p);
+        for &p in &mine.positions {
+            let d = other.distance_to_surface(p);
             // Only a vertex near the other pad can be inside it.
-            if d <= CONTACT_REACH_MM && other.surface.winding_number(p) > 0.5 {
+            if d <= CONTACT_REACH_MM && other.winding_number(p) > 0.5 {
                 deepest = deepest.max(d);
             } else {
                 closest = closest.min(d);

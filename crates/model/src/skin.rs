@@ -57,6 +57,16 @@ pub struct Influence {
     pub weights: [f32; MAX_INFLUENCES],
 }
 
+impl Influence {
+    /// Whether the vertex follows `body` by `min_weight` or more.
+    pub fn follows(&self, body: BodyId, min_weight: f32) -> bool {
+        self.bodies
+            .iter()
+            .zip(self.weights)
+            .any(|(&b, w)| b as usize == body.index() && w >= min_weight)
+    }
+}
+
 /// A skin mesh at rest with each vertex's influences.
 #[derive(Clone, Debug)]
 pub struct Skin {
@@ -205,17 +215,11 @@ impl Skin {
 
     /// The rest positions of the vertices that follow `body` by at least `min_weight`.
     pub fn vertices_following(&self, body: BodyId, min_weight: f32) -> Vec<Vec3> {
-        let index = body.index() as u32;
         self.mesh
             .positions
             .iter()
             .zip(&self.influences)
-            .filter(|(_, inf)| {
-                inf.bodies
-                    .iter()
-                    .zip(inf.weights)
-                    .any(|(&b, w)| b == index && w >= min_weight)
-            })
+            .filter(|(_, inf)| inf.follows(body, min_weight))
             .map(|(p, _)| *p)
             .collect()
     }
