@@ -5,7 +5,10 @@
 //! Each vertex follows the body whose bones lie nearest to it (and the next nearest too where
 //! the two are within [`CLEFT_BLEND_MM`] of equally near); near a joint it blends with the
 //! body across it (the parent, or the children weighed by nearness), by a smoothstep along the child's long axis over a band
-//! [`BLEND_FRACTION`] of the shorter neighbouring segment on either side of the pivot. Dual
+//! [`BLEND_FRACTION`] of the shorter neighbouring segment on either side of the pivot; across
+//! a joint that turns its body about its own length (the radius about the ulna) the skin
+//! twists instead, each section of the forearm turning rigidly by a share that moves the two
+//! bones least against it. Dual
 //! quaternions blend the two motions as one screw, so a bent knuckle keeps its girth where
 //! linear blending would pinch it (the candy-wrapper collapse). The renderer does the same in
 //! its vertex shader; [`Skin::deform`] is the reference the geometry tests hold it to.
@@ -32,15 +35,21 @@ pub const BLEND_FRACTION: f32 = 0.45;
 /// Where two bodies' bones lie within this much of equally near (mm), a vertex follows both,
 /// evenly where they are equally near: the webs and clefts between digits, which would fold
 /// over where two fingers of a fist bend by different angles if each vertex followed one.
-pub const CLEFT_BLEND_MM: f32 = 8.0;
+/// With 8 mm the web between the ring and little fingers folded where one finger's
+/// metacarpal cups alone (the ring's at 10 degrees: 1 triangle with 8 smoothing passes); 10
+/// folds none.
+pub const CLEFT_BLEND_MM: f32 = 10.0;
 
 /// Passes of weight smoothing over the skin's edges after binding (each moves a vertex's
 /// weights half way to the mean of its neighbours'): they take the steps out of the weights
 /// where a vertex's nearest bone changes from one edge to the next (the webs, the palmar
 /// creases), which fold triangles when the two sides move apart. Without them a fist folded 1
-/// triangle and the pose library's count-and-point poses 1-2 each; with 4, none; each joint
-/// alone at either end of its range folded 262 in all, 118 with 4 passes.
-pub const WEIGHT_SMOOTHING_PASSES: usize = 4;
+/// triangle and the pose library's count-and-point poses 1-2 each; with 4, none. On the
+/// 25-degree hand, 4 left the ring-little web folding where one of the two metacarpals cups
+/// alone (the ring's at 10 degrees 7 triangles, the little's at 25 degrees 3, `asl6` 2); 8
+/// fold none there, and with each joint alone at either end of its range 29 triangles in all
+/// against 104 (the thesis's joints at their ends, which no pose asks for together).
+pub const WEIGHT_SMOOTHING_PASSES: usize = 8;
 
 /// The weight by which a skin vertex must follow a fingertip's body to count as its pulp
 /// ([`Skin::pulps`]): half or more, the skin over the distal phalanx up to its joint's crease.
@@ -126,27 +135,43 @@ impl DualQuat {
 impl Skin {
     /// Binds `mesh` to the bodies of `model` whose bones are `bones` (bone order, at rest).
     pub fn bind(model: &Model, bones: &[Mesh], mesh: Mesh) -> Self {
-        let joints = joint_bands(model);
+        let joints = joint_bands(model, bones);
         let nearest = NearestBody::new(model, bones);
         let n_bodies = model.bodies.len();
         // Dense weights per vertex over the bodies: each of the two nearest bodies blended
         // across the joint nearest the vertex among its own and its children's, the two
         // mixed by how much nearer the first is, then smoothed over the surface.
+        // Each vertex's row depends on its position alone, so the rows are filled on all
+        // cores (the nearest-bone search is most of the binding's time).
         let mut weights: Vec<f32> = vec![0.0; mesh.positions.len() * n_bodies];
-        for (v, &p) in mesh.positions.iter().enumerate() {
-            let row = &mut weights[v * n_bodies..(v + 1) * n_bodies];
-            let ((d1, first), second) = nearest.two_nearest(p);
-            let share = match second {
-                Some((d2, _)) => 0.5 + 0.5 * smoothstep((d2 - d1) / CLEFT_BLEND_MM * 2.0 - 1.0),
-                None => 1.0,
-            };
-            for (body, amount) in [(first, share)]
-                .into_iter()
-                .chain(second.map(|(_, b)| (b, 1.0 - share)))
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let per_thread = mesh.positions.len().div_ceil(threads).max(1);
+        std::thread::scope(|scope| {
+            for (positions, rows) in mesh
+                .positions
+                .chunks(per_thread)
+                .zip(weights.chunks_mut(per_thread * n_bodies))
             {
-                add_body_weights(&joints, body, p, amount, row);
+                let (joints, nearest) = (&joints, &nearest);
+                scope.spawn(move || {
+                    for (&p, row) in positions.iter().zip(rows.chunks_exact_mut(n_bodies)) {
+                        let ((d1, first), second) = nearest.two_nearest(p);
+                        let share = match second {
+                            Some((d2, _)) => {
+                                0.5 + 0.5 * smoothstep((d2 - d1) / CLEFT_BLEND_MM * 2.0 - 1.0)
+                            }
+                            None => 1.0,
+                        };
+                        for (body, amount) in [(first, share)]
+                            .into_iter()
+                            .chain(second.map(|(_, b)| (b, 1.0 - share)))
+                        {
+                            add_body_weights(joints, body, p, amount, row);
+                        }
+                    }
+                });
             }
-        }
+        });
         let neighbours = mesh.vertex_neighbours();
         for _ in 0..WEIGHT_SMOOTHING_PASSES {
             let previous = weights.clone();
@@ -166,9 +191,11 @@ impl Skin {
                 }
             }
         }
+        let gaps = MotionGap::new(model);
         let influences = weights
             .chunks_exact(n_bodies)
-            .map(strongest_influences)
+            .zip(&mesh.positions)
+            .map(|(row, &p)| strongest_influences(row, p, &gaps))
             .collect();
         Self { mesh, influences }
     }
@@ -237,18 +264,58 @@ impl Skin {
     }
 }
 
-/// The [`MAX_INFLUENCES`] heaviest of one vertex's weights over every body, renormalised
-/// (ties to the lower body index).
-fn strongest_influences(row: &[f32]) -> Influence {
-    let mut order: Vec<usize> = (0..row.len()).collect();
-    order.sort_by(|&a, &b| row[b].total_cmp(&row[a]).then(a.cmp(&b)));
+/// One vertex's weights over every body cut to [`MAX_INFLUENCES`] bodies, heaviest first:
+/// while more than that many weigh anything, one body's weight goes to another's, the pair
+/// that costs least: the weight squared times how far the vertex can move between the two
+/// ([`MotionGap`]), so that a light weight goes first unless its body can move far from the
+/// rest. Dropping the lightest outright (renormalising the others) took the radius's tenth off
+/// a vertex of the palm's proximal skin that also followed the thumb's, ring's and little
+/// finger's metacarpals, whose neighbours kept theirs: a step in the weights that folded the
+/// palmar skin with the wrist flexed (4 triangles at 80 degrees). The weight alone times the
+/// distance folded one in `thumbs_up`, by the middle finger's knuckle, where neighbours chose
+/// between the thumb's 3 % and the index's 7 %.
+fn strongest_influences(row: &[f32], p: Vec3, gaps: &MotionGap) -> Influence {
+    let mut kept: Vec<(usize, f32)> = row
+        .iter()
+        .enumerate()
+        .filter(|(_, w)| **w > 0.0)
+        .map(|(b, w)| (b, *w))
+        .collect();
+    if kept.len() > MAX_INFLUENCES {
+        let n = kept.len();
+        let gap: Vec<f32> = (0..n * n)
+            .map(|k| gaps.between(kept[k / n].0, kept[k % n].0, p))
+            .collect();
+        let mut alive = vec![true; n];
+        for _ in MAX_INFLUENCES..n {
+            // (cost, the body folded, the relative it goes to)
+            let mut best: Option<(f32, usize, usize)> = None;
+            for i in (0..n).filter(|&i| alive[i]) {
+                for j in (0..n).filter(|&j| alive[j] && j != i) {
+                    let cost = kept[i].1 * kept[i].1 * gap[i * n + j];
+                    if best.is_none_or(|(c, _, _)| cost < c) {
+                        best = Some((cost, i, j));
+                    }
+                }
+            }
+            let (_, folded, into) = best.expect("more than one body");
+            kept[into].1 += kept[folded].1;
+            alive[folded] = false;
+        }
+        kept = kept
+            .into_iter()
+            .zip(alive)
+            .filter_map(|(k, a)| a.then_some(k))
+            .collect();
+    }
+    kept.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     let mut influence = Influence {
         bodies: [0; MAX_INFLUENCES],
         weights: [0.0; MAX_INFLUENCES],
     };
-    for (slot, &body) in order.iter().take(MAX_INFLUENCES).enumerate() {
+    for (slot, &(body, weight)) in kept.iter().enumerate() {
         influence.bodies[slot] = body as u32;
-        influence.weights[slot] = row[body];
+        influence.weights[slot] = weight;
     }
     let total: f32 = influence.weights.iter().sum();
     if total > 0.0 {
@@ -261,18 +328,93 @@ fn strongest_influences(row: &[f32]) -> Influence {
     influence
 }
 
+/// How far a point that follows one body can move against another: over the joints on the
+/// path between the two through the body tree, the sum of each joint's range (radians) times
+/// the point's distance from its axis.
+struct MotionGap {
+    bodies: usize,
+    /// Row-major, `bodies` by `bodies`: the joints between each pair.
+    paths: Vec<Vec<PathJoint>>,
+}
+
+/// A hinge on the path between two bodies: a point on its axis, the unit axis, and its range
+/// (radians).
+type PathJoint = (Vec3, Vec3, f32);
+
+impl MotionGap {
+    fn new(model: &Model) -> Self {
+        let bodies = model.bodies.len();
+        // Each body's chain up to the root, with the joints passed on the way to each ancestor.
+        let chains: Vec<Vec<(usize, Vec<PathJoint>)>> = model
+            .body_ids()
+            .map(|mut body| {
+                let mut chain = vec![(body.index(), Vec::new())];
+                let mut passed = Vec::new();
+                while let Some(parent) = model.bodies[body].parent {
+                    passed.extend(model.bodies[body].joints.iter().map(|j| {
+                        let range = (j.range_deg[1] - j.range_deg[0]).to_radians();
+                        (j.position, j.axis.normalize(), range)
+                    }));
+                    chain.push((parent.index(), passed.clone()));
+                    body = parent;
+                }
+                chain
+            })
+            .collect();
+        let mut paths = Vec::with_capacity(bodies * bodies);
+        for up_a in &chains {
+            for up_b in &chains {
+                // Through the lowest common ancestor (a fixed root is common to all).
+                let path = up_a
+                    .iter()
+                    .find_map(|(ancestor, below_a)| {
+                        let (_, below_b) = up_b.iter().find(|(c, _)| c == ancestor)?;
+                        Some([below_a.as_slice(), below_b].concat())
+                    })
+                    .unwrap_or_default();
+                paths.push(path);
+            }
+        }
+        Self { bodies, paths }
+    }
+
+    /// How far (mm) `p` can move if it follows body `b` instead of body `a`.
+    fn between(&self, a: usize, b: usize, p: Vec3) -> f32 {
+        self.paths[a * self.bodies + b]
+            .iter()
+            .map(|&(pivot, axis, range)| range * (p - pivot).reject_from_normalized(axis).length())
+            .sum()
+    }
+}
+
 /// Adds `amount` of a vertex at `p` on `body` to `row`, shared across the body's joints: its
-/// own (towards its parent) by the smoothstep along its axis, and its children's by theirs,
-/// each child's weighed by the inverse square of its pivot's distance, so that no weight
-/// jumps where a different joint becomes the nearest.
+/// own (towards its parent) by its band's share, and its children's by theirs, each child's
+/// weighed by the inverse square of its pivot's distance, so that no weight jumps where a
+/// different joint becomes the nearest.
 fn add_body_weights(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
-    // How much stays off the parent.
+    let kept = match joints.iter().find(|j| j.child == body) {
+        Some(own) => {
+            let kept = own.share(p);
+            pass_to_ancestors(joints, own.parent, p, amount * (1.0 - kept), row);
+            kept
+        }
+        None => 1.0,
+    };
+    pass_to_children(joints, body, p, amount * kept, row);
+}
+
+/// Adds `amount` of a vertex at `p` to `body`, less what the body's own band passes on to
+/// its parent, and so on up: a vertex by a child's pivot that lies within its parent's band
+/// too (the thumb's metacarpal, hinged on the palm a finger's breadth from the wrist) follows
+/// its grandparent as much as its parent's own skin there does, where giving the parent all
+/// of it put a step in the weights that folded the wrist's palmar skin in full flexion.
+fn pass_to_ancestors(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row: &mut [f32]) {
     let own = joints.iter().find(|j| j.child == body);
     let kept = own.map_or(1.0, |j| j.share(p));
+    row[body] += amount * kept;
     if let Some(j) = own {
-        row[j.parent] += amount * (1.0 - kept);
+        pass_to_ancestors(joints, j.parent, p, amount * (1.0 - kept), row);
     }
-    pass_to_children(joints, body, p, amount * kept, row);
 }
 
 /// Adds `amount` of a vertex at `p` to `body` and across its children's joints, each child's
@@ -304,27 +446,136 @@ fn smoothstep(s: f32) -> f32 {
 }
 
 /// Where a joint's skin blends between its parent and child bodies.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 struct JointBand {
     parent: usize,
     child: usize,
     /// The pivot (the child's first joint).
     centre: Vec3,
-    /// The child's long axis, pointing away from the parent.
-    long: Vec3,
-    /// Half the band's width (mm).
-    half_width: f32,
+    /// How the share goes from the parent to the child.
+    blend: Blend,
+}
+
+/// How a joint's band shares a vertex between the parent and the child.
+#[derive(Clone, Debug)]
+enum Blend {
+    /// A joint that bends the child across its length: a smoothstep along the child's long
+    /// axis, `long` pointing away from the parent, over `half_width` (mm) either side of the
+    /// pivot.
+    Across { long: Vec3, half_width: f32 },
+    /// A joint that turns the child about its own length beside the parent (the radius about
+    /// the ulna in pronation): the forearm's skin twists along its length.
+    Twist(TwistProfile),
 }
 
 impl JointBand {
     /// How much of a vertex at `p` goes to the child: 0 before the band, 1 past it.
     fn share(&self, p: Vec3) -> f32 {
-        smoothstep((p - self.centre).dot(self.long) / self.half_width)
+        match &self.blend {
+            Blend::Across { long, half_width } => {
+                smoothstep((p - self.centre).dot(*long) / half_width)
+            }
+            Blend::Twist(profile) => profile.share(p),
+        }
     }
 }
 
-/// One band per body with a parent.
-fn joint_bands(model: &Model) -> Vec<JointBand> {
+/// A twist joint's share of the child along its axis, sampled every [`TwistProfile::STEP_MM`]:
+/// in each cross-section, the share that turns the skin by the least-squares mean of the two
+/// bodies' bone surfaces (`sum r^2` of the child's vertices over that of both, r their
+/// distance from the axis, each bone's vertices averaged). A section where the child's bone
+/// lies on the axis (the radius's head at the elbow) keeps the skin with the parent; one where
+/// the parent's does (the ulna's head at the wrist) turns it with the child. Turning each
+/// section of the skin rigidly about the axis keeps its volume and folds none of it, where
+/// following the nearer bone sheared the skin between the radius and the ulna.
+#[derive(Clone, Debug)]
+struct TwistProfile {
+    /// A point on the axis.
+    origin: Vec3,
+    /// The unit axis.
+    axis: Vec3,
+    /// Where along the axis (mm from `origin`) the first sample lies.
+    start: f32,
+    /// The child's share at each sample.
+    shares: Vec<f32>,
+}
+
+impl TwistProfile {
+    /// Sample spacing (mm) along the axis.
+    const STEP_MM: f32 = 10.0;
+    /// Passes of `[1, 2, 1] / 4` smoothing over the samples, so that the share has no step
+    /// where one bone ends.
+    const SMOOTHING_PASSES: usize = 4;
+
+    /// The profile of a joint about `axis` through `origin` between the bone vertices of the
+    /// `child` and of the `parent` (rest positions).
+    fn new(origin: Vec3, axis: Vec3, child: &[Vec3], parent: &[Vec3]) -> Option<Self> {
+        let along = |v: Vec3| (v - origin).dot(axis);
+        let (lo, hi) = child
+            .iter()
+            .chain(parent)
+            .map(|&v| along(v))
+            .fold((f32::MAX, f32::MIN), |(lo, hi), s| (lo.min(s), hi.max(s)));
+        if lo > hi {
+            return None;
+        }
+        let count = ((hi - lo) / Self::STEP_MM).ceil() as usize + 1;
+        // Per sample, the mean r^2 of each body's vertices within half a step of it.
+        let mean_spread = |vertices: &[Vec3]| {
+            let mut sums = vec![(0.0f32, 0usize); count];
+            for &v in vertices {
+                let k = (((along(v) - lo) / Self::STEP_MM).round() as usize).min(count - 1);
+                sums[k].0 += (v - origin).reject_from_normalized(axis).length_squared();
+                sums[k].1 += 1;
+            }
+            sums.into_iter()
+                .map(|(sum, n)| (n > 0).then(|| sum / n as f32))
+                .collect::<Vec<_>>()
+        };
+        let (of_child, of_parent) = (mean_spread(child), mean_spread(parent));
+        let mut shares = Vec::with_capacity(count);
+        for (c, p) in of_child.into_iter().zip(of_parent) {
+            let share = match (c, p) {
+                (Some(c), Some(p)) if c + p > 0.0 => c / (c + p),
+                (Some(_), None) => 1.0,
+                (None, Some(_)) => 0.0,
+                _ => shares.last().copied().unwrap_or(0.0),
+            };
+            shares.push(share);
+        }
+        // The ends keep their values, so that past both bones the skin follows the one body
+        // that reaches there (the hand's side of the wrist turns with the radius alone).
+        for _ in 0..Self::SMOOTHING_PASSES {
+            let previous = shares.clone();
+            for k in 1..count.saturating_sub(1) {
+                shares[k] = 0.25 * previous[k - 1] + 0.5 * previous[k] + 0.25 * previous[k + 1];
+            }
+        }
+        Some(Self {
+            origin,
+            axis,
+            start: lo,
+            shares,
+        })
+    }
+
+    /// The child's share at `p`, interpolated between samples and held at the ends.
+    fn share(&self, p: Vec3) -> f32 {
+        let x = ((p - self.origin).dot(self.axis) - self.start) / Self::STEP_MM;
+        let last = self.shares.len() - 1;
+        let k = (x.max(0.0).floor() as usize).min(last);
+        let t = (x - k as f32).clamp(0.0, 1.0);
+        let next = self.shares[(k + 1).min(last)];
+        self.shares[k] + (next - self.shares[k]) * t
+    }
+}
+
+/// A joint whose axis lies within this angle of the child's long axis turns the child about
+/// its length (a twist), not across it.
+const TWIST_AXIS_DEG: f32 = 30.0;
+
+/// One band per body with a parent; `bones` (bone order, at rest) shape a twist joint's.
+fn joint_bands(model: &Model, bones: &[Mesh]) -> Vec<JointBand> {
     let pivot = |b: BodyId| model.bodies[b].joints.first().map(|j| j.position);
     // Where a body's segment ends: the mean of its children's pivots, leaving out children
     // hinged near its base (less than half as far from its pivot as the farthest child: the
@@ -363,13 +614,40 @@ fn joint_bands(model: &Model) -> Vec<JointBand> {
                 // A last segment carries on its parent's direction, about as long.
                 None => ((centre - parent_start).normalize_or_zero(), parent_length),
             };
-            let half_width = BLEND_FRACTION * parent_length.min(child_length);
-            (long != Vec3::ZERO && half_width > 0.0).then_some(JointBand {
+            if long == Vec3::ZERO {
+                return None;
+            }
+            let joints = &model.bodies[child].joints;
+            let twist = joints
+                .iter()
+                .all(|j| j.axis.dot(long).abs() >= TWIST_AXIS_DEG.to_radians().cos());
+            let blend = if twist {
+                let vertices = |body: BodyId| -> Vec<Vec3> {
+                    model.bodies[body]
+                        .bones
+                        .iter()
+                        .flat_map(|&b| bones[b.index()].positions.iter().copied())
+                        .collect()
+                };
+                let axis = joints[0].axis.normalize();
+                Blend::Twist(TwistProfile::new(
+                    centre,
+                    axis,
+                    &vertices(child),
+                    &vertices(parent),
+                )?)
+            } else {
+                let half_width = BLEND_FRACTION * parent_length.min(child_length);
+                if half_width <= 0.0 {
+                    return None;
+                }
+                Blend::Across { long, half_width }
+            };
+            Some(JointBand {
                 parent: parent.index(),
                 child: child.index(),
                 centre,
-                long,
-                half_width,
+                blend,
             })
         })
         .collect()
@@ -460,8 +738,10 @@ mod tests {
             parent,
             child,
             centre: Vec3::new(x, 0.0, 0.0),
-            long: Vec3::X,
-            half_width: 2.0,
+            blend: Blend::Across {
+                long: Vec3::X,
+                half_width: 2.0,
+            },
         };
         let joints = [band(0, 1, 0.0), band(1, 2, 10.0)];
         // A vertex on body 0 past both joints belongs to body 2, as one on body 1 would.
@@ -479,6 +759,93 @@ mod tests {
         let mut row = [0.0; 3];
         add_body_weights(&joints, 0, Vec3::new(-5.0, 0.0, 0.0), 1.0, &mut row);
         assert_eq!(row, [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn weight_given_to_a_parent_passes_on_through_the_parents_band() {
+        // Body 1 hinges on body 0 at x = 0 and body 2 on body 1 at x = 3, inside body 1's band:
+        // a vertex of body 2 at its own pivot gives half to body 1, and of that half, body 1's
+        // band passes its grandparent's share on to body 0, as body 1's own skin there does.
+        let band = |parent, child, x: f32| JointBand {
+            parent,
+            child,
+            centre: Vec3::new(x, 0.0, 0.0),
+            blend: Blend::Across {
+                long: Vec3::X,
+                half_width: 4.0,
+            },
+        };
+        let joints = [band(0, 1, 0.0), band(1, 2, 3.0)];
+        let p = Vec3::new(3.0, 0.0, 0.0);
+        let mut row = [0.0; 3];
+        add_body_weights(&joints, 2, p, 1.0, &mut row);
+        let own = joints[0].share(p);
+        assert!((0.8..1.0).contains(&own), "{own}");
+        let expected = [0.5 * (1.0 - own), 0.5 * own, 0.5];
+        for (got, want) in row.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-6, "{row:?} against {expected:?}");
+        }
+    }
+
+    #[test]
+    fn a_twist_turns_the_skin_from_the_parent_to_the_child_along_the_axis() {
+        // Along x: the parent's bone 10 mm off the axis over 0-100 mm; the child's on the axis
+        // at 0, 10 mm off it at 100 and alone to 120 (the ulna and the radius).
+        let ring = |s: f32, r: f32, offset: f32| {
+            (0..8).map(move |k| {
+                let a = k as f32 * std::f32::consts::FRAC_PI_4;
+                Vec3::new(s, offset + r * a.cos(), r * a.sin())
+            })
+        };
+        let parent: Vec<Vec3> = (0..=20)
+            .flat_map(|k| ring(k as f32 * 5.0, 1.0, 10.0))
+            .collect();
+        let child: Vec<Vec3> = (0..=24)
+            .flat_map(|k| {
+                let s = k as f32 * 5.0;
+                ring(s, 1.0, -10.0 * (s / 100.0).min(1.0))
+            })
+            .collect();
+        let profile = TwistProfile::new(Vec3::ZERO, Vec3::X, &child, &parent).unwrap();
+        let at = |s: f32| profile.share(Vec3::new(s, 30.0, -4.0));
+        assert!(at(-10.0) < 0.05 && at(0.0) < 0.05, "{}", at(0.0));
+        // Half way the child's bone is 5 mm off the axis, the parent's 10: the share that
+        // moves them least against the skin is 5^2 / (5^2 + 10^2) (each ring 1 mm round).
+        assert!((at(50.0) - 26.0 / 127.0).abs() < 0.02, "{}", at(50.0));
+        assert_eq!(at(120.0), 1.0);
+        assert_eq!(at(150.0), 1.0);
+        let samples: Vec<f32> = (0..=24).map(|k| at(k as f32 * 5.0)).collect();
+        assert!(
+            samples.windows(2).all(|w| w[1] >= w[0] - 1e-6),
+            "{samples:?}"
+        );
+    }
+
+    #[test]
+    fn a_fifth_influence_goes_where_it_moves_least() {
+        // Body 4, the lightest, can move far from the others (a long joint between); body 3,
+        // a little heavier, hardly moves against body 0. Body 3's weight goes to body 0, and
+        // body 4 keeps its own.
+        let joint = |range| vec![(Vec3::ZERO, Vec3::Z, range)];
+        let mut paths = vec![Vec::new(); 25];
+        for a in 0..5 {
+            for b in 0..5 {
+                if a != b {
+                    paths[a * 5 + b] = match (a.min(b), a.max(b)) {
+                        (0, 3) => joint(0.1),
+                        (_, 4) => joint(3.0),
+                        _ => joint(1.0),
+                    };
+                }
+            }
+        }
+        let gaps = MotionGap { bodies: 5, paths };
+        let influence = strongest_influences(&[0.4, 0.25, 0.2, 0.1, 0.05], Vec3::X * 10.0, &gaps);
+        assert_eq!(influence.bodies, [0, 1, 2, 4]);
+        let expected = [0.5, 0.25, 0.2, 0.05];
+        for (got, want) in influence.weights.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-6, "{:?}", influence.weights);
+        }
     }
 
     #[test]

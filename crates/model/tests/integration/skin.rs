@@ -197,19 +197,13 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
 }
 
 /// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
-/// allows, as measured (pose, triangles turned over, share of bone vertices inside): at the
-/// ends of the wrist's and the forearm's ranges and of the palm's cupping, where the thesis
-/// hand folds none in its poses; and in `asl6`, in the cleft between the ring and little
-/// fingers (one flexed, the other not). Each is held at its measured worst so that it cannot
-/// grow unseen.
-const FOLDS: [(&str, usize, f64); 6] = [
-    ("asl6", 2, 1.0),
-    ("wrist flexed 80 deg", 19, 0.9995),
-    ("forearm.pronation at -69.9 deg", 0, 0.9845),
-    ("forearm.pronation at 90.1 deg", 24, 0.9982),
-    ("ring.cmc at 10 deg", 7, 1.0),
-    ("little.cmc at 25 deg", 3, 1.0),
-];
+/// allows, as measured (pose, triangles turned over, share of bone vertices inside): in full
+/// supination, where each cross-section of the forearm's skin turns rigidly about the
+/// pronation axis and cannot hold both bones. At 80 mm down the forearm the ulna, 30 mm off
+/// the axis under 5.5 mm of skin, leaves it past a 10 degree turn against the skin, and the
+/// radius, 25 mm off under 16 mm, past 37 degrees: 47 degrees in all, against the 70 of the
+/// range's end. Each entry is held at its measured worst so that it cannot grow unseen.
+const FOLDS: [(&str, usize, f64); 1] = [("forearm.pronation at -69.9 deg", 0, 0.9939)];
 
 /// On the 25-degree hand, in every library pose and with each of its new joints at both
 /// ends of its range alone (and the wrist at both ends of its flexion).
@@ -395,19 +389,12 @@ impl PosedBones {
 /// own skin, grown round all 48 muscles, holds the new muscles that left the thesis's by up
 /// to 16.6 mm: pronator teres's origin beyond the skin's end at the elbow, the biceps's line
 /// of pull, adductor pollicis across the thumb's web, the third dorsal interosseous.)
-const OUTSIDE_THE_SKIN: [(&str, f32, &str); 2] = [
-    (
-        "mla011c",
-        1.05,
-        "the thesis's path (the ring finger's deep flexor) in a fist, which the thesis model keeps",
-    ),
-    (
-        "mla012l",
-        1.13,
-        "the thesis's path (the index finger's superficial flexor) in the fist-like poses (1.05 \
-         mm) and `key_grip` (1.13), whose index curls its last two joints to 70 and 72 degrees",
-    ),
-];
+const OUTSIDE_THE_SKIN: [(&str, f32, &str); 1] = [(
+    "mla012l",
+    1.13,
+    "the thesis's path (the index finger's superficial flexor) in `key_grip` (1.12 mm, whose \
+         index curls its last two joints to 70 and 72 degrees) and `thumbs_up` (1.01)",
+)];
 
 /// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
 /// samples it) lies under the skin or within 1 mm outside it, but the listed ones, and no
