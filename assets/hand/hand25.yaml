@@ -276,7 +276,7 @@ muscles:
       - {bone: lsul003, at: [564.67, -1572.59, 109.41], share: 0.271}
       - {bone: lsul003, at: [548.37, -1571.23, 110.36], share: 0.214}
       - {bone: lsul003, at: [537.20, -1570.81, 111.95], share: 0.176}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 1 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp, 1 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
     junction: 0.4599 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -315,7 +315,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood over index.mcp, 2 in the extensor hood and flexor pulleys of index.pip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp, 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
     junction: 0.4854 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -351,7 +351,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
     junction: 0.3897 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -364,7 +364,8 @@ muscles:
       - {bone: lsul023, at: [914.60, -1602.40, 100.59], pulley: true}
       - {bone: lsul019, at: [903.17, -1603.30, 104.14]}
       - {bone: lsul019, at: [889.00, -1603.67, 103.93]}
-      - {bone: lsul019, at: [877.02, -1603.64, 103.06]}
+      - {bone: lsul019, at: [877.02, -1603.64, 103.06], pulley: true}
+      - {bone: lsul019, at: [872.46, -1603.19, 103.25], pulley: true}
       - {bone: lsul014, at: [854.05, -1601.86, 103.47]}
       - {bone: lsul014, at: [845.16, -1598.74, 104.43]}
       - {bone: lsul014, at: [831.50, -1593.70, 107.44]}
@@ -385,7 +386,7 @@ muscles:
       - {bone: lsul003, at: [571.28, -1564.49, 114.38], share: 0.292}
       - {bone: lsul003, at: [559.59, -1563.45, 119.71], share: 0.251}
       - {bone: lsul003, at: [550.76, -1562.58, 125.18], share: 0.220}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.pip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 1 in the extensor hood and flexor pulleys of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
     junction: 0.2774 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -398,6 +399,7 @@ muscles:
       - {bone: lsul019, at: [896.12, -1603.52, 102.42]}
       - {bone: lsul019, at: [886.21, -1603.47, 102.48]}
       - {bone: lsul019, at: [881.21, -1603.76, 101.63]}
+      - {bone: lsul019, at: [872.98, -1602.55, 101.60], pulley: true}
       - {bone: lsul014, at: [846.52, -1599.06, 101.16]}
       - {bone: lsul014, at: [841.01, -1597.33, 102.32]}
       - {bone: lsul014, at: [820.47, -1586.46, 105.06]}
@@ -700,7 +702,7 @@ muscles:
       - {bone: lsul003, at: [512.81, -1541.67, 114.50], share: 0.085}
       - {bone: lsul003, at: [501.51, -1543.64, 118.38], share: 0.046}
       - {bone: lsul003, at: [491.77, -1545.83, 122.45], share: 0.013}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 2 in the extensor hood and flexor pulleys of little.dip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 2 in the extensor hood and flexor pulleys of little.dip
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
     junction: 0.4412 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -735,7 +737,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
     junction: 0.4620 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -767,7 +769,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of little.pip, 4 in the extensor hood and flexor pulleys of little.dip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 4 in the extensor hood and flexor pulleys of little.dip
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
     junction: 0.3467 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -780,8 +782,8 @@ muscles:
       - {bone: lsul026, at: [886.37, -1527.35, 88.75], pulley: true}
       - {bone: lsul022, at: [877.40, -1528.54, 93.97]}
       - {bone: lsul022, at: [865.32, -1530.50, 96.85]}
-      - {bone: lsul022, at: [853.71, -1533.30, 97.57]}
-      - {bone: lsul017, at: [836.04, -1538.76, 104.54]}
+      - {bone: lsul022, at: [853.71, -1533.30, 97.57], pulley: true}
+      - {bone: lsul022, at: [836.04, -1538.76, 104.54], pulley: true}
       - {bone: lsul017, at: [826.53, -1544.51, 105.19]}
       - {bone: lsul017, at: [815.29, -1553.54, 107.05]}
       - {bone: lsul017, at: [802.88, -1558.93, 107.79]}
@@ -798,7 +800,7 @@ muscles:
       - {bone: lsul003, at: [618.26, -1545.68, 132.27], share: 0.449}
       - {bone: lsul003, at: [609.61, -1551.20, 133.81], share: 0.421}
       - {bone: lsul003, at: [606.82, -1559.33, 133.18], share: 0.413}
-  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of little.pip
+  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
     junction: 0.4506 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -807,8 +809,8 @@ muscles:
       - {bone: lsul026, at: [895.46, -1525.59, 85.80], pulley: true}
       - {bone: lsul026, at: [889.09, -1526.70, 88.24], pulley: true}
       - {bone: lsul026, at: [879.38, -1528.36, 91.10], pulley: true}
-      - {bone: lsul022, at: [853.69, -1532.56, 97.00]}
-      - {bone: lsul017, at: [833.75, -1540.33, 101.22]}
+      - {bone: lsul022, at: [853.69, -1532.56, 97.00], pulley: true}
+      - {bone: lsul022, at: [833.75, -1540.33, 101.22], pulley: true}
       - {bone: lsul017, at: [822.00, -1549.78, 103.29]}
       - {bone: lsul017, at: [803.47, -1559.27, 102.69]}
       - {bone: lsul017, at: [782.81, -1559.63, 101.68]}

@@ -45,9 +45,10 @@ fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
             j.axis
         );
     }
-    // And its muscles their control points, in order (some now ride on the ulna; an extensor
-    // has one more, on its rest curve, over a metacarpal head that the thesis's path has none
-    // over), and rest lengths (Tables 5.1-5.6's, to 0.01 %, as the thesis model's).
+    // And its muscles their control points, in order (some now ride on the ulna; a tendon has
+    // one more, on its rest curve, by an MCP that the thesis's path has none by: over the
+    // metacarpal head, or in the A1 pulley), and rest lengths (Tables 5.1-5.6's, to 0.01 %,
+    // as the thesis model's).
     let mut added = 0;
     for m in &thesis.muscles {
         let n = &model.muscles[model.muscle(&m.id).unwrap()];
@@ -62,7 +63,10 @@ fn hand25_has_25_hinges_and_48_muscles_around_the_thesis_hand() {
         let change = (n.rest_length / m.rest_length - 1.0).abs();
         assert!(change < 1e-4, "{}: {change}", m.id);
     }
-    assert_eq!(added, 2, "the ring finger's two extensor slips");
+    assert_eq!(
+        added, 4,
+        "the ring finger's two extensor slips, the index finger's two long flexors"
+    );
     // Only the palm's cupping is left free unless a pose names it.
     let free: Vec<&str> = model
         .joints()

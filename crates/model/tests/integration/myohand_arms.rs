@@ -72,11 +72,13 @@ enum Cause {
     /// falls towards zero (FDP at the ring's DIP, 3.8 mm against 0.8 at -22.5 degrees), or
     /// falls where MyoHand's holds (FPL at the thumb's IP, 4.2 against 8.7 at -18).
     PulleyInExtension,
-    /// No pulley holds the finger flexors at the MCP (the A1 pulley), so the thesis's chord
-    /// cuts behind the flexed MCP (the middle finger's FDS -8.1 mm at 81 degrees, against
-    /// MyoHand's +16.6) and stays off the joint in hyperextension. Held there like the other
-    /// joints, every finger flexor kept its MCP arm and sign (the middle FDS 24 mm at 81
-    /// degrees), but the ring finger's PIP fell 11 degrees short in the 11 library poses that
+    /// No pulley holds the middle and ring fingers' flexors at the MCP (the A1 pulley; the
+    /// index's and the little finger's have it), so the thesis's chord cuts behind the flexed
+    /// MCP (the middle finger's FDS -8.1 mm at 81 degrees, against MyoHand's +16.6) and stays
+    /// off the joint in hyperextension. Held there like the other joints, every finger flexor
+    /// kept its MCP arm and sign (the middle FDS 24 mm at 81 degrees), but with the middle's
+    /// A1 six library poses fell out of reach (the middle PIP 5.7-8.2 degrees short), and with
+    /// the ring's the ring finger's PIP fell 11 degrees short in the 11 library poses that
     /// curl it: its FDS then flexed the MCP twice as hard as the PIP (13.8 mm against 6.5 in
     /// the fist), the MCP overshot by 7 degrees, and the controller left the ring's extensor
     /// idle even with its MCP arm restored (-6.1 mm at 45 degrees): its -20 mm arm about the
@@ -122,9 +124,10 @@ enum Cause {
 }
 
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
-/// share of samples within a factor of 2 of MyoHand's: a floor under today's 62.0 % (60.2 %
-/// before the digital pulleys and the ring extensor's head point, 55.4 % before the sheaths
-/// held the tendons), so that a change that loses agreement shows.
+/// share of samples within a factor of 2 of MyoHand's: a floor under today's 62.2 % (62.0 %
+/// before the index's and little finger's A1 pulleys, 60.2 % before the digital pulleys and
+/// the ring extensor's head point, 55.4 % before the sheaths held the tendons), so that a
+/// change that loses agreement shows.
 #[test]
 fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today() {
     let model = hand25_model().unwrap();
@@ -136,7 +139,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         .count();
     let share = agreeing as f32 / rows.len() as f32;
     assert!(
-        share >= 0.615,
+        share >= 0.62,
         "{agreeing} of {} samples agree ({:.1} %)",
         rows.len(),
         100.0 * share
@@ -145,7 +148,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
 
 /// Every pair outside a factor of 2 (or 2 mm) of MyoHand's somewhere in the sweeps (rest, the
 /// middle and 90 % of each side of each joint's range), a sign change among them, and why.
-const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 124] = {
+const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 123] = {
     use Cause::*;
     [
         ("mha007a", "forearm.pronation", ThesisForearmPath),
@@ -173,7 +176,6 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 124] = {
         ("lu1", "index.mcp", NoWrap),
         ("mla005k", "index.mcp", HoodWithoutHeadPoint),
         ("mla005r", "index.mcp", HoodWithoutHeadPoint),
-        ("mla011d", "index.mcp", NoA1Pulley),
         ("pi1", "index.mcp", NoWrap),
         ("di1", "index.mcp_abduction", NoWrap),
         ("lu1", "index.mcp_abduction", NoWrap),

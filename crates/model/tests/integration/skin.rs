@@ -384,20 +384,8 @@ impl PosedBones {
     }
 }
 
-/// Muscles whose centrelines leave the 25-degree hand's skin by more than 1 mm in some library
-/// pose, and why; each one's worst excursion (mm) is held so that it cannot grow unseen. (Its
-/// own skin, grown round all 48 muscles, holds the new muscles that left the thesis's by up
-/// to 16.6 mm: pronator teres's origin beyond the skin's end at the elbow, the biceps's line
-/// of pull, adductor pollicis across the thumb's web, the third dorsal interosseous.)
-const OUTSIDE_THE_SKIN: [(&str, f32, &str); 1] = [(
-    "mla012l",
-    1.13,
-    "the thesis's path (the index finger's superficial flexor) in `key_grip` (1.12 mm, whose \
-         index curls its last two joints to 70 and 72 degrees) and `thumbs_up` (1.01)",
-)];
-
 /// In every library pose, every muscle's centreline on the 25-degree hand (as the renderer
-/// samples it) lies under the skin or within 1 mm outside it, but the listed ones, and no
+/// samples it) lies under the skin or within 1 mm outside it, and no
 /// deeper in a bone than the deepest control point the thesis itself puts inside one at rest
 /// (7.4 mm) or, for a thesis muscle and the biceps's tendon (which wraps the radius's neck),
 /// than its own centreline at rest (the thesis's superficial flexor of the ring finger runs
@@ -463,14 +451,14 @@ fn muscle_centrelines_stay_under_the_skin_and_out_of_the_bones() {
             }
         }
     }
+    // Its own skin, grown round all 48 muscles, holds the new muscles that left the thesis's
+    // by up to 16.6 mm (pronator teres's origin beyond the skin's end at the elbow, the
+    // biceps's line of pull, adductor pollicis across the thumb's web, the third dorsal
+    // interosseous), and the A1 pulleys the index's flexors, whose chord left it by 1.12 mm
+    // in `key_grip`.
     for (id, worst) in &worst_outside {
-        match OUTSIDE_THE_SKIN.iter().find(|e| e.0 == *id) {
-            None if *worst > 1.0 => wrong.push(format!("{id}: {worst:.1} mm outside the skin")),
-            Some(e) if *worst > e.1 + 0.05 || *worst <= 1.0 => wrong.push(format!(
-                "{id}: {worst:.2} mm outside the skin, listed at {} ({})",
-                e.1, e.2
-            )),
-            _ => {}
+        if *worst > 1.0 {
+            wrong.push(format!("{id}: {worst:.2} mm outside the skin"));
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));

@@ -69,13 +69,21 @@ pub const EXTENSOR_HOOD_MM: Hold = Hold {
 /// (the thesis's: 8-9 mm at the PIP) meets the other line `d tan(theta/2)` from the pivot:
 /// 12 mm reaches past every point that would fold before 107 degrees of flexion.
 ///
-/// The fingers' MCPs (the A1 pulley) are left out: held there too, every finger flexor kept
-/// its MCP arm and sign, but the ring finger's superficial flexor then flexed its MCP twice
-/// as hard as its PIP, the MCP overshot by 7 degrees and the PIP fell 11 short of `poses
-/// --check` in the 11 poses that curl it: the controller left the ring's extensor idle (with
-/// or without its head point, [`add_head_point`]) for its arm about the free cupping joint,
-/// and with that joint held the extensor (32 N a slip) saturated 14.5 degrees short.
+/// At the fingers' MCPs (the A1 pulley) they hold the index's and the little finger's
+/// flexors only ([`A1_PULLEY_FINGERS`]).
 pub const DIGITAL_PULLEY_REACH_MM: f32 = 12.0;
+
+/// The fingers whose flexors the A1 pulley holds at the MCP. Without it the flexors' chord
+/// across a flexed MCP bowstrings palmar of the joint (the index's superficial flexor left the
+/// skin by 1.12 mm in `key_grip`) and turns to extending past about 65 degrees. Held at the
+/// middle finger's MCP too, `fist`, `point`, `count1`, `thumbs_up`, `asl0` and `key_grip`
+/// went out of `poses --check`'s reach (the middle PIP 5.7-8.2 degrees short: its superficial
+/// flexor then flexes the MCP harder than the PIP); at the ring finger's, 11 poses (the ring's
+/// superficial flexor flexed its MCP twice as hard as its PIP, the MCP overshot by 7 degrees
+/// and the PIP fell 11 short: the controller left the ring's extensor idle for its arm about
+/// the free cupping joint, and with that joint held the extensor, 32 N a slip, saturated
+/// 14.5 degrees short).
+pub const A1_PULLEY_FINGERS: [&str; 2] = ["index", "little"];
 
 /// The tendons that run in the fingers' and thumb's flexor sheaths, which the digital pulleys
 /// hold (by id prefix): flexor digitorum profundus (`mla011`), superficialis (`mla012`) and
@@ -135,8 +143,8 @@ pub struct Sheath {
     pub palmar: Option<Hold>,
     /// Whether digital flexor pulleys hold the sheathed flexors' points at the joint.
     pub pulleys: bool,
-    /// Whether a dorsal tendon with no control point over the joint's head gets one (the
-    /// fingers' MCPs: see [`add_head_point`]).
+    /// Whether a tendon with no control point by the joint gets one (the fingers' MCPs, over
+    /// the head and, where the A1 pulley holds, in it: see [`add_point_by_the_pivot`]).
     pub head_point: bool,
 }
 
@@ -170,11 +178,12 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
         }
         let at = pivot(b)?;
         let joint = joint_of(b);
-        // None at the thumb's CMC, nor at the fingers' MCPs (see the reach).
-        // None at the thumb's CMC, nor at the fingers' MCPs (see the reach).
-        let pulleys = b.name != "palm"
-            && joint != "thumb.cmc"
-            && (joint == "thumb.mcp" || !joint.ends_with(".mcp"));
+        // None at the thumb's CMC, and at the fingers' MCPs only where the A1 holds.
+        let finger_mcp = joint != "thumb.mcp" && joint.ends_with(".mcp");
+        let a1 = A1_PULLEY_FINGERS
+            .iter()
+            .any(|f| joint.strip_prefix(f) == Some(".mcp"));
+        let pulleys = b.name != "palm" && joint != "thumb.cmc" && (!finger_mcp || a1);
         let (name, along, palmar, dorsal) = if b.name == "palm" {
             (
                 "the wrist's retinacula".to_string(),
@@ -213,7 +222,7 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
             dorsal,
             palmar,
             pulleys,
-            head_point: joint != "thumb.mcp" && joint.ends_with(".mcp"),
+            head_point: finger_mcp,
         });
     }
     Ok(out)
@@ -251,7 +260,16 @@ pub fn hold_tendons(
             if crosses(m, 0) == crosses(m, last) {
                 continue;
             }
-            let added = sheath.head_point && add_head_point(m, sheath);
+            let added = if !sheath.head_point {
+                None
+            } else if add_point_by_the_pivot(m, sheath, Side::Dorsal) {
+                Some("over the head")
+            } else if sheath.pulleys && sheathed && add_point_by_the_pivot(m, sheath, Side::Palmar)
+            {
+                Some("in the A1 pulley")
+            } else {
+                None
+            };
             let last = m.points.len() - 1;
             let mut count = 0;
             for k in 1..last {
@@ -298,8 +316,8 @@ pub fn hold_tendons(
             }
             if count > 0 {
                 let name = match added {
-                    true => format!("{} (1 added over the head)", sheath.name),
-                    false => sheath.name.clone(),
+                    Some(place) => format!("{} (1 added {place})", sheath.name),
+                    None => sheath.name.clone(),
                 };
                 held.push((name, count));
             }
@@ -318,29 +336,56 @@ pub fn hold_tendons(
     Ok(())
 }
 
-/// Where on the metacarpal side of a finger's MCP a head point goes (mm proximal of the
-/// pivot along the tendon): half the hood's proximal hold, over the metacarpal head.
+/// Where on the metacarpal side of a finger's MCP a point added over the head goes (mm
+/// proximal of the pivot along the tendon): half the hood's proximal hold, over the
+/// metacarpal head.
 const HEAD_POINT_MM: f32 = 4.0;
 
-/// Gives a dorsal tendon a control point over the joint's head where its path has none
-/// between the hood's proximal end and the pivot (the thesis's extensors run 26-43 mm from
-/// their last metacarpal point to their first over the MCP): a point of its rest curve
-/// [`HEAD_POINT_MM`] proximal of the pivot, which the hood then turns by its share. Without it
-/// the hood's arc held only the joint's distal side and the spline cut the chord over the
-/// flexed head (the ring finger's extensor -7.6 mm at rest, -3.1 at 45 degrees, +0.8 at 81,
-/// where MyoHand's stays between -6 and -8). The point lies on the rest curve, which moves
-/// the rest length by under 0.006 % (a test holds 0.01 %). Whether it added one.
-fn add_head_point(m: &mut NewMuscle, sheath: &Sheath) -> bool {
+/// Where a point added in the A1 pulley goes (mm distal of the MCP's pivot along the tendon):
+/// under the pulley's distal part, over the proximal phalanx's base (the A1 arises from the
+/// joint's palmar plate and runs about 10 mm; Doyle 1988). A point on the rest curve lengthens
+/// the path, the more the further proximal it goes: the index's superficial flexor by 0.0119 %
+/// 4 mm proximal of the pivot and 0.0102 % 1.4 mm distal of it, against the 0.01 % the
+/// thesis's rest lengths are held to, and 0.0092 % 5 mm distal. Flexed past about 40 degrees
+/// the point comes to the joint's corner all the same.
+const A1_POINT_MM: f32 = 5.0;
+
+/// Which side of a joint a tendon crosses on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Side {
+    /// Over the joint's head (an extensor, in the hood).
+    Dorsal,
+    /// Over its palmar plate (a flexor, in the A1 pulley).
+    Palmar,
+}
+
+/// Gives a tendon that crosses a finger's MCP on `side` a control point by the joint where its
+/// path has none between the sheath's proximal reach and the pivot (the thesis's paths run
+/// 26-43 mm from their last metacarpal point to their first over the MCP): a point of its rest
+/// curve [`HEAD_POINT_MM`] proximal of the pivot, which the hood then turns by its share
+/// (dorsal), or [`A1_POINT_MM`] distal of it, which the A1 pulley holds at the flexed joint's
+/// corner (palmar). Without it the
+/// hood's arc held only the joint's distal side and the spline cut the chord over the flexed
+/// head (the ring finger's extensor -7.6 mm at rest, -3.1 at 45 degrees, +0.8 at 81, where
+/// MyoHand's stays between -6 and -8), and a flexor's chord bowstrung from the pulley. The
+/// point lies on the rest curve, which moves the rest length by under 0.01 % (a test holds
+/// that). Whether it added one.
+fn add_point_by_the_pivot(m: &mut NewMuscle, sheath: &Sheath, side: Side) -> bool {
     let along = |p: Vec3| (p - sheath.pivot).dot(sheath.along);
-    let dorsal = |p: Vec3| (p - sheath.pivot).dot(sheath.palmar_direction) < 0.0;
-    let within = |p: Vec3| dorsal(p) && (-sheath.dorsal.proximal_mm..0.0).contains(&along(p));
+    let on_side =
+        |p: Vec3| ((p - sheath.pivot).dot(sheath.palmar_direction) > 0.0) == (side == Side::Palmar);
+    let (reach, target) = match side {
+        Side::Dorsal => (sheath.dorsal.proximal_mm, -HEAD_POINT_MM),
+        Side::Palmar => (DIGITAL_PULLEY_REACH_MM, A1_POINT_MM),
+    };
+    let within = |p: Vec3| on_side(p) && (-reach..0.0).contains(&along(p));
     if m.points.iter().any(|&(_, p)| within(p)) {
         return false;
     }
-    // The stretch from the first point distal of the pivot to the next, proximal of the hood.
+    // The stretch from the first point distal of the pivot to the next, proximal of the reach.
     let Some(k) = (0..m.points.len() - 1).find(|&k| {
         let (a, b) = (m.points[k].1, m.points[k + 1].1);
-        dorsal(a) && dorsal(b) && along(a) >= 0.0 && along(b) < -sheath.dorsal.proximal_mm
+        on_side(a) && on_side(b) && along(a) >= 0.0 && along(b) < -reach
     }) else {
         return false;
     };
@@ -354,9 +399,9 @@ fn add_head_point(m: &mut NewMuscle, sheath: &Sheath) -> bool {
     let Some(&head) = curve
         .iter()
         .filter(between)
-        .filter(|p| dorsal(**p))
+        .filter(|p| on_side(**p))
         .min_by(|a, b| {
-            let miss = |p: Vec3| (along(p) + HEAD_POINT_MM).abs();
+            let miss = |p: Vec3| (along(p) - target).abs();
             miss(**a).total_cmp(&miss(**b))
         })
     else {
