@@ -731,19 +731,23 @@ impl NearestBody {
 mod tests {
     use super::*;
 
-    #[test]
-    fn weight_passes_on_past_a_grandchilds_joint() {
-        // A chain along x: body 0 to body 1 at x = 0, body 1 to body 2 at x = 10.
-        let band = |parent, child, x: f32| JointBand {
+    /// A band across a hinge at `x` on the x axis, the child beyond it.
+    fn band_along_x(parent: usize, child: usize, x: f32, half_width: f32) -> JointBand {
+        JointBand {
             parent,
             child,
             centre: Vec3::new(x, 0.0, 0.0),
             blend: Blend::Across {
                 long: Vec3::X,
-                half_width: 2.0,
+                half_width,
             },
-        };
-        let joints = [band(0, 1, 0.0), band(1, 2, 10.0)];
+        }
+    }
+
+    #[test]
+    fn weight_passes_on_past_a_grandchilds_joint() {
+        // A chain along x: body 0 to body 1 at x = 0, body 1 to body 2 at x = 10.
+        let joints = [band_along_x(0, 1, 0.0, 2.0), band_along_x(1, 2, 10.0, 2.0)];
         // A vertex on body 0 past both joints belongs to body 2, as one on body 1 would.
         let mut row = [0.0; 3];
         add_body_weights(&joints, 0, Vec3::new(20.0, 0.0, 0.0), 1.0, &mut row);
@@ -766,16 +770,7 @@ mod tests {
         // Body 1 hinges on body 0 at x = 0 and body 2 on body 1 at x = 3, inside body 1's band:
         // a vertex of body 2 at its own pivot gives half to body 1, and of that half, body 1's
         // band passes its grandparent's share on to body 0, as body 1's own skin there does.
-        let band = |parent, child, x: f32| JointBand {
-            parent,
-            child,
-            centre: Vec3::new(x, 0.0, 0.0),
-            blend: Blend::Across {
-                long: Vec3::X,
-                half_width: 4.0,
-            },
-        };
-        let joints = [band(0, 1, 0.0), band(1, 2, 3.0)];
+        let joints = [band_along_x(0, 1, 0.0, 4.0), band_along_x(1, 2, 3.0, 4.0)];
         let p = Vec3::new(3.0, 0.0, 0.0);
         let mut row = [0.0; 3];
         add_body_weights(&joints, 2, p, 1.0, &mut row);
