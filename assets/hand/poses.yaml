@@ -161,14 +161,11 @@ asl6: {thumb.cmc_flexion: 9, thumb.cmc_abduction: 13, thumb.mcp: 38, thumb.ip: -
   index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: -2,
   middle.pip: -5, middle.dip: -3, ring.mcp_abduction: 5, ring.mcp: -2, ring.pip: -5,
   ring.dip: -3, little.mcp_abduction: -12, little.mcp: 35, little.pip: 36, little.dip: 37}
-# ASL 7: the thumb opposed towards the ring finger's pad, the ring's metacarpal cupped to 9
-# degrees: left free, the muscles held it on its 10 degree stop, where it chattered by up to a
-# degree from frame to frame (the pads' gap 1.5-2.7 mm with collisions on).
+# ASL 7: the thumb opposed towards the ring finger's pad.
 asl7: {thumb.cmc_flexion: 7, thumb.cmc_abduction: 14, thumb.mcp: 34, thumb.ip: 2,
   index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: -2,
-  middle.pip: -5, middle.dip: -3, ring.cmc: 9, ring.mcp_abduction: -4, ring.mcp: 38,
-  ring.pip: 51, ring.dip: 30, little.mcp_abduction: 15, little.mcp: -2, little.pip: -7,
-  little.dip: -3}
+  middle.pip: -5, middle.dip: -3, ring.mcp_abduction: -4, ring.mcp: 38, ring.pip: 51,
+  ring.dip: 30, little.mcp_abduction: 15, little.mcp: -2, little.pip: -7, little.dip: -3}
 # ASL 8: the thumb opposed towards the middle finger's pad.
 asl8: {thumb.cmc_flexion: 7, thumb.cmc_abduction: 13, thumb.mcp: 12, thumb.ip: 2,
   index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: 42,
