@@ -30,9 +30,13 @@ override SKIN_SHADOW_MAP: bool = false;
 // The floor mask's texels along a side.
 override FLOOR_MASK_TEXELS: f32 = 1.0;
 
-// Each body's motion as a unit dual quaternion: real part at 2i, dual part at 2i + 1.
+// Each body's motion as a unit dual quaternion: real part at 2i, dual part at 2i + 1; then
+// the skin's twist joint (the forearm's pronation): xyz a point on its axis at rest and w its
+// angle (radians), and its unit axis (all 0 where the skin has none).
 struct Bodies {
     dq: array<vec4<f32>, 128>,
+    twist_origin: vec4<f32>,
+    twist_axis: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -56,6 +60,8 @@ struct SkinIn {
     @location(2) ao: f32,
     @location(3) bodies: vec4<u32>,
     @location(4) weights: vec4<f32>,
+    // The change of the vertex's section's area per radian of the twist joint, over its area.
+    @location(5) swell: f32,
 };
 
 struct VertexOut {
@@ -98,9 +104,21 @@ fn translation(m: Motion) -> vec3<f32> {
     return 2.0 * (m.real.w * m.dual.xyz - m.dual.w * m.real.xyz + cross(m.real.xyz, m.dual.xyz));
 }
 
-fn skinned_position(v: SkinIn) -> vec3<f32> {
-    let m = blended_motion(v.bodies, v.weights);
-    return rotate(m.real, v.position) + translation(m);
+// The rest position with its section's area kept at the twist joint's angle: the offset from
+// the axis scaled by 1 / sqrt(1 + angle swell), that at least 0.25 (as `SkinTwist` in the
+// model crate, the reference).
+fn rest_position(v: SkinIn) -> vec3<f32> {
+    let growth = 1.0 + bodies.twist_origin.w * v.swell;
+    if (growth == 1.0) {
+        return v.position;
+    }
+    let d = v.position - bodies.twist_origin.xyz;
+    let along = bodies.twist_axis.xyz * dot(d, bodies.twist_axis.xyz);
+    return bodies.twist_origin.xyz + along + (d - along) * inverseSqrt(max(growth, 0.25));
+}
+
+fn skinned_position(v: SkinIn, m: Motion) -> vec3<f32> {
+    return rotate(m.real, rest_position(v)) + translation(m);
 }
 
 // ---- Vertex stages --------------------------------------------------------------------
@@ -119,7 +137,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
 @vertex
 fn vs_skin(v: SkinIn) -> VertexOut {
     let m = blended_motion(v.bodies, v.weights);
-    let world = rotate(m.real, v.position) + translation(m);
+    let world = skinned_position(v, m);
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
@@ -149,7 +167,7 @@ fn vs_shadow(v: VertexIn) -> @builtin(position) vec4<f32> {
 
 @vertex
 fn vs_skin_shadow(v: SkinIn) -> @builtin(position) vec4<f32> {
-    return frame.light_view_proj * vec4<f32>(skinned_position(v), 1.0);
+    return frame.light_view_proj * vec4<f32>(skinned_position(v, blended_motion(v.bodies, v.weights)), 1.0);
 }
 
 // ---- Lighting -------------------------------------------------------------------------

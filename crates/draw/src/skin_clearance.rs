@@ -317,6 +317,7 @@ mod tests {
         Skin {
             influences: vec![influence; mesh.positions.len()],
             mesh,
+            twist: None,
         }
     }
 

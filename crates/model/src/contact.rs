@@ -98,7 +98,14 @@ mod tests {
             positions: positions.clone(),
             indices,
         };
-        (Skin { mesh, influences }, positions)
+        (
+            Skin {
+                mesh,
+                influences,
+                twist: None,
+            },
+            positions,
+        )
     }
 
     #[test]

@@ -7,11 +7,13 @@
 //! body across it (the parent, or the children weighed by nearness), by a smoothstep along the child's long axis over a band
 //! [`BLEND_FRACTION`] of the shorter neighbouring segment on either side of the pivot; across
 //! a joint that turns its body about its own length (the radius about the ulna) the skin
-//! twists instead, each section of the forearm turning rigidly by a share that moves the two
-//! bones least against it. Dual
+//! twists instead, each section of the forearm turning about the axis by a share that moves
+//! the two bones least against it, leaning towards each bone over it. Dual
 //! quaternions blend the two motions as one screw, so a bent knuckle keeps its girth where
 //! linear blending would pinch it (the candy-wrapper collapse). The renderer does the same in
 //! its vertex shader; [`Skin::deform`] is the reference the geometry tests hold it to.
+//! Where the twist's share varies round the forearm the sections' area would change with the
+//! turn; [`SkinTwist`] scales each section's offsets from the axis back to it before the blend.
 
 use std::collections::HashMap;
 
@@ -20,6 +22,11 @@ use glam::{IVec3, Quat, Vec3};
 use crate::model::Model;
 use crate::pose::RigidTransform;
 use crate::{BodyId, Mesh};
+
+mod twist;
+
+pub use twist::SkinTwist;
+use twist::TwistProfile;
 
 /// Bodies a vertex may follow.
 pub const MAX_INFLUENCES: usize = 4;
@@ -83,6 +90,9 @@ pub struct Skin {
     pub mesh: Mesh,
     /// One per vertex of `mesh`.
     pub influences: Vec<Influence>,
+    /// What keeps the sections' area over the first joint that turns a body about its length
+    /// (the forearm's pronation), where the model has one.
+    pub twist: Option<SkinTwist>,
 }
 
 /// A unit dual quaternion: a rigid motion as `real + eps dual`.
@@ -135,7 +145,7 @@ impl DualQuat {
 impl Skin {
     /// Binds `mesh` to the bodies of `model` whose bones are `bones` (bone order, at rest).
     pub fn bind(model: &Model, bones: &[Mesh], mesh: Mesh) -> Self {
-        let joints = joint_bands(model, bones);
+        let joints = joint_bands(model, bones, &mesh);
         let nearest = NearestBody::new(model, bones);
         let n_bodies = model.bodies.len();
         // Dense weights per vertex over the bodies: each of the two nearest bodies blended
@@ -197,7 +207,15 @@ impl Skin {
             .zip(&mesh.positions)
             .map(|(row, &p)| strongest_influences(row, p, &gaps))
             .collect();
-        Self { mesh, influences }
+        let twist = joints.iter().find_map(|j| match &j.blend {
+            Blend::Twist(profile) => Some(profile.correction(j.parent, j.child, &mesh)),
+            Blend::Across { .. } => None,
+        });
+        Self {
+            mesh,
+            influences,
+            twist,
+        }
     }
 
     /// The skin with bodies moved by `bodies` (each body's motion from rest): positions and
@@ -217,16 +235,30 @@ impl Skin {
         normals: &mut [Vec3],
     ) {
         let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
-        for (v, ((p, n), inf)) in positions
-            .iter_mut()
-            .zip(normals.iter_mut())
-            .zip(&self.influences)
-            .enumerate()
-        {
-            let t = self.blended(&motions, inf);
-            *p = t.apply(self.mesh.positions[v]);
+        let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
+        for (v, (p, n)) in positions.iter_mut().zip(normals.iter_mut()).enumerate() {
+            let t = self.blended(&motions, &self.influences[v]);
+            *p = t.apply(self.rest_position(v, angle));
             *n = t.rotation * self.mesh.normals[v];
         }
+    }
+
+    /// The positions of [`Skin::deform`] alone, one vertex at a time.
+    pub fn deformed_positions(&self, bodies: &[RigidTransform]) -> impl Iterator<Item = Vec3> {
+        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+        let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
+        (0..self.mesh.positions.len()).map(move |v| {
+            self.blended(&motions, &self.influences[v])
+                .apply(self.rest_position(v, angle))
+        })
+    }
+
+    /// Vertex `v`'s rest position with its section's area kept at the twist joint's `angle`.
+    fn rest_position(&self, v: usize, angle: f32) -> Vec3 {
+        let p = self.mesh.positions[v];
+        self.twist
+            .as_ref()
+            .map_or(p, |t| t.rest_position(v, p, angle))
     }
 
     /// Each fingertip's soft tissue: for every body that carries a `tip`, the rest positions
@@ -480,102 +512,13 @@ impl JointBand {
     }
 }
 
-/// A twist joint's share of the child along its axis, sampled every [`TwistProfile::STEP_MM`]:
-/// in each cross-section, the share that turns the skin by the least-squares mean of the two
-/// bodies' bone surfaces (`sum r^2` of the child's vertices over that of both, r their
-/// distance from the axis, each bone's vertices averaged). A section where the child's bone
-/// lies on the axis (the radius's head at the elbow) keeps the skin with the parent; one where
-/// the parent's does (the ulna's head at the wrist) turns it with the child. Turning each
-/// section of the skin rigidly about the axis keeps its volume and folds none of it, where
-/// following the nearer bone sheared the skin between the radius and the ulna.
-#[derive(Clone, Debug)]
-struct TwistProfile {
-    /// A point on the axis.
-    origin: Vec3,
-    /// The unit axis.
-    axis: Vec3,
-    /// Where along the axis (mm from `origin`) the first sample lies.
-    start: f32,
-    /// The child's share at each sample.
-    shares: Vec<f32>,
-}
-
-impl TwistProfile {
-    /// Sample spacing (mm) along the axis.
-    const STEP_MM: f32 = 10.0;
-    /// Passes of `[1, 2, 1] / 4` smoothing over the samples, so that the share has no step
-    /// where one bone ends.
-    const SMOOTHING_PASSES: usize = 4;
-
-    /// The profile of a joint about `axis` through `origin` between the bone vertices of the
-    /// `child` and of the `parent` (rest positions).
-    fn new(origin: Vec3, axis: Vec3, child: &[Vec3], parent: &[Vec3]) -> Option<Self> {
-        let along = |v: Vec3| (v - origin).dot(axis);
-        let (lo, hi) = child
-            .iter()
-            .chain(parent)
-            .map(|&v| along(v))
-            .fold((f32::MAX, f32::MIN), |(lo, hi), s| (lo.min(s), hi.max(s)));
-        if lo > hi {
-            return None;
-        }
-        let count = ((hi - lo) / Self::STEP_MM).ceil() as usize + 1;
-        // Per sample, the mean r^2 of each body's vertices within half a step of it.
-        let mean_spread = |vertices: &[Vec3]| {
-            let mut sums = vec![(0.0f32, 0usize); count];
-            for &v in vertices {
-                let k = (((along(v) - lo) / Self::STEP_MM).round() as usize).min(count - 1);
-                sums[k].0 += (v - origin).reject_from_normalized(axis).length_squared();
-                sums[k].1 += 1;
-            }
-            sums.into_iter()
-                .map(|(sum, n)| (n > 0).then(|| sum / n as f32))
-                .collect::<Vec<_>>()
-        };
-        let (of_child, of_parent) = (mean_spread(child), mean_spread(parent));
-        let mut shares = Vec::with_capacity(count);
-        for (c, p) in of_child.into_iter().zip(of_parent) {
-            let share = match (c, p) {
-                (Some(c), Some(p)) if c + p > 0.0 => c / (c + p),
-                (Some(_), None) => 1.0,
-                (None, Some(_)) => 0.0,
-                _ => shares.last().copied().unwrap_or(0.0),
-            };
-            shares.push(share);
-        }
-        // The ends keep their values, so that past both bones the skin follows the one body
-        // that reaches there (the hand's side of the wrist turns with the radius alone).
-        for _ in 0..Self::SMOOTHING_PASSES {
-            let previous = shares.clone();
-            for k in 1..count.saturating_sub(1) {
-                shares[k] = 0.25 * previous[k - 1] + 0.5 * previous[k] + 0.25 * previous[k + 1];
-            }
-        }
-        Some(Self {
-            origin,
-            axis,
-            start: lo,
-            shares,
-        })
-    }
-
-    /// The child's share at `p`, interpolated between samples and held at the ends.
-    fn share(&self, p: Vec3) -> f32 {
-        let x = ((p - self.origin).dot(self.axis) - self.start) / Self::STEP_MM;
-        let last = self.shares.len() - 1;
-        let k = (x.max(0.0).floor() as usize).min(last);
-        let t = (x - k as f32).clamp(0.0, 1.0);
-        let next = self.shares[(k + 1).min(last)];
-        self.shares[k] + (next - self.shares[k]) * t
-    }
-}
-
 /// A joint whose axis lies within this angle of the child's long axis turns the child about
 /// its length (a twist), not across it.
 const TWIST_AXIS_DEG: f32 = 30.0;
 
-/// One band per body with a parent; `bones` (bone order, at rest) shape a twist joint's.
-fn joint_bands(model: &Model, bones: &[Mesh]) -> Vec<JointBand> {
+/// One band per body with a parent; `bones` (bone order, at rest) and the `skin` at rest shape
+/// a twist joint's.
+fn joint_bands(model: &Model, bones: &[Mesh], skin: &Mesh) -> Vec<JointBand> {
     let pivot = |b: BodyId| model.bodies[b].joints.first().map(|j| j.position);
     // Where a body's segment ends: the mean of its children's pivots, leaving out children
     // hinged near its base (less than half as far from its pivot as the farthest child: the
@@ -630,11 +573,14 @@ fn joint_bands(model: &Model, bones: &[Mesh]) -> Vec<JointBand> {
                         .collect()
                 };
                 let axis = joints[0].axis.normalize();
+                let reach = joints[0].range_deg.map(f32::abs);
                 Blend::Twist(TwistProfile::new(
                     centre,
                     axis,
+                    reach[0].max(reach[1]).to_radians(),
                     &vertices(child),
                     &vertices(parent),
+                    skin,
                 )?)
             } else {
                 let half_width = BLEND_FRACTION * parent_length.min(child_length);
@@ -780,40 +726,6 @@ mod tests {
         for (got, want) in row.iter().zip(expected) {
             assert!((got - want).abs() < 1e-6, "{row:?} against {expected:?}");
         }
-    }
-
-    #[test]
-    fn a_twist_turns_the_skin_from_the_parent_to_the_child_along_the_axis() {
-        // Along x: the parent's bone 10 mm off the axis over 0-100 mm; the child's on the axis
-        // at 0, 10 mm off it at 100 and alone to 120 (the ulna and the radius).
-        let ring = |s: f32, r: f32, offset: f32| {
-            (0..8).map(move |k| {
-                let a = k as f32 * std::f32::consts::FRAC_PI_4;
-                Vec3::new(s, offset + r * a.cos(), r * a.sin())
-            })
-        };
-        let parent: Vec<Vec3> = (0..=20)
-            .flat_map(|k| ring(k as f32 * 5.0, 1.0, 10.0))
-            .collect();
-        let child: Vec<Vec3> = (0..=24)
-            .flat_map(|k| {
-                let s = k as f32 * 5.0;
-                ring(s, 1.0, -10.0 * (s / 100.0).min(1.0))
-            })
-            .collect();
-        let profile = TwistProfile::new(Vec3::ZERO, Vec3::X, &child, &parent).unwrap();
-        let at = |s: f32| profile.share(Vec3::new(s, 30.0, -4.0));
-        assert!(at(-10.0) < 0.05 && at(0.0) < 0.05, "{}", at(0.0));
-        // Half way the child's bone is 5 mm off the axis, the parent's 10: the share that
-        // moves them least against the skin is 5^2 / (5^2 + 10^2) (each ring 1 mm round).
-        assert!((at(50.0) - 26.0 / 127.0).abs() < 0.02, "{}", at(50.0));
-        assert_eq!(at(120.0), 1.0);
-        assert_eq!(at(150.0), 1.0);
-        let samples: Vec<f32> = (0..=24).map(|k| at(k as f32 * 5.0)).collect();
-        assert!(
-            samples.windows(2).all(|w| w[1] >= w[0] - 1e-6),
-            "{samples:?}"
-        );
     }
 
     #[test]

@@ -12,7 +12,6 @@ use std::borrow::Cow;
 use glam::{Mat4, Vec3};
 use hand_model::Skin;
 use hand_model::pose::RigidTransform;
-use hand_model::skin::DualQuat;
 use wgpu::util::DeviceExt;
 
 use crate::bindings::{entry, sampler_entry, slot, texture_entry, uniform_entry};
@@ -28,7 +27,7 @@ use crate::settings::{
     Background, RenderSettings, SKIN_OPACITY, SkinMode, srgb_to_linear, unpremultiply,
 };
 use crate::shadow::{SHADOW_BIAS, ShadowMaps, light_view_projection};
-use crate::skin_buffers::{MAX_SKIN_BODIES, SkinBuffers, body_motions};
+use crate::skin_buffers::{MAX_SKIN_BODIES, SKIN_UNIFORM_VEC4S, SkinBuffers, skin_uniform};
 
 /// The uniform block `Frame` of `shaders/hand.wgsl`.
 #[repr(C)]
@@ -104,8 +103,9 @@ pub struct Renderer {
 const UNIFORM: wgpu::BufferUsages = wgpu::BufferUsages::UNIFORM.union(wgpu::BufferUsages::COPY_DST);
 /// The frame uniform's size (bytes).
 const FRAME_UNIFORM_BYTES: u64 = std::mem::size_of::<FrameUniform>() as u64;
-/// The bodies' motions as dual quaternions, two `vec4`s a body (bytes).
-const BODY_MOTION_BYTES: u64 = (2 * MAX_SKIN_BODIES * 16) as u64;
+/// The skin's uniform block: the bodies' motions as dual quaternions, two `vec4`s a body,
+/// and the twist joint's two (bytes).
+const BODY_MOTION_BYTES: u64 = (SKIN_UNIFORM_VEC4S * 16) as u64;
 
 /// The buffers of what is drawn: every frame's vertices, the fixed triangles, and the floor's
 /// tiles when the look has a floor.
@@ -424,7 +424,10 @@ impl Renderer {
             queue.write_buffer(
                 &self.bodies_uniform,
                 0,
-                bytemuck::cast_slice(&body_motions(bodies)),
+                bytemuck::cast_slice(&skin_uniform(
+                    bodies,
+                    self.skin_shape.as_ref().and_then(|s| s.twist.as_ref()),
+                )),
             );
         }
         let floor = self.floor_buffer.is_some().then(|| {
@@ -457,7 +460,7 @@ impl Renderer {
                 .chain(
                     self.skin_shape
                         .iter()
-                        .flat_map(|skin| skin_positions(skin, bodies)),
+                        .flat_map(|skin| skin.deformed_positions(bodies)),
                 )
                 .chain(floor.iter().flat_map(|f| f.triangles.iter().copied())),
             view_proj,
@@ -652,20 +655,6 @@ impl Renderer {
         buffer.unmap();
         Ok(pixels)
     }
-}
-
-/// Where the skin's vertices lie with the bodies at `bodies` (motion from rest): the vertex
-/// shader's dual-quaternion skinning, on the CPU.
-fn skin_positions<'a>(
-    skin: &'a Skin,
-    bodies: &[RigidTransform],
-) -> impl Iterator<Item = Vec3> + 'a {
-    let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
-    skin.mesh
-        .positions
-        .iter()
-        .zip(&skin.influences)
-        .map(move |(&p, influence)| skin.blended(&motions, influence).apply(p))
 }
 
 /// The values of the shader's pipeline constants for `settings`: what a frame draws.

@@ -1,16 +1,17 @@
 //! The skin on the GPU: its rest-pose vertices with their bodies, weights and baked ambient
 //! occlusion, drawn by the vertex shader's dual-quaternion skinning, and each frame's body
-//! motions as dual quaternions.
+//! motions as dual quaternions with the twist joint's angle.
 
 use hand_model::Skin;
 use hand_model::pose::RigidTransform;
-use hand_model::skin::DualQuat;
+use hand_model::skin::{DualQuat, SkinTwist};
 use wgpu::util::DeviceExt;
 
 /// Bodies the skin's uniform block holds (two vec4 each; `Bodies` in `shaders/hand.wgsl`).
 pub const MAX_SKIN_BODIES: usize = 64;
 
-/// The skin's vertex: rest position and normal, ambient factor, bodies and weights.
+/// The skin's vertex: rest position and normal, ambient factor, bodies and weights, and its
+/// section's swell over the twist joint ([`SkinTwist`]; 0 where the skin has none).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SkinVertex {
@@ -19,11 +20,12 @@ pub struct SkinVertex {
     ao: f32,
     bodies: [u32; 4],
     weights: [f32; 4],
+    swell: f32,
 }
 
 /// The vertex attributes of [`SkinVertex`], by the shader's locations.
-pub const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
-    0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Uint32x4, 4 => Float32x4
+pub const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Uint32x4, 4 => Float32x4, 5 => Float32
 ];
 
 /// The skin's static buffers.
@@ -47,12 +49,14 @@ impl SkinBuffers {
             .zip(&skin.mesh.normals)
             .zip(&skin.influences)
             .zip(ambient)
-            .map(|(((p, n), inf), ao)| SkinVertex {
+            .enumerate()
+            .map(|(v, (((p, n), inf), ao))| SkinVertex {
                 position: p.to_array(),
                 normal: n.to_array(),
                 ao,
                 bodies: inf.bodies,
                 weights: inf.weights,
+                swell: skin.twist.as_ref().map_or(0.0, |t| t.swell[v]),
             })
             .collect();
         Self {
@@ -80,13 +84,23 @@ impl SkinBuffers {
     }
 }
 
-/// Each body's motion as a dual quaternion (real, dual), padded to [`MAX_SKIN_BODIES`].
-pub fn body_motions(bodies: &[RigidTransform]) -> Vec<[f32; 4]> {
-    let mut out = vec![[0.0; 4]; 2 * MAX_SKIN_BODIES];
+/// `vec4`s in the skin's uniform block: two per body, then the twist joint's point on its
+/// axis with its angle, and its axis.
+pub const SKIN_UNIFORM_VEC4S: usize = 2 * MAX_SKIN_BODIES + 2;
+
+/// The skin's uniform block: each body's motion as a dual quaternion (real, dual), padded to
+/// [`MAX_SKIN_BODIES`], then the skin's twist joint (`[x, y, z, angle]` of a point on its axis
+/// and `[x, y, z, 0]` of the axis; all 0 where it has none).
+pub fn skin_uniform(bodies: &[RigidTransform], twist: Option<&SkinTwist>) -> Vec<[f32; 4]> {
+    let mut out = vec![[0.0; 4]; SKIN_UNIFORM_VEC4S];
     for (i, t) in bodies.iter().take(MAX_SKIN_BODIES).enumerate() {
         let q = DualQuat::from_rigid(t);
         out[2 * i] = q.real.to_array();
         out[2 * i + 1] = q.dual.to_array();
+    }
+    if let Some(twist) = twist {
+        out[2 * MAX_SKIN_BODIES] = twist.origin.extend(twist.angle(bodies)).to_array();
+        out[2 * MAX_SKIN_BODIES + 1] = twist.axis.extend(0.0).to_array();
     }
     out
 }

@@ -2,7 +2,7 @@
 //! skinning in every library pose (the fist among them) and at both ends of the wrist's
 //! flexion range (on the 25-degree hand also at both ends of each new joint's range) it
 //! still holds the bones (99.9 % of their vertices inside), keeps its volume (within 1 %) and
-//! folds no triangle over, but where listed.
+//! folds no triangle over.
 
 use std::collections::HashMap;
 
@@ -191,19 +191,10 @@ fn the_skin_holds_the_bones_keeps_its_volume_and_folds_nothing() {
     let (model, bones, skin) = shipped();
     let wrong: Vec<String> = measure(&model, &bones, &skin, &poses(&model))
         .iter()
-        .filter_map(|m| m.wrong(0, BONE_INSIDE))
+        .filter_map(|m| m.wrong())
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
-
-/// Where the 25-degree hand's skin folds, or leaves bone outside it, past what the bar
-/// allows, as measured (pose, triangles turned over, share of bone vertices inside): in full
-/// supination, where each cross-section of the forearm's skin turns rigidly about the
-/// pronation axis and cannot hold both bones. At 80 mm down the forearm the ulna, 30 mm off
-/// the axis under 5.5 mm of skin, leaves it past a 10 degree turn against the skin, and the
-/// radius, 25 mm off under 16 mm, past 37 degrees: 47 degrees in all, against the 70 of the
-/// range's end. Each entry is held at its measured worst so that it cannot grow unseen.
-const FOLDS: [(&str, usize, f64); 1] = [("forearm.pronation at -69.9 deg", 0, 0.9939)];
 
 /// On the 25-degree hand, in every library pose and with each of its new joints at both
 /// ends of its range alone (and the wrist at both ends of its flexion).
@@ -223,21 +214,10 @@ fn the_default_hands_skin_follows_its_new_joints() {
             ));
         }
     }
-    let mut wrong = Vec::new();
-    for m in measure(&model, &bones, &skin, &poses) {
-        match FOLDS.iter().find(|f| f.0 == m.pose) {
-            None => wrong.extend(m.wrong(0, BONE_INSIDE)),
-            Some(&(_, inverted, inside)) => {
-                wrong.extend(m.wrong(inverted, inside - 5e-4));
-                if m.inverted < inverted {
-                    wrong.push(format!(
-                        "{}: folds {} triangles, listed at {inverted}: shorten the list",
-                        m.pose, m.inverted
-                    ));
-                }
-            }
-        }
-    }
+    let wrong: Vec<String> = measure(&model, &bones, &skin, &poses)
+        .iter()
+        .filter_map(|m| m.wrong())
+        .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
@@ -259,9 +239,9 @@ struct SkinMeasure {
 }
 
 impl SkinMeasure {
-    /// What is wrong with it, where up to `inverted` triangles may turn over and at least
-    /// `inside` of the bone vertices must stay inside.
-    fn wrong(&self, inverted: usize, inside: f64) -> Option<String> {
+    /// What is wrong with it: a volume changed by [`VOLUME_CHANGE`] or more, a triangle
+    /// turned over, or less than [`BONE_INSIDE`] of the bone vertices inside.
+    fn wrong(&self) -> Option<String> {
         let name = &self.pose;
         if self.change.abs() >= VOLUME_CHANGE {
             return Some(format!(
@@ -269,14 +249,14 @@ impl SkinMeasure {
                 100.0 * self.change
             ));
         }
-        if self.inverted > inverted {
+        if self.inverted > 0 {
             return Some(format!("{name}: {} triangles inverted", self.inverted));
         }
-        (self.inside < inside).then(|| {
+        (self.inside < BONE_INSIDE).then(|| {
             format!(
                 "{name}: {:.2} % of bone vertices inside, at least {:.2} expected",
                 100.0 * self.inside,
-                100.0 * inside
+                100.0 * BONE_INSIDE
             )
         })
     }
@@ -462,4 +442,34 @@ fn muscle_centrelines_stay_under_the_skin_and_out_of_the_bones() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The right hand's skin is the left's mirror image, in full supination and pronation too
+/// (where the forearm's twist leans round each section and keeps its area).
+#[test]
+fn the_right_hands_skin_is_the_left_hands_mirrored() {
+    let left = hand_model::hand25_model().unwrap();
+    let mirror = hand_model::Mirror::of(&left).unwrap();
+    let right = left.mirrored().unwrap();
+    let (left, _, left_skin) = with_skin(left);
+    let (right, _, right_skin) = with_skin(right);
+    let mut worst = 0.0f32;
+    for set in [
+        vec![],
+        vec![("forearm.pronation", -69.9)],
+        vec![("forearm.pronation", 90.1)],
+        vec![("forearm.pronation", -40.0), ("wrist.flexion", 60.0)],
+    ] {
+        let l = left_skin.deform(&body_transforms(&left, &angles(&left, &set)));
+        let r = right_skin.deform(&body_transforms(&right, &angles(&right, &set)));
+        for (a, b) in l.positions.iter().zip(&r.positions) {
+            worst = worst.max(mirror.point(*a).distance(*b));
+        }
+    }
+    // Measured 0.0013 mm; the twist's samples anchored at one end of the bones (the axis runs
+    // the other way in the mirror image) put it 1.6 mm off in full pronation.
+    assert!(
+        worst < 0.01,
+        "the right hand's skin lies {worst} mm off the left's mirrored"
+    );
 }
