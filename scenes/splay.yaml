@@ -9,5 +9,5 @@ poses:
   - { t: 1.0, pose: splay }
   - { t: 1.6, pose: flat }
   - { t: 2.0, pose: flat }
-  - { t: 2.5, pose: splay }
+  - { t: 2.6, pose: splay }
   - { t: 3.0, pose: rest }

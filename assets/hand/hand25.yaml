@@ -276,7 +276,7 @@ muscles:
       - {bone: lsul003, at: [564.67, -1572.59, 109.41], share: 0.271}
       - {bone: lsul003, at: [548.37, -1571.23, 110.36], share: 0.214}
       - {bone: lsul003, at: [537.20, -1570.81, 111.95], share: 0.176}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp, 1 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of index.mcp, 1 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla005k
     pcsa: 0.307 # extensor digitorum, index (terminal slip): 43 N / 140 N/cm^2
     junction: 0.4599 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -315,7 +315,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp, 2 in the extensor hood and flexor pulleys of index.pip
+  # the thesis's path; forearm points: 3 on the ulna (proximal of the radial head), 16 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of index.mcp, 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla005r
     pcsa: 0.307 # extensor digitorum, index (central slip): 43 N / 140 N/cm^2
     junction: 0.4854 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -351,7 +351,7 @@ muscles:
       - {bone: lsul004, at: [481.95, -1593.48, 119.26]}
       - {bone: lsul004, at: [468.13, -1590.99, 117.95]}
       - {bone: lsul004, at: [459.15, -1588.91, 117.54]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 13 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip, 3 in the extensor hood and flexor pulleys of index.dip
   - id: mla011d
     pcsa: 1.050 # flexor digitorum profundus, index: 147 N / 140 N/cm^2
     junction: 0.3897 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -386,7 +386,7 @@ muscles:
       - {bone: lsul003, at: [571.28, -1564.49, 114.38], share: 0.292}
       - {bone: lsul003, at: [559.59, -1563.45, 119.71], share: 0.251}
       - {bone: lsul003, at: [550.76, -1562.58, 125.18], share: 0.220}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 1 in the extensor hood and flexor pulleys of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 1 in the extensor hood and A1 pulley of index.mcp (1 added in the A1 pulley), 2 in the extensor hood and flexor pulleys of index.pip
   - id: mla012l
     pcsa: 1.157 # flexor digitorum superficialis, index: 162 N / 140 N/cm^2
     junction: 0.2774 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -417,7 +417,7 @@ muscles:
       - {bone: lsul003, at: [635.86, -1582.99, 102.20], share: 0.519}
       - {bone: lsul003, at: [627.72, -1585.60, 104.75], share: 0.492}
       - {bone: lsul003, at: [622.17, -1589.30, 108.88], share: 0.473}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 2 in the extensor hood and flexor pulleys of middle.pip, 4 in the extensor hood and flexor pulleys of middle.dip
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of middle.mcp, 2 in the extensor hood and flexor pulleys of middle.pip, 4 in the extensor hood and flexor pulleys of middle.dip
   - id: mla005c
     pcsa: 0.393 # extensor digitorum, middle (terminal slip): 55 N / 140 N/cm^2
     junction: 0.4484 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -456,7 +456,7 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood over middle.mcp, 3 in the extensor hood and flexor pulleys of middle.pip
+  # the thesis's path; forearm points: 1 on the ulna (proximal of the radial head), 17 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of middle.mcp, 3 in the extensor hood and flexor pulleys of middle.pip
   - id: mla005g
     pcsa: 0.393 # extensor digitorum, middle (central slip): 55 N / 140 N/cm^2
     junction: 0.4807 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -492,7 +492,7 @@ muscles:
       - {bone: lsul003, at: [509.94, -1595.22, 123.44], share: 0.087}
       - {bone: lsul003, at: [494.80, -1594.11, 121.81], share: 0.034}
       - {bone: lsul004, at: [481.03, -1592.14, 119.86]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of middle.pip, 1 in the extensor hood and flexor pulleys of middle.dip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 15 turning with the radius by their share of the way to its distal end, 1 on the radius; held by sheaths: 3 in the wrist's retinacula, 1 in the extensor hood and A1 pulley of middle.mcp, 2 in the extensor hood and flexor pulleys of middle.pip, 1 in the extensor hood and flexor pulleys of middle.dip
   - id: mla011a
     pcsa: 1.229 # flexor digitorum profundus, middle: 172 N / 140 N/cm^2
     junction: 0.4480 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -506,7 +506,7 @@ muscles:
       - {bone: lsul020, at: [904.54, -1575.97, 105.76]}
       - {bone: lsul020, at: [889.86, -1577.26, 107.14]}
       - {bone: lsul020, at: [880.69, -1577.74, 106.70]}
-      - {bone: lsul015, at: [868.27, -1577.88, 104.91]}
+      - {bone: lsul020, at: [868.27, -1577.88, 104.91], share: 0.479}
       - {bone: lsul015, at: [846.01, -1577.50, 104.69]}
       - {bone: lsul015, at: [829.62, -1574.69, 104.96]}
       - {bone: lsul015, at: [814.62, -1571.58, 105.48]}
@@ -527,7 +527,7 @@ muscles:
       - {bone: lsul003, at: [546.05, -1553.76, 119.25], share: 0.202}
       - {bone: lsul003, at: [532.28, -1554.40, 123.87], share: 0.155}
       - {bone: lsul003, at: [522.08, -1556.34, 130.12], share: 0.120}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula, 3 in the extensor hood and flexor pulleys of middle.pip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 12 turning with the radius by their share of the way to its distal end, 2 on the radius; held by sheaths: 3 in the wrist's retinacula, 1 in the extensor hood and A1 pulley of middle.mcp, 3 in the extensor hood and flexor pulleys of middle.pip
   - id: mla012a
     pcsa: 1.850 # flexor digitorum superficialis, middle: 259 N / 140 N/cm^2
     junction: 0.4524 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -540,7 +540,7 @@ muscles:
       - {bone: lsul020, at: [904.40, -1576.05, 105.80]}
       - {bone: lsul020, at: [893.18, -1577.03, 104.59]}
       - {bone: lsul020, at: [876.54, -1577.73, 103.67]}
-      - {bone: lsul015, at: [865.81, -1577.95, 103.54]}
+      - {bone: lsul020, at: [865.81, -1577.95, 103.54], share: 0.336}
       - {bone: lsul015, at: [854.40, -1577.66, 104.21]}
       - {bone: lsul015, at: [835.28, -1575.99, 102.42]}
       - {bone: lsul015, at: [814.94, -1571.53, 103.44]}
@@ -702,7 +702,7 @@ muscles:
       - {bone: lsul003, at: [512.81, -1541.67, 114.50], share: 0.085}
       - {bone: lsul003, at: [501.51, -1543.64, 118.38], share: 0.046}
       - {bone: lsul003, at: [491.77, -1545.83, 122.45], share: 0.013}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 2 in the extensor hood and flexor pulleys of little.dip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 2 in the extensor hood and flexor pulleys of little.dip
   - id: mha007c
     pcsa: 0.257 # extensor digiti minimi (terminal slip): 36 N / 140 N/cm^2
     junction: 0.4412 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -737,7 +737,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
+  # the thesis's path; forearm points: 2 on the ulna (proximal of the radial head), 11 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 2 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mha007a
     pcsa: 0.257 # extensor digiti minimi (central slip): 36 N / 140 N/cm^2
     junction: 0.4620 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -769,7 +769,7 @@ muscles:
       - {bone: lsul003, at: [485.54, -1589.89, 124.29], share: 0.001}
       - {bone: lsul004, at: [478.23, -1589.02, 122.03]}
       - {bone: lsul004, at: [469.74, -1586.47, 119.79]}
-  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 4 in the extensor hood and flexor pulleys of little.dip
+  # the thesis's path; forearm points: 0 on the ulna (proximal of the radial head), 10 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip, 4 in the extensor hood and flexor pulleys of little.dip
   - id: mla011b
     pcsa: 1.329 # flexor digitorum profundus, little: 186 N / 140 N/cm^2
     junction: 0.3467 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
@@ -800,7 +800,7 @@ muscles:
       - {bone: lsul003, at: [618.26, -1545.68, 132.27], share: 0.449}
       - {bone: lsul003, at: [609.61, -1551.20, 133.81], share: 0.421}
       - {bone: lsul003, at: [606.82, -1559.33, 133.18], share: 0.413}
-  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and flexor pulleys of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
+  # the thesis's path; forearm points: 4 on the ulna (proximal of the radial head), 8 turning with the radius by their share of the way to its distal end, 0 on the radius; held by sheaths: 1 in the wrist's retinacula, 2 in the extensor hood and A1 pulley of little.mcp, 3 in the extensor hood and flexor pulleys of little.pip
   - id: mla012u
     pcsa: 0.486 # flexor digitorum superficialis, little: 68 N / 140 N/cm^2
     junction: 0.4506 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)

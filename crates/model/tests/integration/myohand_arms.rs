@@ -68,23 +68,21 @@ enum Cause {
     SheathArc,
     /// With the joint hyperextended, a flexor is on the outside of the bend, where the
     /// digital pulleys keep each of its points on its own bone's line and the path crosses
-    /// the joint's palmar plate as a chord: our arm stays near its rest value where MyoHand's
-    /// falls towards zero (FDP at the ring's DIP, 3.8 mm against 0.8 at -22.5 degrees), or
-    /// falls where MyoHand's holds (FPL at the thumb's IP, 4.2 against 8.7 at -18).
+    /// the joint's palmar plate as a chord, and the A1 pulley holds it round its arc at the
+    /// rest distance: our arm stays near its rest value where MyoHand's falls towards zero
+    /// (FDP at the ring's DIP, 3.8 mm against 0.8 at -22.5 degrees; at the middle's MCP 9.3
+    /// against 3.4 at -40.5), or falls where MyoHand's holds (FPL at the thumb's IP, 4.2
+    /// against 8.7 at -18).
     PulleyInExtension,
-    /// No pulley holds the middle and ring fingers' flexors at the MCP (the A1 pulley; the
-    /// index's and the little finger's have it), so the thesis's chord cuts behind the flexed
-    /// MCP (the middle finger's FDS -8.1 mm at 81 degrees, against MyoHand's +16.6) and stays
-    /// off the joint in hyperextension. Held there like the other joints, every finger flexor
-    /// kept its MCP arm and sign (the middle FDS 24 mm at 81 degrees), but with the middle's
-    /// A1 six library poses fell out of reach (the middle PIP 5.7-8.2 degrees short), and with
-    /// the ring's the ring finger's PIP fell 11 degrees short in the 11 library poses that
-    /// curl it: its FDS then flexed the MCP twice as hard as the PIP (13.8 mm against 6.5 in
-    /// the fist), the MCP overshot by 7 degrees, and the controller left the ring's extensor
-    /// idle even with its MCP arm restored (-6.1 mm at 45 degrees): its -20 mm arm about the
-    /// cupping joint, free and asked for no torque. With that joint held at rest the extensor
-    /// went to full activation (its two slips 32 N each, against the superficial flexor's
-    /// 170) and the PIP still fell 14.5 degrees short.
+    /// No pulley holds the ring finger's superficial flexor at the MCP (the A1; the other
+    /// fingers' have it), so the thesis's chord cuts behind the flexed MCP (-4.4 mm at 81
+    /// degrees, against MyoHand's +10.9) and stays off the joint in hyperextension. Held there
+    /// as the other fingers' are, the ring finger's PIP fell 10.8 degrees short in 11 library
+    /// poses: its superficial flexor then flexed the MCP harder than the PIP, and the
+    /// controller left the ring's extensor idle for its -20 mm arm about the cupping joint,
+    /// free and asked for no torque (with that joint held and the A1 as a corner, the
+    /// extensor went to full activation, 32 N a slip against the flexor's 170, and the PIP
+    /// still fell 14.5 degrees short).
     NoA1Pulley,
     /// The hood holds the extensor's points within 8 mm of the MCP's pivot, but the spline
     /// still cuts inside them over the flexed head: the index finger's arm falls from -8.1 mm
@@ -92,6 +90,13 @@ enum Cause {
     /// between -6 and -8. (The ring finger's slips, whose thesis path had no point over the
     /// head, were given one on their rest curve and agree now: -6.1 at 45 degrees, -4.4 at 81.)
     HoodWithoutHeadPoint,
+    /// The thesis's superficial flexor of the middle finger runs along the proximal phalanx
+    /// 2.6 mm palmar of the line between the MCP's and the PIP's pivots, inside the bone (14.5
+    /// mm palmar of the MCP's pivot in the A1 pulley), where no pulley holds it to the shaft
+    /// (the A2): past 60 degrees of MCP flexion the chord from the A1 to it cuts behind the
+    /// pivot (-0.2 mm at 81 degrees, against MyoHand's 16.6; it was -8.1 without the A1), and
+    /// hyperextended the A1 holds it at its rest distance (11.5 against 1.9 at -40.5).
+    ThesisPhalanxPath,
     /// The thesis's flexor runs twice as far palmar of the joint at rest as MyoHand's (FDP at
     /// the middle DIP 5.5 mm against 2.7, FDS at the ring PIP 6.2 against 3.1), a distance the
     /// digital pulleys keep.
@@ -124,8 +129,9 @@ enum Cause {
 }
 
 /// Through the sweeps (rest, the middle and 90 % of each side of each joint's range), the
-/// share of samples within a factor of 2 of MyoHand's: a floor under today's 62.2 % (62.0 %
-/// before the index's and little finger's A1 pulleys, 60.2 % before the digital pulleys and
+/// share of samples within a factor of 2 of MyoHand's: a floor under today's 62.3 % (62.2 %
+/// with the index's and little finger's A1 pulleys as corners and none at the middle's, 62.0 %
+/// before the A1 pulleys, 60.2 % before the digital pulleys and
 /// the ring extensor's head point, 55.4 % before the sheaths held the tendons), so that a
 /// change that loses agreement shows.
 #[test]
@@ -139,7 +145,7 @@ fn hand25_moment_arms_through_the_range_agree_with_myohands_no_worse_than_today(
         .count();
     let share = agreeing as f32 / rows.len() as f32;
     assert!(
-        share >= 0.62,
+        share >= 0.623,
         "{agreeing} of {} samples agree ({:.1} %)",
         rows.len(),
         100.0 * share
@@ -206,8 +212,8 @@ const OUTSIDE_IN_THE_RANGE: [(&str, &str, Cause); 123] = {
         ("lu2", "middle.mcp", NoWrap),
         ("mla005c", "middle.mcp", SheathArc),
         ("mla005g", "middle.mcp", SheathArc),
-        ("mla011a", "middle.mcp", NoA1Pulley),
-        ("mla012a", "middle.mcp", NoA1Pulley),
+        ("mla011a", "middle.mcp", PulleyInExtension),
+        ("mla012a", "middle.mcp", ThesisPhalanxPath),
         ("mla012a", "middle.mcp_abduction", NoTendonSheath),
         ("di3", "middle.pip", NoWrap),
         ("lu2", "middle.pip", NoWrap),

@@ -1,7 +1,8 @@
 //! What holds the 25-degree hand's tendons to the bones where they cross a joint: the wrist's
-//! retinacula, the extensor hoods over the finger and thumb joints' heads, and the digital
-//! flexor pulleys, which bend the long flexors at a flexed joint's corner (a
-//! [`hand_model::Pulley`]) instead of letting the thesis's chord fold back behind the joint.
+//! retinacula, the extensor hoods over the finger and thumb joints' heads, the A1 pulleys over
+//! the fingers' MCPs, and the digital flexor pulleys, which bend the long flexors at a flexed
+//! PIP's or DIP's corner (a [`hand_model::Pulley`]) instead of letting the thesis's chord fold
+//! back behind the joint.
 //!
 //! A sheath is a stretch of a tendon's path either side of a joint, a [`Hold`]'s lengths along
 //! the tendon from the joint's pivot. A control point inside it turns with the joint by how far
@@ -69,21 +70,43 @@ pub const EXTENSOR_HOOD_MM: Hold = Hold {
 /// (the thesis's: 8-9 mm at the PIP) meets the other line `d tan(theta/2)` from the pivot:
 /// 12 mm reaches past every point that would fold before 107 degrees of flexion.
 ///
-/// At the fingers' MCPs (the A1 pulley) they hold the index's and the little finger's
-/// flexors only ([`A1_PULLEY_FINGERS`]).
+/// At the fingers' MCPs they hold the index's and the little finger's flexors
+/// ([`A1_CORNER_FINGERS`]); the middle finger's A1 holds its flexors round an arc instead
+/// ([`A1_PULLEY_MM`]).
 pub const DIGITAL_PULLEY_REACH_MM: f32 = 12.0;
 
-/// The fingers whose flexors the A1 pulley holds at the MCP. Without it the flexors' chord
-/// across a flexed MCP bowstrings palmar of the joint (the index's superficial flexor left the
-/// skin by 1.12 mm in `key_grip`) and turns to extending past about 65 degrees. Held at the
-/// middle finger's MCP too, `fist`, `point`, `count1`, `thumbs_up`, `asl0` and `key_grip`
-/// went out of `poses --check`'s reach (the middle PIP 5.7-8.2 degrees short: its superficial
-/// flexor then flexes the MCP harder than the PIP); at the ring finger's, 11 poses (the ring's
-/// superficial flexor flexed its MCP twice as hard as its PIP, the MCP overshot by 7 degrees
-/// and the PIP fell 11 short: the controller left the ring's extensor idle for its arm about
-/// the free cupping joint, and with that joint held the extensor, 32 N a slip, saturated
-/// 14.5 degrees short).
-pub const A1_PULLEY_FINGERS: [&str; 2] = ["index", "little"];
+/// The fingers whose flexors the A1 pulley holds at the MCP: round an arc ([`A1_PULLEY_MM`]),
+/// or at the corner for [`A1_CORNER_FINGERS`]. Without it a
+/// flexor's chord across the flexed MCP bowstrings palmar of the joint (the index's superficial
+/// flexor left the skin by 1.12 mm in `key_grip`) and turns to extending past about 65 degrees
+/// (the middle finger's deep flexor -1.6 mm at 81 degrees, against MyoHand's +14.1). Not the
+/// ring finger's: held there, 11 library poses went out of `poses --check`'s reach (the ring's
+/// superficial flexor flexed its MCP harder than its PIP and the PIP fell 10.8 degrees short,
+/// the controller leaving the ring's extensor idle for its arm about the free cupping joint;
+/// measured with the pulley as a corner, the extensor held at full activation, 32 N a slip,
+/// still left it 14.5 short).
+pub const A1_PULLEY_FINGERS: [&str; 3] = ["index", "middle", "little"];
+
+/// The fingers whose A1 pulley holds the flexors at the flexed MCP's corner (a
+/// [`hand_model::Pulley`], as at the PIPs and DIPs) rather than round the arc: the index's and
+/// the little finger's, as they were held before the arc. Round the arc the index's deep
+/// flexor's arm fell to 8.5 mm at 81 degrees (MyoHand's 14.4, 16.4 at the corner); the little
+/// finger's arms are the same either way.
+pub const A1_CORNER_FINGERS: [&str; 2] = ["index", "little"];
+
+/// How far the A1 pulley holds a finger's long flexors either side of the MCP's pivot (mm
+/// along the tendon), round an arc about the pivot at the tendon's rest distance, as the hoods
+/// hold the extensors: the pulley arises from the joint's palmar plate and runs about 10 mm
+/// (Doyle 1988, J. Hand Surg. 13A: 473-484), and its tendon wraps the metacarpal head, so its
+/// arm stays near its rest value through flexion. Held at the flexed joint's corner instead
+/// (as the PIP's and DIP's pulleys hold theirs), the arm grew as the secant of half the angle
+/// (the middle finger's superficial flexor 24 mm at 81 degrees, against MyoHand's 16.6) and
+/// six library poses fell out of reach with the middle's (its PIP 5.7-8.2 degrees short);
+/// held round the arc, every library pose stays within reach.
+pub const A1_PULLEY_MM: Hold = Hold {
+    proximal_mm: 8.0,
+    distal_mm: 8.0,
+};
 
 /// The tendons that run in the fingers' and thumb's flexor sheaths, which the digital pulleys
 /// hold (by id prefix): flexor digitorum profundus (`mla011`), superficialis (`mla012`) and
@@ -144,14 +167,16 @@ pub struct Sheath {
     /// Whether digital flexor pulleys hold the sheathed flexors' points at the joint.
     pub pulleys: bool,
     /// Whether a tendon with no control point by the joint gets one (the fingers' MCPs, over
-    /// the head and, where the A1 pulley holds, in it: see [`add_point_by_the_pivot`]).
+    /// the head and, where the A1 pulley holds, in it: see [`add_point_by_the_pivot`]); there
+    /// the palmar hold is the A1's, on the sheathed flexors alone.
     pub head_point: bool,
 }
 
 /// The sheaths of the 25-degree hand: the wrist's retinacula, an extensor hood over every
 /// finger and thumb joint but the cupping ones (whose metacarpals' tendons run free in the
-/// palm), and the digital flexor pulleys at the fingers' PIPs and DIPs and the thumb's MCP
-/// and IP (see [`DIGITAL_PULLEY_REACH_MM`]).
+/// palm), the A1 pulleys over the MCPs of [`A1_PULLEY_FINGERS`] ([`A1_PULLEY_MM`]), and the
+/// digital flexor pulleys at the fingers' PIPs and DIPs and the thumb's MCP and IP (see
+/// [`DIGITAL_PULLEY_REACH_MM`]).
 pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
     let by_name: HashMap<&str, &NewBody> = bodies.iter().map(|b| (b.name.as_str(), b)).collect();
     let pivot = |b: &NewBody| {
@@ -180,10 +205,14 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
         let joint = joint_of(b);
         // None at the thumb's CMC, and at the fingers' MCPs only where the A1 holds.
         let finger_mcp = joint != "thumb.mcp" && joint.ends_with(".mcp");
-        let a1 = A1_PULLEY_FINGERS
-            .iter()
-            .any(|f| joint.strip_prefix(f) == Some(".mcp"));
-        let pulleys = b.name != "palm" && joint != "thumb.cmc" && (!finger_mcp || a1);
+        let mcp_of = |fingers: &[&str]| {
+            fingers
+                .iter()
+                .any(|f| joint.strip_prefix(f) == Some(".mcp"))
+        };
+        let corner = mcp_of(&A1_CORNER_FINGERS);
+        let a1 = mcp_of(&A1_PULLEY_FINGERS) && !corner;
+        let pulleys = b.name != "palm" && joint != "thumb.cmc" && (!finger_mcp || corner);
         let (name, along, palmar, dorsal) = if b.name == "palm" {
             (
                 "the wrist's retinacula".to_string(),
@@ -207,11 +236,13 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
                 .or(b.tip)
                 .ok_or(anyhow!("body {} has no child and no fingertip", b.name))?;
             let along = ((at - from).normalize() + (next - at).normalize()).normalize();
-            let name = match pulleys {
-                true => format!("the extensor hood and flexor pulleys of {joint}"),
-                false => format!("the extensor hood over {joint}"),
+            let name = match (pulleys, a1) {
+                (true, _) if finger_mcp => format!("the extensor hood and A1 pulley of {joint}"),
+                (true, _) => format!("the extensor hood and flexor pulleys of {joint}"),
+                (false, true) => format!("the extensor hood and A1 pulley of {joint}"),
+                (false, false) => format!("the extensor hood over {joint}"),
             };
-            (name, along, None, EXTENSOR_HOOD_MM)
+            (name, along, a1.then_some(A1_PULLEY_MM), EXTENSOR_HOOD_MM)
         };
         out.push(Sheath {
             name,
@@ -264,7 +295,9 @@ pub fn hold_tendons(
                 None
             } else if add_point_by_the_pivot(m, sheath, Side::Dorsal) {
                 Some("over the head")
-            } else if sheath.pulleys && sheathed && add_point_by_the_pivot(m, sheath, Side::Palmar)
+            } else if (sheath.pulleys || sheath.palmar.is_some())
+                && sheathed
+                && add_point_by_the_pivot(m, sheath, Side::Palmar)
             {
                 Some("in the A1 pulley")
             } else {
@@ -286,10 +319,12 @@ pub fn hold_tendons(
                     }
                     continue;
                 }
+                // At a finger's MCP only the sheathed flexors run in the A1 pulley: the
+                // intrinsic muscles pass it outside the sheath.
                 let hold = if palmar {
                     match sheath.palmar {
-                        Some(h) => h,
-                        None => continue,
+                        Some(h) if sheathed || !sheath.head_point => h,
+                        _ => continue,
                     }
                 } else {
                     sheath.dorsal
@@ -346,8 +381,9 @@ const HEAD_POINT_MM: f32 = 4.0;
 /// joint's palmar plate and runs about 10 mm; Doyle 1988). A point on the rest curve lengthens
 /// the path, the more the further proximal it goes: the index's superficial flexor by 0.0119 %
 /// 4 mm proximal of the pivot and 0.0102 % 1.4 mm distal of it, against the 0.01 % the
-/// thesis's rest lengths are held to, and 0.0092 % 5 mm distal. Flexed past about 40 degrees
-/// the point comes to the joint's corner all the same.
+/// thesis's rest lengths are held to, and 0.0092 % 5 mm distal. Held at the corner, it comes
+/// to the joint's corner past about 40 degrees of flexion; round the arc, it turns by its
+/// share of the joint's turn, 13/16.
 const A1_POINT_MM: f32 = 5.0;
 
 /// Which side of a joint a tendon crosses on.
@@ -363,11 +399,11 @@ enum Side {
 /// path has none between the sheath's proximal reach and the pivot (the thesis's paths run
 /// 26-43 mm from their last metacarpal point to their first over the MCP): a point of its rest
 /// curve [`HEAD_POINT_MM`] proximal of the pivot, which the hood then turns by its share
-/// (dorsal), or [`A1_POINT_MM`] distal of it, which the A1 pulley holds at the flexed joint's
-/// corner (palmar). Without it the
+/// (dorsal), or, where no point lies within [`DIGITAL_PULLEY_REACH_MM`] proximal of the pivot,
+/// [`A1_POINT_MM`] distal of it, which the A1 pulley holds (palmar). Without it the
 /// hood's arc held only the joint's distal side and the spline cut the chord over the flexed
 /// head (the ring finger's extensor -7.6 mm at rest, -3.1 at 45 degrees, +0.8 at 81, where
-/// MyoHand's stays between -6 and -8), and a flexor's chord bowstrung from the pulley. The
+/// MyoHand's stays between -6 and -8), and a flexor's chord bowstrung palmar of the joint. The
 /// point lies on the rest curve, which moves the rest length by under 0.01 % (a test holds
 /// that). Whether it added one.
 fn add_point_by_the_pivot(m: &mut NewMuscle, sheath: &Sheath, side: Side) -> bool {
