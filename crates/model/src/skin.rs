@@ -234,31 +234,42 @@ impl Skin {
         positions: &mut [Vec3],
         normals: &mut [Vec3],
     ) {
-        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
-        let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
-        for (v, (p, n)) in positions.iter_mut().zip(normals.iter_mut()).enumerate() {
-            let t = self.blended(&motions, &self.influences[v]);
-            *p = t.apply(self.rest_position(v, angle));
+        for (v, ((p, n), (t, rest))) in positions
+            .iter_mut()
+            .zip(normals.iter_mut())
+            .zip(self.posed(bodies))
+            .enumerate()
+        {
+            *p = t.apply(rest);
             *n = t.rotation * self.mesh.normals[v];
         }
     }
 
     /// The positions of [`Skin::deform`] alone, one vertex at a time.
     pub fn deformed_positions(&self, bodies: &[RigidTransform]) -> impl Iterator<Item = Vec3> {
-        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
-        let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
-        (0..self.mesh.positions.len()).map(move |v| {
-            self.blended(&motions, &self.influences[v])
-                .apply(self.rest_position(v, angle))
-        })
+        self.posed(bodies).map(|(t, rest)| t.apply(rest))
     }
 
-    /// Vertex `v`'s rest position with its section's area kept at the twist joint's `angle`.
-    fn rest_position(&self, v: usize, angle: f32) -> Vec3 {
-        let p = self.mesh.positions[v];
-        self.twist
-            .as_ref()
-            .map_or(p, |t| t.rest_position(v, p, angle))
+    /// Per vertex, its blended motion and the rest position it moves (its section's area kept
+    /// at the twist joint's angle in `bodies`).
+    fn posed(
+        &self,
+        bodies: &[RigidTransform],
+    ) -> impl Iterator<Item = (RigidTransform, Vec3)> + '_ {
+        let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
+        let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
+        self.mesh
+            .positions
+            .iter()
+            .zip(&self.influences)
+            .enumerate()
+            .map(move |(v, (&p, influence))| {
+                let rest = self
+                    .twist
+                    .as_ref()
+                    .map_or(p, |t| t.rest_position(v, p, angle));
+                (self.blended(&motions, influence), rest)
+            })
     }
 
     /// Each fingertip's soft tissue: for every body that carries a `tip`, the rest positions

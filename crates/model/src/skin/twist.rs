@@ -38,7 +38,7 @@ pub(super) struct TwistProfile {
 }
 
 /// One cross-section of a [`TwistProfile`].
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 struct Section {
     /// The child's mean share: `sum r^2` of the child's bone vertices over that of both, r
     /// their distance from the axis, each bone's vertices averaged (the least-squares turn of
@@ -105,7 +105,7 @@ impl TwistProfile {
         }
         // The ends keep their values, so that past both bones the skin follows the one body
         // that reaches there (the hand's side of the wrist turns with the radius alone).
-        smooth_inside(&mut shares, quarter_half_quarter);
+        smooth_inside(&mut shares);
         // The lean: towards the child's bone from the parent's, by as much as takes the share
         // to 0 over the parent's bone (the nearer bone's share), as steep as it may be.
         let steepest = Self::MAX_COMPRESSION / reach.max(1e-3);
@@ -119,7 +119,7 @@ impl TwistProfile {
                 _ => Vec3::ZERO,
             })
             .collect();
-        smooth_inside(&mut leans, |a, b, c| 0.25 * a + 0.5 * b + 0.25 * c);
+        smooth_inside(&mut leans);
         profile.sections = shares
             .into_iter()
             .zip(leans)
@@ -161,17 +161,19 @@ impl TwistProfile {
         for t in skin.indices.chunks_exact(3) {
             let p = [t[0], t[1], t[2]].map(|i| skin.positions[i as usize]);
             let s = p.map(|v| self.split(v).0 - height);
-            let cuts: Vec<Vec3> = (0..3)
-                .filter_map(|k| {
-                    let (i, j) = (k, (k + 1) % 3);
-                    ((s[i] < 0.0) != (s[j] < 0.0))
-                        .then(|| p[i] + (p[j] - p[i]) * (s[i] / (s[i] - s[j])))
-                })
-                .collect();
-            let [mut from, mut to] = match cuts[..] {
-                [a, b] => [a, b],
-                _ => continue,
-            };
+            // Where the plane cuts the triangle's edges: two of them, or none.
+            let mut cuts = [Vec3::ZERO; 3];
+            let mut count = 0;
+            for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+                if (s[i] < 0.0) != (s[j] < 0.0) {
+                    cuts[count] = p[i] + (p[j] - p[i]) * (s[i] / (s[i] - s[j]));
+                    count += 1;
+                }
+            }
+            if count != 2 {
+                continue;
+            }
+            let [mut from, mut to, _] = cuts;
             let outward = (p[1] - p[0]).cross(p[2] - p[0]);
             if (to - from).dot(self.axis.cross(outward)) < 0.0 {
                 std::mem::swap(&mut from, &mut to);
@@ -273,20 +275,18 @@ impl SkinTwist {
     }
 }
 
-/// Smooths a sequence by `[1, 2, 1] / 4` (`mix` of a value's neighbours and itself)
-/// [`TwistProfile::SMOOTHING_PASSES`] times, its two ends held.
-fn smooth_inside<T: Copy>(values: &mut [T], mix: impl Fn(T, T, T) -> T) {
+/// Smooths a sequence by `[1, 2, 1] / 4` [`TwistProfile::SMOOTHING_PASSES`] times, its two
+/// ends held.
+fn smooth_inside<T>(values: &mut [T])
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f32, Output = T>,
+{
     for _ in 0..TwistProfile::SMOOTHING_PASSES {
         let previous = values.to_vec();
         for k in 1..values.len().saturating_sub(1) {
-            values[k] = mix(previous[k - 1], previous[k], previous[k + 1]);
+            values[k] = previous[k - 1] * 0.25 + previous[k] * 0.5 + previous[k + 1] * 0.25;
         }
     }
-}
-
-/// `[1, 2, 1] / 4` of three numbers.
-fn quarter_half_quarter(a: f32, b: f32, c: f32) -> f32 {
-    0.25 * a + 0.5 * b + 0.25 * c
 }
 
 #[cfg(test)]

@@ -210,8 +210,8 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
                 .iter()
                 .any(|f| joint.strip_prefix(f) == Some(".mcp"))
         };
-        let corner = mcp_of(&A1_CORNER_FINGERS);
-        let a1 = mcp_of(&A1_PULLEY_FINGERS) && !corner;
+        let a1 = mcp_of(&A1_PULLEY_FINGERS);
+        let corner = a1 && mcp_of(&A1_CORNER_FINGERS);
         let pulleys = b.name != "palm" && joint != "thumb.cmc" && (!finger_mcp || corner);
         let (name, along, palmar, dorsal) = if b.name == "palm" {
             (
@@ -236,13 +236,15 @@ pub fn sheaths(s: &Sources, bodies: &[NewBody]) -> Result<Vec<Sheath>> {
                 .or(b.tip)
                 .ok_or(anyhow!("body {} has no child and no fingertip", b.name))?;
             let along = ((at - from).normalize() + (next - at).normalize()).normalize();
-            let name = match (pulleys, a1) {
-                (true, _) if finger_mcp => format!("the extensor hood and A1 pulley of {joint}"),
-                (true, _) => format!("the extensor hood and flexor pulleys of {joint}"),
-                (false, true) => format!("the extensor hood and A1 pulley of {joint}"),
-                (false, false) => format!("the extensor hood over {joint}"),
+            let name = if finger_mcp && a1 {
+                format!("the extensor hood and A1 pulley of {joint}")
+            } else if pulleys {
+                format!("the extensor hood and flexor pulleys of {joint}")
+            } else {
+                format!("the extensor hood over {joint}")
             };
-            (name, along, a1.then_some(A1_PULLEY_MM), EXTENSOR_HOOD_MM)
+            let arc = a1 && !corner;
+            (name, along, arc.then_some(A1_PULLEY_MM), EXTENSOR_HOOD_MM)
         };
         out.push(Sheath {
             name,
