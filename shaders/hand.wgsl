@@ -30,13 +30,23 @@ override SKIN_SHADOW_MAP: bool = false;
 // The floor mask's texels along a side.
 override FLOOR_MASK_TEXELS: f32 = 1.0;
 
+// A hinge whose skin wraps round its head on the outside of the bend (`Knuckle` in the model
+// crate): xyz a point on its axis at rest and w its angle from rest (radians); its unit axis
+// and w the parent body's index; the outside of the bend at rest and w the rest bend.
+struct Knuckle {
+    origin: vec4<f32>,
+    axis: vec4<f32>,
+    outside: vec4<f32>,
+};
+
 // Each body's motion as a unit dual quaternion: real part at 2i, dual part at 2i + 1; then
 // the skin's twist joint (the forearm's pronation): xyz a point on its axis at rest and w its
-// angle (radians), and its unit axis (all 0 where the skin has none).
+// angle (radians), and its unit axis (all 0 where the skin has none); then the knuckles.
 struct Bodies {
     dq: array<vec4<f32>, 128>,
     twist_origin: vec4<f32>,
     twist_axis: vec4<f32>,
+    knuckles: array<Knuckle, 63>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -62,6 +72,10 @@ struct SkinIn {
     @location(4) weights: vec4<f32>,
     // The change of the vertex's section's area per radian of the twist joint, over its area.
     @location(5) swell: f32,
+    // The knuckle whose band the vertex lies in, plus one (0: none), and how much of its wrap
+    // the vertex takes.
+    @location(6) knuckle: u32,
+    @location(7) wrap: f32,
 };
 
 struct VertexOut {
@@ -117,8 +131,71 @@ fn rest_position(v: SkinIn) -> vec3<f32> {
     return bodies.twist_origin.xyz + along + (d - along) * inverseSqrt(max(growth, 0.25));
 }
 
-fn skinned_position(v: SkinIn, m: Motion) -> vec3<f32> {
-    return rotate(m.real, rest_position(v)) + translation(m);
+// A vertex's rest position and normal before the blend, both wrapped round its knuckle's head.
+struct Rest {
+    position: vec3<f32>,
+    normal: vec3<f32>,
+};
+
+fn quat_mul(a: vec4<f32>, b: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz), a.w * b.w - dot(a.xyz, b.xyz));
+}
+
+// The nearest direction of the skin's normal at rest to `psi` on a bend of `rest_bend` seen
+// from its outside (`normal_at_rest` in the model crate).
+fn normal_at_rest(psi: f32, rest_bend: f32) -> f32 {
+    let half = 0.5 * rest_bend;
+    if (rest_bend >= 0.0) {
+        return clamp(psi, -half, half);
+    }
+    return select(half, -half, psi < 0.0);
+}
+
+// The rest position and normal of `v`, blended by `m`, with its section's area kept at the
+// twist joint's angle and wrapped round its knuckle's head on the outside of the bend (as
+// `Knuckle::wrap` in the model crate, the reference).
+fn wrapped_rest(v: SkinIn, m: Motion) -> Rest {
+    var out = Rest(rest_position(v), v.normal);
+    if (v.knuckle == 0u || v.wrap <= 0.0) {
+        return out;
+    }
+    let k = bodies.knuckles[v.knuckle - 1u];
+    let bend = k.origin.w;
+    if (bend == 0.0) {
+        return out;
+    }
+    let axis = k.axis.xyz;
+    let parent = bodies.dq[2u * u32(k.axis.w)];
+    var q = quat_mul(vec4<f32>(-parent.xyz, parent.w), m.real);
+    q = select(q, -q, q.w < 0.0);
+    let side = select(1.0, -1.0, k.outside.w + bend < 0.0);
+    let rest_bend = k.outside.w * side;
+    let angle = bend * side;
+    let turn = clamp(2.0 * atan2(dot(q.xyz, axis), q.w) * side, min(angle, 0.0), max(angle, 0.0));
+    let d = out.position - k.origin.xyz;
+    let across = dot(d, axis);
+    let radial = d - axis * across;
+    let own = atan2(dot(d, cross(axis, k.outside.xyz)), dot(d, k.outside.xyz) * side);
+    let at_rest = normal_at_rest(own, rest_bend);
+    let height = length(radial) * cos(own - at_rest);
+    if (height <= 0.0) {
+        return out;
+    }
+    let fade = v.wrap * smoothstep(0.2, 0.7, height * inverseSqrt(height * height + across * across));
+    let posed = own + turn;
+    let wrapped = clamp(posed, -0.5 * rest_bend, 0.5 * rest_bend + angle);
+    let scale = 1.0 + (cos(own - at_rest) / cos(posed - wrapped) - 1.0) * fade;
+    let normal_turn = (wrapped - at_rest - turn) * side * fade;
+    out.position = k.origin.xyz + axis * across + radial * scale;
+    // Rodrigues' rotation of the normal about the axis.
+    let n = out.normal;
+    out.normal = n * cos(normal_turn) + cross(axis, n) * sin(normal_turn)
+        + axis * dot(axis, n) * (1.0 - cos(normal_turn));
+    return out;
+}
+
+fn skinned_position(rest: vec3<f32>, m: Motion) -> vec3<f32> {
+    return rotate(m.real, rest) + translation(m);
 }
 
 // ---- Vertex stages --------------------------------------------------------------------
@@ -137,11 +214,12 @@ fn vs_main(v: VertexIn) -> VertexOut {
 @vertex
 fn vs_skin(v: SkinIn) -> VertexOut {
     let m = blended_motion(v.bodies, v.weights);
-    let world = skinned_position(v, m);
+    let rest = wrapped_rest(v, m);
+    let world = skinned_position(rest.position, m);
     var out: VertexOut;
     out.clip = frame.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
-    out.normal = rotate(m.real, v.normal);
+    out.normal = rotate(m.real, rest.normal);
     out.color = frame.skin.rgb;
     out.ao = v.ao;
     return out;
@@ -167,7 +245,8 @@ fn vs_shadow(v: VertexIn) -> @builtin(position) vec4<f32> {
 
 @vertex
 fn vs_skin_shadow(v: SkinIn) -> @builtin(position) vec4<f32> {
-    return frame.light_view_proj * vec4<f32>(skinned_position(v, blended_motion(v.bodies, v.weights)), 1.0);
+    let m = blended_motion(v.bodies, v.weights);
+    return frame.light_view_proj * vec4<f32>(skinned_position(wrapped_rest(v, m).position, m), 1.0);
 }
 
 // ---- Lighting -------------------------------------------------------------------------

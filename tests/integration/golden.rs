@@ -167,6 +167,7 @@ golden! {
     hand25_asl9_three_quarter_studio => "hand25", format!("{}camera: three-quarter\n{STUDIO}", posed("asl9"));
     hand25_splay_dorsal => "hand25", format!("{}camera: dorsal\n", posed("splay"));
     hand25_right_pinch_radial => "hand25", format!("hand: right\n{}camera: radial\n", posed("pinch"));
+    hand25_fist_ulnar_opaque => "hand25", format!("{}camera: ulnar\nskin: opaque\n", fist());
     hand25_supinated_arm_palmar => "hand25", "duration: 1.25\nfps: 4\nresolution: [320, 180]\nmsaa: 4\ncamera: palmar\n\
         framing: arm\nskin: opaque\nposes:\n  - {t: 0.0, pose: rest}\n  - {t: 0.75, joints: {forearm.pronation: -69.9}}\n";
 }

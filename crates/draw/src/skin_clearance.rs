@@ -316,8 +316,10 @@ mod tests {
         assert!(mesh.is_watertight());
         Skin {
             influences: vec![influence; mesh.positions.len()],
+            knuckle_of_vertex: vec![None; mesh.positions.len()],
             mesh,
             twist: None,
+            knuckles: Vec::new(),
         }
     }
 

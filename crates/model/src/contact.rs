@@ -103,6 +103,8 @@ mod tests {
                 mesh,
                 influences,
                 twist: None,
+                knuckles: Vec::new(),
+                knuckle_of_vertex: vec![None; 16],
             },
             positions,
         )

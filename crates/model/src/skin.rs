@@ -23,8 +23,10 @@ use crate::model::Model;
 use crate::pose::RigidTransform;
 use crate::{BodyId, Mesh};
 
+mod knuckle;
 mod twist;
 
+pub use knuckle::Knuckle;
 pub use twist::SkinTwist;
 use twist::TwistProfile;
 
@@ -93,7 +95,34 @@ pub struct Skin {
     /// What keeps the sections' area over the first joint that turns a body about its length
     /// (the forearm's pronation), where the model has one.
     pub twist: Option<SkinTwist>,
+    /// The hinges whose skin wraps round their heads on the outside of the bend: one per
+    /// joint band across a body's length.
+    pub knuckles: Vec<Knuckle>,
+    /// Per vertex, the knuckle whose band it lies in, if any.
+    pub knuckle_of_vertex: Vec<Option<OnKnuckle>>,
 }
+
+/// A skin vertex's place on a knuckle's band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OnKnuckle {
+    /// The knuckle: an index into [`Skin::knuckles`].
+    pub knuckle: u8,
+    /// How much of the wrap the vertex takes, by how wholly it follows the knuckle's two
+    /// sides ([`WRAP_FOLLOWING`]): 1 on the finger, less in the webs beside it.
+    pub weight: f32,
+}
+
+/// The share of a vertex's weight on a knuckle's parent and child (and the bodies the child
+/// carries) below which it takes none of the wrap, and from which it takes all: the webs
+/// between fingers, which follow the fingers on either side, fold where neighbours bend by
+/// different angles and wrap round different heads (a vertex of the index-middle web shared
+/// about 0.75 against 0.25 folded a triangle over in `pinch` wrapped wholly).
+pub const WRAP_FOLLOWING: [f32; 2] = [0.75, 1.0];
+
+/// The least range (degrees) of a knuckle's hinge: the fingers' and thumb's MCPs, PIPs, DIPs
+/// and the thumb's IP span 75-135, the palm's cupping joints and the thumb's CMC 10-60,
+/// whose bands cover the palm, where the skin has no one head to wrap.
+pub const KNUCKLE_RANGE_DEG: f32 = 70.0;
 
 /// A unit dual quaternion: a rigid motion as `real + eps dual`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -202,7 +231,7 @@ impl Skin {
             }
         }
         let gaps = MotionGap::new(model);
-        let influences = weights
+        let influences: Vec<Influence> = weights
             .chunks_exact(n_bodies)
             .zip(&mesh.positions)
             .map(|(row, &p)| strongest_influences(row, p, &gaps))
@@ -211,10 +240,17 @@ impl Skin {
             Blend::Twist(profile) => Some(profile.correction(j.parent, j.child, &mesh)),
             Blend::Across { .. } => None,
         });
+        let knuckles: Vec<Knuckle> = joints.iter().filter_map(|j| j.knuckle(model)).collect();
+        let knuckle_of_vertex = influences
+            .iter()
+            .map(|inf| knuckle_of(model, &knuckles, inf))
+            .collect();
         Self {
             mesh,
             influences,
             twist,
+            knuckles,
+            knuckle_of_vertex,
         }
     }
 
@@ -234,41 +270,59 @@ impl Skin {
         positions: &mut [Vec3],
         normals: &mut [Vec3],
     ) {
-        for (v, ((p, n), (t, rest))) in positions
+        for ((p, n), (t, rest, normal)) in positions
             .iter_mut()
             .zip(normals.iter_mut())
             .zip(self.posed(bodies))
-            .enumerate()
         {
             *p = t.apply(rest);
-            *n = t.rotation * self.mesh.normals[v];
+            *n = t.rotation * normal;
         }
     }
 
     /// The positions of [`Skin::deform`] alone, one vertex at a time.
     pub fn deformed_positions(&self, bodies: &[RigidTransform]) -> impl Iterator<Item = Vec3> {
-        self.posed(bodies).map(|(t, rest)| t.apply(rest))
+        self.posed(bodies).map(|(t, rest, _)| t.apply(rest))
     }
 
-    /// Per vertex, its blended motion and the rest position it moves (its section's area kept
-    /// at the twist joint's angle in `bodies`).
+    /// Per vertex, its blended motion and the rest position and normal it moves: its
+    /// section's area kept at the twist joint's angle in `bodies`, and wrapped round its
+    /// knuckle's head.
     fn posed(
         &self,
         bodies: &[RigidTransform],
-    ) -> impl Iterator<Item = (RigidTransform, Vec3)> + '_ {
+    ) -> impl Iterator<Item = (RigidTransform, Vec3, Vec3)> + '_ {
         let motions: Vec<DualQuat> = bodies.iter().map(DualQuat::from_rigid).collect();
         let angle = self.twist.as_ref().map_or(0.0, |t| t.angle(bodies));
+        // Per knuckle, its angle and its parent's rotation.
+        let bends: Vec<(f32, Quat)> = self
+            .knuckles
+            .iter()
+            .map(|k| (k.angle(bodies), bodies[k.parent as usize].rotation))
+            .collect();
         self.mesh
             .positions
             .iter()
+            .zip(&self.mesh.normals)
             .zip(&self.influences)
+            .zip(&self.knuckle_of_vertex)
             .enumerate()
-            .map(move |(v, (&p, influence))| {
+            .map(move |(v, (((&p, &n), influence), knuckle))| {
                 let rest = self
                     .twist
                     .as_ref()
                     .map_or(p, |t| t.rest_position(v, p, angle));
-                (self.blended(&motions, influence), rest)
+                let t = self.blended(&motions, influence);
+                let (rest, n) = match knuckle {
+                    Some(on) => {
+                        let k = on.knuckle as usize;
+                        let (knuckle, (bend, parent)) = (&self.knuckles[k], bends[k]);
+                        let turn = knuckle.turn_of(parent, t.rotation);
+                        knuckle.wrap(rest, n, bend, turn, on.weight)
+                    }
+                    None => (rest, n),
+                };
+                (t, rest, n)
             })
     }
 
@@ -369,6 +423,45 @@ fn strongest_influences(row: &[f32], p: Vec3, gaps: &MotionGap) -> Influence {
         influence.weights[0] = 1.0;
     }
     influence
+}
+
+/// The knuckle whose band a vertex with `influence` lies in: of those whose parent and whose
+/// child (with the bodies it carries) it both follows, the one it shares most evenly.
+fn knuckle_of(model: &Model, knuckles: &[Knuckle], influence: &Influence) -> Option<OnKnuckle> {
+    let carried_by = |body: u32, child: u32| {
+        let mut b = Some(BodyId::new(body as usize));
+        while let Some(id) = b {
+            if id.index() as u32 == child {
+                return true;
+            }
+            b = model.bodies[id].parent;
+        }
+        false
+    };
+    knuckles
+        .iter()
+        .enumerate()
+        .map(|(k, knuckle)| {
+            let (mut parent, mut child) = (0.0f32, 0.0f32);
+            for (&b, &w) in influence.bodies.iter().zip(&influence.weights) {
+                if b == knuckle.parent {
+                    parent += w;
+                } else if carried_by(b, knuckle.child) {
+                    child += w;
+                }
+            }
+            (k, parent.min(child), parent + child)
+        })
+        .filter(|(_, shared, _)| *shared > 0.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+        .and_then(|(k, _, following)| {
+            let [lo, hi] = WRAP_FOLLOWING;
+            let x = ((following - lo) / (hi - lo)).clamp(0.0, 1.0);
+            Some(OnKnuckle {
+                knuckle: u8::try_from(k).ok()?,
+                weight: x * x * (3.0 - 2.0 * x),
+            })
+        })
 }
 
 /// How far a point that follows one body can move against another: over the joints on the
@@ -504,20 +597,63 @@ struct JointBand {
 enum Blend {
     /// A joint that bends the child across its length: a smoothstep along the child's long
     /// axis, `long` pointing away from the parent, over `half_width` (mm) either side of the
-    /// pivot.
-    Across { long: Vec3, half_width: f32 },
+    /// pivot; `from_parent` is the parent's segment's direction into the pivot.
+    Across {
+        long: Vec3,
+        from_parent: Vec3,
+        half_width: f32,
+    },
     /// A joint that turns the child about its own length beside the parent (the radius about
     /// the ulna in pronation): the forearm's skin twists along its length.
     Twist(TwistProfile),
 }
 
 impl JointBand {
+    /// The knuckle of a band across the child's length where the child is a segment of a
+    /// digit (it carries one body at most) and its hinge of the widest range (the flexion of
+    /// a two-hinge MCP) spans [`KNUCKLE_RANGE_DEG`] or more; the outside of the bend across
+    /// the hinge from the child's long axis.
+    fn knuckle(&self, model: &Model) -> Option<Knuckle> {
+        let Blend::Across {
+            long, from_parent, ..
+        } = self.blend
+        else {
+            return None;
+        };
+        let carried = model
+            .body_ids()
+            .filter(|&b| model.bodies[b].parent == Some(BodyId::new(self.child)))
+            .count();
+        let range = |j: &crate::model::Joint| j.range_deg[1] - j.range_deg[0];
+        let hinge = model.bodies[BodyId::new(self.child)]
+            .joints
+            .iter()
+            .max_by(|a, b| range(a).total_cmp(&range(b)))
+            .filter(|j| carried <= 1 && range(j) >= KNUCKLE_RANGE_DEG)?;
+        let axis = hinge.axis.normalize();
+        let child = long.reject_from_normalized(axis).normalize_or_zero();
+        let parent = from_parent.reject_from_normalized(axis).normalize_or_zero();
+        if child == Vec3::ZERO || parent == Vec3::ZERO {
+            return None;
+        }
+        let rest_bend = parent.cross(child).dot(axis).atan2(parent.dot(child));
+        let bisector = Quat::from_axis_angle(axis, 0.5 * rest_bend) * parent;
+        Some(Knuckle {
+            child: self.child as u32,
+            parent: self.parent as u32,
+            origin: hinge.position,
+            axis,
+            outside: bisector.cross(axis),
+            rest_bend,
+        })
+    }
+
     /// How much of a vertex at `p` goes to the child: 0 before the band, 1 past it.
     fn share(&self, p: Vec3) -> f32 {
         match &self.blend {
-            Blend::Across { long, half_width } => {
-                smoothstep((p - self.centre).dot(*long) / half_width)
-            }
+            Blend::Across {
+                long, half_width, ..
+            } => smoothstep((p - self.centre).dot(*long) / half_width),
             Blend::Twist(profile) => profile.share(p),
         }
     }
@@ -598,7 +734,11 @@ fn joint_bands(model: &Model, bones: &[Mesh], skin: &Mesh) -> Vec<JointBand> {
                 if half_width <= 0.0 {
                     return None;
                 }
-                Blend::Across { long, half_width }
+                Blend::Across {
+                    long,
+                    from_parent: (centre - parent_start).normalize_or_zero(),
+                    half_width,
+                }
             };
             Some(JointBand {
                 parent: parent.index(),
@@ -696,6 +836,7 @@ mod tests {
             centre: Vec3::new(x, 0.0, 0.0),
             blend: Blend::Across {
                 long: Vec3::X,
+                from_parent: Vec3::X,
                 half_width,
             },
         }

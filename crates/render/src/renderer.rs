@@ -420,14 +420,11 @@ impl Renderer {
         self.geometry.fill(bodies, colors, &mut self.vertices);
         let queue = &self.gpu.queue;
         queue.write_buffer(&self.vertex_buffer, 0, bytemuck::cast_slice(&self.vertices));
-        if self.skin.is_some() {
+        if let (Some(_), Some(shape)) = (&self.skin, &self.skin_shape) {
             queue.write_buffer(
                 &self.bodies_uniform,
                 0,
-                bytemuck::cast_slice(&skin_uniform(
-                    bodies,
-                    self.skin_shape.as_ref().and_then(|s| s.twist.as_ref()),
-                )),
+                bytemuck::cast_slice(&skin_uniform(bodies, shape)),
             );
         }
         let floor = self.floor_buffer.is_some().then(|| {

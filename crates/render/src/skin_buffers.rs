@@ -1,6 +1,6 @@
 //! The skin on the GPU: its rest-pose vertices with their bodies, weights and baked ambient
 //! occlusion, drawn by the vertex shader's dual-quaternion skinning, and each frame's body
-//! motions as dual quaternions with the twist joint's angle.
+//! motions as dual quaternions with the twist joint's and the knuckles' angles.
 
 use hand_model::Skin;
 use hand_model::pose::RigidTransform;
@@ -10,8 +10,13 @@ use wgpu::util::DeviceExt;
 /// Bodies the skin's uniform block holds (two vec4 each; `Bodies` in `shaders/hand.wgsl`).
 pub const MAX_SKIN_BODIES: usize = 64;
 
-/// The skin's vertex: rest position and normal, ambient factor, bodies and weights, and its
-/// section's swell over the twist joint ([`SkinTwist`]; 0 where the skin has none).
+/// Knuckles the skin's uniform block holds (three vec4 each): one per body with a parent
+/// at most, so a skin within [`MAX_SKIN_BODIES`] has room for all of its own.
+pub const MAX_SKIN_KNUCKLES: usize = MAX_SKIN_BODIES - 1;
+
+/// The skin's vertex: rest position and normal, ambient factor, bodies and weights, its
+/// section's swell over the twist joint ([`SkinTwist`]; 0 where the skin has none), and its
+/// knuckle (its index plus one, 0 for none) with the weight it takes of the wrap.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SkinVertex {
@@ -21,11 +26,14 @@ pub struct SkinVertex {
     bodies: [u32; 4],
     weights: [f32; 4],
     swell: f32,
+    knuckle: u32,
+    wrap: f32,
 }
 
 /// The vertex attributes of [`SkinVertex`], by the shader's locations.
-pub const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
-    0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Uint32x4, 4 => Float32x4, 5 => Float32
+pub const SKIN_ATTRIBUTES: [wgpu::VertexAttribute; 8] = wgpu::vertex_attr_array![
+    0 => Float32x3, 1 => Float32x3, 2 => Float32, 3 => Uint32x4, 4 => Float32x4, 5 => Float32,
+    6 => Uint32, 7 => Float32
 ];
 
 /// The skin's static buffers.
@@ -49,14 +57,17 @@ impl SkinBuffers {
             .zip(&skin.mesh.normals)
             .zip(&skin.influences)
             .zip(ambient)
+            .zip(&skin.knuckle_of_vertex)
             .enumerate()
-            .map(|(v, (((p, n), inf), ao))| SkinVertex {
+            .map(|(v, ((((p, n), inf), ao), on))| SkinVertex {
                 position: p.to_array(),
                 normal: n.to_array(),
                 ao,
                 bodies: inf.bodies,
                 weights: inf.weights,
                 swell: skin.twist.as_ref().map_or(0.0, |t| t.swell[v]),
+                knuckle: on.map_or(0, |on| u32::from(on.knuckle) + 1),
+                wrap: on.map_or(0.0, |on| on.weight),
             })
             .collect();
         Self {
@@ -85,22 +96,32 @@ impl SkinBuffers {
 }
 
 /// `vec4`s in the skin's uniform block: two per body, then the twist joint's point on its
-/// axis with its angle, and its axis.
-pub const SKIN_UNIFORM_VEC4S: usize = 2 * MAX_SKIN_BODIES + 2;
+/// axis with its angle, and its axis, then three per knuckle.
+pub const SKIN_UNIFORM_VEC4S: usize = 2 * MAX_SKIN_BODIES + 2 + 3 * MAX_SKIN_KNUCKLES;
 
 /// The skin's uniform block: each body's motion as a dual quaternion (real, dual), padded to
-/// [`MAX_SKIN_BODIES`], then the skin's twist joint (`[x, y, z, angle]` of a point on its axis
-/// and `[x, y, z, 0]` of the axis; all 0 where it has none).
-pub fn skin_uniform(bodies: &[RigidTransform], twist: Option<&SkinTwist>) -> Vec<[f32; 4]> {
+/// [`MAX_SKIN_BODIES`]; the skin's twist joint (`[x, y, z, angle]` of a point on its axis
+/// and `[x, y, z, 0]` of the axis; all 0 where it has none); then each knuckle, padded to
+/// [`MAX_SKIN_KNUCKLES`]: `[x, y, z, angle]` of a point on its axis, `[x, y, z, parent]` of
+/// the axis with the parent body's index, and `[x, y, z, rest bend]` of its outside.
+pub fn skin_uniform(bodies: &[RigidTransform], skin: &Skin) -> Vec<[f32; 4]> {
     let mut out = vec![[0.0; 4]; SKIN_UNIFORM_VEC4S];
     for (i, t) in bodies.iter().take(MAX_SKIN_BODIES).enumerate() {
         let q = DualQuat::from_rigid(t);
         out[2 * i] = q.real.to_array();
         out[2 * i + 1] = q.dual.to_array();
     }
+    let twist: Option<&SkinTwist> = skin.twist.as_ref();
     if let Some(twist) = twist {
         out[2 * MAX_SKIN_BODIES] = twist.origin.extend(twist.angle(bodies)).to_array();
         out[2 * MAX_SKIN_BODIES + 1] = twist.axis.extend(0.0).to_array();
+    }
+    let first = 2 * MAX_SKIN_BODIES + 2;
+    for (k, knuckle) in skin.knuckles.iter().take(MAX_SKIN_KNUCKLES).enumerate() {
+        let at = first + 3 * k;
+        out[at] = knuckle.origin.extend(knuckle.angle(bodies)).to_array();
+        out[at + 1] = knuckle.axis.extend(knuckle.parent as f32).to_array();
+        out[at + 2] = knuckle.outside.extend(knuckle.rest_bend).to_array();
     }
     out
 }

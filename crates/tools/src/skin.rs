@@ -23,6 +23,10 @@ use crate::remesh::{fill_ambiguous_faces, polygonise};
 use crate::skeleton::{BoneRole, DIGITS, Segment, bone_targets};
 use crate::voxels::{Grid, Region};
 
+mod digit_hull;
+
+use digit_hull::DigitHull;
+
 /// Grid spacing of the field (mm): a finger is 10 samples across.
 pub const VOXEL_MM: f32 = 1.5;
 /// The shipped skin's triangle budget: about a third of the bones', enough that the
@@ -174,31 +178,63 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
     for ((bone, mesh), target) in model.bones.iter().zip(meshes).zip(&targets) {
         let part = part_of_body[bone.body.index()];
         let tissue = tissue(target.role);
-        let body = &model.bodies[bone.body];
-        // Dorsal is long x flexion axis for a phalanx (its axis is dorsal x long); an MCP's
-        // other hinge spreads the finger.
-        let flexion = body
-            .joints
-            .iter()
-            .find(|j| !j.name.ends_with("_abduction"))
-            .or(body.joints.first());
-        let dorsal = match (target.role, flexion) {
-            (BoneRole::Phalanx { .. }, Some(j)) => target.axis().cross(j.axis).normalize(),
-            _ => frame.dorsal,
-        };
-        let thickness = |u: Vec3| {
-            let side = smoothstep(-0.7, 0.7, u.dot(dorsal));
-            let t = tissue.palmar + (tissue.dorsal - tissue.palmar) * side;
-            let tip = smoothstep(0.3, 0.9, u.dot(target.axis()));
-            t + (tissue.tip - t).max(0.0) * tip
-        };
+        let thickness = bone_tissue(model, &frame, bone, target);
         let band = tissue.palmar.max(tissue.dorsal).max(tissue.tip) + part.blend() + 2.0;
         let (region, field) = bone_field(&grid, mesh, band, thickness);
         blend_into(&grid, &mut parts, part, &region, &field);
     }
     add_finger_fill(&grid, &mut parts, model, meshes, &targets, &part_of_body);
+    add_digit_hulls(
+        &grid,
+        &mut parts,
+        model,
+        meshes,
+        &targets,
+        &part_of_body,
+        &sources,
+    );
     add_muscle_fields(&grid, &mut parts, &sources);
     skin_surface(&grid, parts, reach)
+}
+
+/// The dorsal direction of `bone` (of `target`): long x flexion axis for a phalanx (its axis
+/// is dorsal x long; an MCP's other hinge spreads the finger), the hand's dorsal otherwise.
+fn dorsal_of(
+    model: &Model,
+    frame: &HandFrame,
+    bone: &hand_model::Bone,
+    target: &crate::skeleton::BoneTarget,
+) -> Vec3 {
+    let body = &model.bodies[bone.body];
+    let flexion = body
+        .joints
+        .iter()
+        .find(|j| !j.name.ends_with("_abduction"))
+        .or(body.joints.first());
+    match (target.role, flexion) {
+        (BoneRole::Phalanx { .. }, Some(j)) => target.axis().cross(j.axis).normalize(),
+        _ => frame.dorsal,
+    }
+}
+
+/// How thick the soft tissue over `bone` (of `target`) is in the direction `u` out of its
+/// surface: its [`tissue`] on the palmar side, blended to the dorsal round the bone
+/// ([`dorsal_of`]) and to the tip's past its distal end.
+fn bone_tissue(
+    model: &Model,
+    frame: &HandFrame,
+    bone: &hand_model::Bone,
+    target: &crate::skeleton::BoneTarget,
+) -> impl Fn(Vec3) -> f32 + use<> {
+    let tissue = tissue(target.role);
+    let dorsal = dorsal_of(model, frame, bone, target);
+    let long = target.axis();
+    move |u: Vec3| {
+        let side = smoothstep(-0.7, 0.7, u.dot(dorsal));
+        let t = tissue.palmar + (tissue.dorsal - tissue.palmar) * side;
+        let tip = smoothstep(0.3, 0.9, u.dot(long));
+        t + (tissue.tip - t).max(0.0) * tip
+    }
 }
 
 /// The share of a phalanx's vertices near each end whose distance from its axis sets the round
@@ -266,6 +302,95 @@ fn add_finger_fill(
     }
 }
 
+/// How far (mm) a phalanx's [`DigitHull`] takes in its neighbours' tissue past each end of
+/// its bone: about a condyle's length, so that the hulls on either side of a joint both hold
+/// the joint's widest part and no step is left where one ends.
+const HULL_OVERLAP_MM: f32 = 6.0;
+
+/// Rounds each phalanx's segment out to a [`DigitHull`]: the solid round its bone moved out
+/// by its tissue (each vertex along its normal), its digit's other phalanges' within
+/// [`HULL_OVERLAP_MM`] of its ends, and its digit's tendons' tubes with their cover there;
+/// where an offset of the bone and the tubes alone left the fingers knobby at the joints
+/// and ridged over each tendon.
+fn add_digit_hulls(
+    grid: &Grid,
+    parts: &mut [Vec<f32>],
+    model: &Model,
+    meshes: &[Mesh],
+    targets: &[crate::skeleton::BoneTarget],
+    part_of_body: &[Part],
+    sources: &[MuscleSource],
+) {
+    let frame = HandFrame::of(model).expect("the skin's model has a hand frame");
+    // Each phalanx's surface moved out by its tissue, with its part.
+    let offsets: Vec<Option<(Part, Vec<Vec3>)>> = model
+        .bones
+        .iter()
+        .zip(meshes)
+        .zip(targets)
+        .map(|((bone, mesh), target)| {
+            let BoneRole::Phalanx { .. } = target.role else {
+                return None;
+            };
+            let thickness = bone_tissue(model, &frame, bone, target);
+            let moved = mesh
+                .positions
+                .iter()
+                .zip(&mesh.normals)
+                .map(|(&p, &n)| p + n * thickness(n))
+                .collect();
+            Some((part_of_body[bone.body.index()], moved))
+        })
+        .collect();
+    for (((bone, mesh), target), own) in model.bones.iter().zip(meshes).zip(targets).zip(&offsets) {
+        let Some((part, _)) = own else {
+            continue;
+        };
+        let axis = target.axis();
+        let dorsal = dorsal_of(model, &frame, bone, target)
+            .reject_from_normalized(axis)
+            .normalize();
+        let along = |p: Vec3| (p - target.start).dot(axis);
+        let (lo, hi) = mesh
+            .positions
+            .iter()
+            .map(|&p| along(p))
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s), hi.max(s))
+            });
+        let within = |p: &Vec3| (lo - HULL_OVERLAP_MM..=hi + HULL_OVERLAP_MM).contains(&along(*p));
+        let mut points: Vec<Vec3> = offsets
+            .iter()
+            .flatten()
+            .filter(|(p, _)| p == part)
+            .flat_map(|(_, moved)| moved.iter().copied().filter(within))
+            .collect();
+        let across = [dorsal, axis.cross(dorsal)];
+        for source in sources {
+            let (samples, radii) = &source.tube;
+            for (&c, &r) in samples.iter().zip(radii) {
+                if !within(&c) || source.part_at(c) != *part {
+                    continue;
+                }
+                let reach = r + COVER_HAND;
+                points.extend((0..8).map(|j| {
+                    let a = j as f32 / 8.0 * std::f32::consts::TAU;
+                    c + (across[0] * a.cos() + across[1] * a.sin()) * reach
+                }));
+            }
+        }
+        let Some(hull) = DigitHull::new(target.start, axis, dorsal, &points, grid.voxel) else {
+            continue;
+        };
+        let region = hull.region(grid, part.blend() + grid.voxel);
+        let field: Vec<f32> = region
+            .points()
+            .map(|p| hull.distance(grid.point(p)))
+            .collect();
+        blend_into(grid, parts, *part, &region, &field);
+    }
+}
+
 /// A muscle the skin grows around: its tube at rest and the part of the hand each of its
 /// control points' bodies belongs to.
 struct MuscleSource<'a> {
@@ -274,6 +399,20 @@ struct MuscleSource<'a> {
     tube: (Vec<Vec3>, Vec<f32>),
     /// Per body of the muscle's model, its part.
     parts: &'a [Part],
+}
+
+impl MuscleSource<'_> {
+    /// The part of the hand a point of the muscle's tube belongs to: its nearest control
+    /// point's body's.
+    fn part_at(&self, p: Vec3) -> Part {
+        let nearest = self
+            .muscle
+            .points
+            .iter()
+            .min_by(|a, b| a.rest.distance(p).total_cmp(&b.rest.distance(p)))
+            .expect("a muscle has control points");
+        self.parts[nearest.body.index()]
+    }
 }
 
 /// Every muscle of `model` as a source, its bodies parted by `part_of_body`.
@@ -300,18 +439,9 @@ fn muscle_sources<'a>(
 /// nearest control point rides on.
 fn add_muscle_fields(grid: &Grid, parts: &mut [Vec<f32>], sources: &[MuscleSource]) {
     for source in sources {
-        let (muscle, (samples, radii)) = (&source.muscle, &source.tube);
-        // Each segment belongs to the part of the body its nearest control point rides on.
-        let part_of = |p: Vec3| {
-            let nearest = muscle
-                .points
-                .iter()
-                .min_by(|a, b| a.rest.distance(p).total_cmp(&b.rest.distance(p)))
-                .expect("a muscle has control points");
-            source.parts[nearest.body.index()]
-        };
+        let (samples, radii) = &source.tube;
         let segments: Vec<(usize, Part)> = (0..samples.len().saturating_sub(1))
-            .map(|k| (k, part_of((samples[k] + samples[k + 1]) / 2.0)))
+            .map(|k| (k, source.part_at((samples[k] + samples[k + 1]) / 2.0)))
             .collect();
         for part in (0..2 + DIGITS.len()).filter_map(|s| {
             segments

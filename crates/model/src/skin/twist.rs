@@ -55,8 +55,13 @@ impl TwistProfile {
     /// Sample spacing (mm) along the axis.
     const STEP_MM: f32 = 10.0;
     /// Passes of `[1, 2, 1] / 4` smoothing over the samples, so that the share has no step
-    /// where one bone ends.
-    const SMOOTHING_PASSES: usize = 4;
+    /// where one bone ends and the lean turns gently from one section to the next. With 4,
+    /// the skin regenerated round the fingers' hulls turned one triangle over in full
+    /// pronation, 70 mm from the elbow, where the lean's turn between two sections made the
+    /// share change round the section faster than its cap (6 passes: still one); with 8, none
+    /// on either skin, and full supination holds 99.95 % of the bone vertices inside (99.93
+    /// on the skin before the hulls, where 4 passes held 99.91).
+    const SMOOTHING_PASSES: usize = 8;
     /// The most any arc of a section may shorten at the end of the joint's range (the lean's
     /// steepest slope round the section times the range's larger end), as a fraction of its
     /// length. Measured on the 25-degree hand in full supination and pronation: 0.5 held
