@@ -181,7 +181,7 @@ fn wrapped_rest(v: SkinIn, m: Motion) -> Rest {
     if (height <= 0.0) {
         return out;
     }
-    let fade = v.wrap * smoothstep(0.2, 0.7, height * inverseSqrt(height * height + across * across));
+    let fade = v.wrap * smoothstep(0.3, 0.8, height * inverseSqrt(height * height + across * across));
     let posed = own + turn;
     let wrapped = clamp(posed, -0.5 * rest_bend, 0.5 * rest_bend + angle);
     let scale = 1.0 + (cos(own - at_rest) / cos(posed - wrapped) - 1.0) * fade;

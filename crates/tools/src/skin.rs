@@ -366,7 +366,7 @@ fn add_digit_hulls(
             .flat_map(|(_, moved)| moved.iter().copied().filter(within))
             .collect();
         let across = [dorsal, axis.cross(dorsal)];
-        for source in sources {
+        for source in sources.iter().filter(|s| s.born_in_forearm()) {
             let (samples, radii) = &source.tube;
             for (&c, &r) in samples.iter().zip(radii) {
                 if !within(&c) || source.part_at(c) != *part {
@@ -402,6 +402,15 @@ struct MuscleSource<'a> {
 }
 
 impl MuscleSource<'_> {
+    /// Whether the muscle arises in the forearm (the long flexors and extensors), not in the
+    /// hand (the interossei, lumbricals and thenar and hypothenar muscles).
+    fn born_in_forearm(&self) -> bool {
+        self.muscle
+            .points
+            .iter()
+            .any(|p| self.parts[p.body.index()] == Part::Forearm)
+    }
+
     /// The part of the hand a point of the muscle's tube belongs to: its nearest control
     /// point's body's.
     fn part_at(&self, p: Vec3) -> Part {

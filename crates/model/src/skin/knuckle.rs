@@ -54,7 +54,7 @@ pub struct Knuckle {
 /// Where the vertex's direction round the axis passes from the hinge's sides (no wrap) to
 /// the outside's middle (the whole wrap): the cosine of its angle from the outside, in the
 /// plane across the segment, at either end of a smoothstep.
-const FADE: [f32; 2] = [0.2, 0.7];
+const FADE: [f32; 2] = [0.3, 0.8];
 
 impl Knuckle {
     /// The hinge's angle from rest (radians about `axis`) in `bodies`: the child's turn
