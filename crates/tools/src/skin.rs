@@ -183,16 +183,14 @@ pub fn generate_over(model: &Model, meshes: &[Mesh], base: Option<&Model>) -> Re
         let (region, field) = bone_field(&grid, mesh, band, thickness);
         blend_into(&grid, &mut parts, part, &region, &field);
     }
-    add_finger_fill(&grid, &mut parts, model, meshes, &targets, &part_of_body);
-    add_digit_hulls(
-        &grid,
-        &mut parts,
+    let hand = HandBones {
         model,
         meshes,
-        &targets,
-        &part_of_body,
-        &sources,
-    );
+        targets: &targets,
+        part_of_body: &part_of_body,
+    };
+    add_finger_fill(&grid, &mut parts, &hand);
+    add_digit_hulls(&grid, &mut parts, &hand, &sources);
     add_muscle_fields(&grid, &mut parts, &sources);
     skin_surface(&grid, parts, reach)
 }
@@ -237,6 +235,43 @@ fn bone_tissue(
     }
 }
 
+/// A model's bones as the skin's fields read them: each with its mesh, its target (role and
+/// axis) and its body's part of the hand.
+struct HandBones<'a> {
+    model: &'a Model,
+    meshes: &'a [Mesh],
+    targets: &'a [crate::skeleton::BoneTarget],
+    part_of_body: &'a [Part],
+}
+
+impl<'a> HandBones<'a> {
+    /// Each phalanx with its mesh, its target, its segment and its body's part.
+    fn phalanges(
+        &self,
+    ) -> impl Iterator<
+        Item = (
+            &'a hand_model::Bone,
+            &'a Mesh,
+            &'a crate::skeleton::BoneTarget,
+            Segment,
+            Part,
+        ),
+    > + use<'a> {
+        let parts = self.part_of_body;
+        self.model
+            .bones
+            .iter()
+            .zip(self.meshes)
+            .zip(self.targets)
+            .filter_map(move |((bone, mesh), target)| match target.role {
+                BoneRole::Phalanx { segment, .. } => {
+                    Some((bone, mesh, target, segment, parts[bone.body.index()]))
+                }
+                _ => None,
+            })
+    }
+}
+
 /// The share of a phalanx's vertices near each end whose distance from its axis sets the round
 /// of soft tissue there ([`add_finger_fill`]).
 const FINGER_FILL_PERCENTILE: f32 = 0.85;
@@ -248,18 +283,8 @@ const FINGER_FILL_PERCENTILE: f32 = 0.85;
 /// bundles and fat) fills it out to a round finger, where an offset of the bone alone left the
 /// fingers knobby at the joints (the heads and bases are wider than the shafts) and ridged over
 /// each tendon.
-fn add_finger_fill(
-    grid: &Grid,
-    parts: &mut [Vec<f32>],
-    model: &Model,
-    meshes: &[Mesh],
-    targets: &[crate::skeleton::BoneTarget],
-    part_of_body: &[Part],
-) {
-    for ((bone, mesh), target) in model.bones.iter().zip(meshes).zip(targets) {
-        let BoneRole::Phalanx { segment, .. } = target.role else {
-            continue;
-        };
+fn add_finger_fill(grid: &Grid, parts: &mut [Vec<f32>], hand: &HandBones) {
+    for (_, mesh, target, segment, part) in hand.phalanges() {
         // The distal phalanx keeps its own shape: the pulp and the nail bed.
         if segment == Segment::Distal {
             continue;
@@ -288,7 +313,6 @@ fn add_finger_fill(
                 .unwrap_or(0.0)
             })
             .collect();
-        let part = part_of_body[bone.body.index()];
         let cover = tissue(target.role).dorsal;
         let (region, field) = tube_field(
             grid,
@@ -309,29 +333,21 @@ const HULL_OVERLAP_MM: f32 = 6.0;
 
 /// Rounds each phalanx's segment out to a [`DigitHull`]: the solid round its bone moved out
 /// by its tissue (each vertex along its normal), its digit's other phalanges' within
-/// [`HULL_OVERLAP_MM`] of its ends, and its digit's tendons' tubes with their cover there;
+/// [`HULL_OVERLAP_MM`] of its ends, and its digit's long tendons' tubes with their cover there;
 /// where an offset of the bone and the tubes alone left the fingers knobby at the joints
 /// and ridged over each tendon.
 fn add_digit_hulls(
     grid: &Grid,
     parts: &mut [Vec<f32>],
-    model: &Model,
-    meshes: &[Mesh],
-    targets: &[crate::skeleton::BoneTarget],
-    part_of_body: &[Part],
+    hand: &HandBones,
     sources: &[MuscleSource],
 ) {
+    let model = hand.model;
     let frame = HandFrame::of(model).expect("the skin's model has a hand frame");
     // Each phalanx's surface moved out by its tissue, with its part.
-    let offsets: Vec<Option<(Part, Vec<Vec3>)>> = model
-        .bones
-        .iter()
-        .zip(meshes)
-        .zip(targets)
-        .map(|((bone, mesh), target)| {
-            let BoneRole::Phalanx { .. } = target.role else {
-                return None;
-            };
+    let offsets: Vec<(Part, Vec<Vec3>)> = hand
+        .phalanges()
+        .map(|(bone, mesh, target, _, part)| {
             let thickness = bone_tissue(model, &frame, bone, target);
             let moved = mesh
                 .positions
@@ -339,13 +355,10 @@ fn add_digit_hulls(
                 .zip(&mesh.normals)
                 .map(|(&p, &n)| p + n * thickness(n))
                 .collect();
-            Some((part_of_body[bone.body.index()], moved))
+            (part, moved)
         })
         .collect();
-    for (((bone, mesh), target), own) in model.bones.iter().zip(meshes).zip(targets).zip(&offsets) {
-        let Some((part, _)) = own else {
-            continue;
-        };
+    for (bone, mesh, target, _, part) in hand.phalanges() {
         let axis = target.axis();
         let dorsal = dorsal_of(model, &frame, bone, target)
             .reject_from_normalized(axis)
@@ -361,15 +374,14 @@ fn add_digit_hulls(
         let within = |p: &Vec3| (lo - HULL_OVERLAP_MM..=hi + HULL_OVERLAP_MM).contains(&along(*p));
         let mut points: Vec<Vec3> = offsets
             .iter()
-            .flatten()
-            .filter(|(p, _)| p == part)
+            .filter(|(p, _)| *p == part)
             .flat_map(|(_, moved)| moved.iter().copied().filter(within))
             .collect();
         let across = [dorsal, axis.cross(dorsal)];
         for source in sources.iter().filter(|s| s.born_in_forearm()) {
             let (samples, radii) = &source.tube;
             for (&c, &r) in samples.iter().zip(radii) {
-                if !within(&c) || source.part_at(c) != *part {
+                if !within(&c) || source.part_at(c) != part {
                     continue;
                 }
                 let reach = r + COVER_HAND;
@@ -387,7 +399,7 @@ fn add_digit_hulls(
             .points()
             .map(|p| hull.distance(grid.point(p)))
             .collect();
-        blend_into(grid, parts, *part, &region, &field);
+        blend_into(grid, parts, part, &region, &field);
     }
 }
 
