@@ -110,7 +110,7 @@ bodies:
       - {name: thumb.mcp, position: [822.307, -1613.680, 74.732], axis: [0.468603, 0.134273, 0.873145], range: [-25, 50]}
   - name: thumb.distal
     parent: thumb.proximal
-    tip: [879.231, -1604.211, 45.972]
+    tip: [879.915, -1604.510, 42.396]
     joints:
       # the thesis model's hinge, unchanged
       - {name: thumb.ip, position: [861.965, -1613.900, 53.482], axis: [0.471946, -0.030717, 0.881092], range: [-20, 80]}
@@ -129,7 +129,7 @@ bodies:
       - {name: index.pip, position: [926.185, -1603.130, 103.507], axis: [-0.055651, 0.974840, 0.215846], range: [-20, 100]}
   - name: index.distal
     parent: index.intermediate
-    tip: [961.770, -1594.354, 84.752]
+    tip: [962.875, -1595.676, 84.094]
     joints:
       # the thesis model's hinge, unchanged
       - {name: index.dip, position: [952.223, -1599.800, 95.181], axis: [-0.010366, 0.939202, 0.343208], range: [-25, 90]}
@@ -148,7 +148,7 @@ bodies:
       - {name: middle.pip, position: [928.807, -1574.070, 101.506], axis: [0.114926, 0.976765, 0.180894], range: [-20, 100]}
   - name: middle.distal
     parent: middle.intermediate
-    tip: [959.998, -1571.542, 57.137]
+    tip: [959.240, -1572.268, 57.781]
     joints:
       # the thesis model's hinge, unchanged
       - {name: middle.dip, position: [951.855, -1572.380, 77.738], axis: [0.023472, 0.995340, 0.093529], range: [-25, 90]}
@@ -172,7 +172,7 @@ bodies:
       - {name: ring.pip, position: [919.486, -1548.710, 95.284], axis: [-0.030966, 0.995601, 0.088433], range: [-20, 100]}
   - name: ring.distal
     parent: ring.intermediate
-    tip: [933.617, -1545.943, 54.857]
+    tip: [933.831, -1544.005, 54.371]
     joints:
       # the thesis model's hinge, unchanged
       - {name: ring.dip, position: [933.536, -1545.980, 69.469], axis: [-0.067809, 0.995354, 0.068354], range: [-25, 90]}
@@ -196,7 +196,7 @@ bodies:
       - {name: little.pip, position: [892.142, -1525.010, 91.329], axis: [-0.170969, 0.973394, -0.152560], range: [-20, 100]}
   - name: little.distal
     parent: little.intermediate
-    tip: [908.682, -1524.288, 65.372]
+    tip: [908.566, -1524.306, 65.421]
     joints:
       # the thesis model's hinge, unchanged
       - {name: little.dip, position: [907.703, -1524.470, 77.336], axis: [-0.062676, 0.997546, -0.031202], range: [-25, 90]}
@@ -208,8 +208,8 @@ muscles:
     junction: 0.3868 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul027, at: [866.56, -1617.04, 49.32]}
-      - {bone: lsul027, at: [864.58, -1618.53, 50.52], share: 0.654}
-      - {bone: lsul027, at: [859.83, -1619.98, 52.84], share: 0.312}
+      - {bone: lsul027, at: [864.58, -1618.53, 50.52], share: 0.669}
+      - {bone: lsul027, at: [859.83, -1619.98, 52.84], share: 0.328}
       - {bone: lsul018, at: [846.96, -1622.02, 61.19]}
       - {bone: lsul018, at: [833.76, -1623.29, 70.86]}
       - {bone: lsul018, at: [825.59, -1622.45, 76.74], share: 0.754}
@@ -282,9 +282,9 @@ muscles:
     junction: 0.4599 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul028, at: [957.03, -1599.70, 92.55]}
-      - {bone: lsul028, at: [956.33, -1600.57, 95.47], share: 0.689}
-      - {bone: lsul028, at: [953.49, -1601.47, 98.81], share: 0.422}
-      - {bone: lsul028, at: [948.82, -1601.93, 101.81], share: 0.079}
+      - {bone: lsul028, at: [956.33, -1600.57, 95.47], share: 0.695}
+      - {bone: lsul028, at: [953.49, -1601.47, 98.81], share: 0.429}
+      - {bone: lsul028, at: [948.82, -1601.93, 101.81], share: 0.083}
       - {bone: lsul023, at: [940.45, -1603.52, 105.05]}
       - {bone: lsul023, at: [928.93, -1605.04, 110.86], share: 0.551}
       - {bone: lsul019, at: [915.22, -1606.26, 113.46]}
@@ -423,10 +423,10 @@ muscles:
     junction: 0.4484 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul029, at: [957.00, -1572.20, 73.00]}
-      - {bone: lsul029, at: [958.01, -1572.53, 76.44], share: 0.776}
-      - {bone: lsul029, at: [957.77, -1572.57, 78.88], share: 0.640}
-      - {bone: lsul029, at: [955.69, -1572.34, 81.28], share: 0.444}
-      - {bone: lsul029, at: [950.56, -1572.76, 85.60], share: 0.043}
+      - {bone: lsul029, at: [958.01, -1572.53, 76.44], share: 0.773}
+      - {bone: lsul029, at: [957.77, -1572.57, 78.88], share: 0.636}
+      - {bone: lsul029, at: [955.69, -1572.34, 81.28], share: 0.441}
+      - {bone: lsul029, at: [950.56, -1572.76, 85.60], share: 0.041}
       - {bone: lsul024, at: [943.26, -1573.75, 92.79]}
       - {bone: lsul024, at: [939.23, -1576.17, 103.95], share: 0.973}
       - {bone: lsul024, at: [935.24, -1577.07, 108.65], share: 0.605}
@@ -564,9 +564,9 @@ muscles:
     junction: 0.4183 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul030, at: [936.35, -1547.20, 64.42]}
-      - {bone: lsul030, at: [938.14, -1546.92, 67.92], share: 0.662}
-      - {bone: lsul030, at: [937.28, -1546.90, 70.64], share: 0.485}
-      - {bone: lsul030, at: [934.92, -1546.90, 77.75], share: 0.018}
+      - {bone: lsul030, at: [938.14, -1546.92, 67.92], share: 0.660}
+      - {bone: lsul030, at: [937.28, -1546.90, 70.64], share: 0.483}
+      - {bone: lsul030, at: [934.92, -1546.90, 77.75], share: 0.019}
       - {bone: lsul025, at: [932.70, -1548.18, 87.04]}
       - {bone: lsul025, at: [929.55, -1548.91, 95.89], share: 0.954}
       - {bone: lsul025, at: [925.52, -1549.85, 100.31], share: 0.580}
@@ -708,8 +708,8 @@ muscles:
     junction: 0.4412 # where the thesis model draws its belly's end (make-hand: the sheaths take its forearm points onto the carpus, which would move it)
     points:
       - {bone: lsul031, at: [912.20, -1524.39, 75.52]}
-      - {bone: lsul031, at: [912.40, -1524.25, 77.46], share: 0.624}
-      - {bone: lsul031, at: [909.11, -1524.00, 82.57], share: 0.247}
+      - {bone: lsul031, at: [912.40, -1524.25, 77.46], share: 0.622}
+      - {bone: lsul031, at: [909.11, -1524.00, 82.57], share: 0.246}
       - {bone: lsul026, at: [904.42, -1523.64, 88.61]}
       - {bone: lsul026, at: [900.37, -1523.56, 93.92], share: 0.873}
       - {bone: lsul026, at: [896.43, -1524.14, 97.75], share: 0.538}
@@ -991,19 +991,19 @@ muscles:
       - {bone: lsul003, at: [508.84, -1520.01, 127.66], share: 0.066}
       - {bone: lsul004, at: [487.99, -1521.65, 129.43]}
       - {bone: lsul004, at: [468.33, -1523.63, 130.70]}
-  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration; 7 points moved under the skin (1.5 mm deep at least), by up to 6.2 mm; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc
+  # abductor pollicis longus: MyoHand (myo-sim 0.2.3, Apache-2.0) tendon APL_tendon: 8 sites carried by the per-bone registration; 7 points moved under the skin (1.5 mm deep at least), by up to 6.1 mm; held by sheaths: 1 in the wrist's retinacula, 1 in the extensor hood over thumb.cmc
   - id: apl
     peak_force: 116.7 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator APL
     pcsa: 0.834 # peak force / 140 N/cm^2
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
       - {bone: lsul013, at: [797.96, -1601.21, 87.88]}
-      - {bone: lsul013, at: [787.75, -1597.40, 90.00], share: 0.674}
-      - {bone: lsul013, at: [785.11, -1588.17, 87.59]}
-      - {bone: lsul005, at: [761.05, -1613.62, 108.25], share: 0.433}
-      - {bone: lsul003, at: [701.87, -1604.90, 130.28]}
-      - {bone: lsul003, at: [681.28, -1604.30, 133.92]}
-      - {bone: lsul003, at: [657.28, -1595.67, 142.71]}
+      - {bone: lsul013, at: [787.74, -1597.40, 90.01], share: 0.673}
+      - {bone: lsul013, at: [785.15, -1588.09, 87.62]}
+      - {bone: lsul005, at: [761.04, -1613.86, 108.43], share: 0.433}
+      - {bone: lsul003, at: [701.90, -1604.72, 129.93]}
+      - {bone: lsul003, at: [681.07, -1604.22, 134.14]}
+      - {bone: lsul003, at: [657.27, -1595.70, 142.75]}
       - {bone: lsul003, at: [602.21, -1571.74, 134.67]}
   # first dorsal interosseous (index, radial): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon RI2_tendon: 3 sites carried by the per-bone registration, with points added on its longest segments
   - id: di1
@@ -1031,13 +1031,13 @@ muscles:
   - id: di3
     peak_force: 98.0 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuator UI_UB3
     pcsa: 0.700 # peak force / 140 N/cm^2
-    junction: 0.3302 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
+    junction: 0.3304 # the belly ends at the finger's MCP, where the tendon passes the deep transverse metacarpal ligament (make-hand's ENDS_AT_THE_MCP)
     hill: {k_c: 7.692} # passive tension reaches the peak force at 26 % strain of the path, not the thesis's 10 % (fibres take about half a short muscle's path: make-hand's NEW_MUSCLE_PASSIVE_K_C)
     points:
-      - {bone: lsul024, at: [938.33, -1569.57, 99.03]}
-      - {bone: lsul024, at: [927.37, -1568.15, 105.67], share: 0.312}
-      - {bone: lsul020, at: [888.91, -1574.24, 102.17]}
-      - {bone: lsul015, at: [868.40, -1574.01, 113.97]}
+      - {bone: lsul024, at: [938.70, -1569.31, 99.37]}
+      - {bone: lsul024, at: [927.46, -1568.51, 105.29], share: 0.327}
+      - {bone: lsul020, at: [889.08, -1574.28, 102.12]}
+      - {bone: lsul015, at: [868.38, -1573.82, 114.00]}
       - {bone: lsul015, at: [832.26, -1576.16, 105.05]}
   # first palmar interosseous (index, ulnar): MyoHand (myo-sim 0.2.3, Apache-2.0) tendon UI_UB2_tendon: 6 sites carried by the per-bone registration; held by sheaths: 2 in the extensor hood and flexor pulleys of index.pip
   - id: pi1
@@ -1166,7 +1166,7 @@ muscles:
       - {bone: lsul003, at: [494.73, -1568.83, 144.89]}
       - {bone: lsul003, at: [492.92, -1559.28, 150.14]}
       - {bone: lsul004, at: [499.26, -1544.75, 136.21]}
-  # biceps brachii (its tendon to the radius): path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial tuberosity, its dorsal-ulnar face; dorsal-ulnar surface of the radius below the neck; ulnar surface of the radius below the neck; the line of pull in front of the elbow; its path runs up to 8.2 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone)
+  # biceps brachii (its tendon to the radius): path on landmarks of the registered bones (Gray's Anatomy, 41st ed. (Standring 2016), ch. 50 (wrist and hand)): radial tuberosity, its dorsal-ulnar face; dorsal-ulnar surface of the radius below the neck; ulnar surface of the radius below the neck; the line of pull in front of the elbow; its path runs up to 8.3 mm outside the skin at rest (moving its points by up to 10 mm does not bring it under the skin without taking it into a bone)
   - id: bic
     peak_force: 692.5 # MyoHand (myo-sim 0.2.3, Apache-2.0), actuators BIClong + BICshort
     pcsa: 4.947 # peak force / 140 N/cm^2

@@ -157,7 +157,7 @@ asl5: {thumb.cmc_flexion: -12, thumb.cmc_abduction: 0, thumb.mcp: -5, thumb.ip: 
   middle.pip: -5, middle.dip: -3, ring.mcp_abduction: 12, ring.mcp: -2, ring.pip: -5,
   ring.dip: -3, little.mcp_abduction: 18, little.mcp: -2, little.pip: -5, little.dip: -3}
 # ASL 6: the thumb opposed towards the little finger's pad, the others up and spread.
-asl6: {thumb.cmc_flexion: 9, thumb.cmc_abduction: 13, thumb.mcp: 38, thumb.ip: -9,
+asl6: {thumb.cmc_flexion: 8, thumb.cmc_abduction: 13, thumb.mcp: 38, thumb.ip: -9,
   index.mcp_abduction: 9, index.mcp: 1, index.pip: -7, index.dip: -3, middle.mcp: -2,
   middle.pip: -5, middle.dip: -3, ring.mcp_abduction: 5, ring.mcp: -2, ring.pip: -5,
   ring.dip: -3, little.mcp_abduction: -12, little.mcp: 35, little.pip: 36, little.dip: 37}
