@@ -187,10 +187,7 @@ fn wrapped_rest(v: SkinIn, m: Motion) -> Rest {
     let scale = 1.0 + (cos(own - at_rest) / cos(posed - wrapped) - 1.0) * fade;
     let normal_turn = (wrapped - at_rest - turn) * side * fade;
     out.position = k.origin.xyz + axis * across + radial * scale;
-    // Rodrigues' rotation of the normal about the axis.
-    let n = out.normal;
-    out.normal = n * cos(normal_turn) + cross(axis, n) * sin(normal_turn)
-        + axis * dot(axis, n) * (1.0 - cos(normal_turn));
+    out.normal = rotate(vec4<f32>(axis * sin(0.5 * normal_turn), cos(0.5 * normal_turn)), out.normal);
     return out;
 }
 

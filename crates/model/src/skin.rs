@@ -429,14 +429,7 @@ fn strongest_influences(row: &[f32], p: Vec3, gaps: &MotionGap) -> Influence {
 /// child (with the bodies it carries) it both follows, the one it shares most evenly.
 fn knuckle_of(model: &Model, knuckles: &[Knuckle], influence: &Influence) -> Option<OnKnuckle> {
     let carried_by = |body: u32, child: u32| {
-        let mut b = Some(BodyId::new(body as usize));
-        while let Some(id) = b {
-            if id.index() as u32 == child {
-                return true;
-            }
-            b = model.bodies[id].parent;
-        }
-        false
+        model.is_ancestor(BodyId::new(child as usize), BodyId::new(body as usize))
     };
     knuckles
         .iter()
@@ -455,11 +448,9 @@ fn knuckle_of(model: &Model, knuckles: &[Knuckle], influence: &Influence) -> Opt
         .filter(|(_, shared, _)| *shared > 0.0)
         .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
         .and_then(|(k, _, following)| {
-            let [lo, hi] = WRAP_FOLLOWING;
-            let x = ((following - lo) / (hi - lo)).clamp(0.0, 1.0);
             Some(OnKnuckle {
                 knuckle: u8::try_from(k).ok()?,
-                weight: x * x * (3.0 - 2.0 * x),
+                weight: smoothstep_over(WRAP_FOLLOWING, following),
             })
         })
 }
@@ -577,8 +568,13 @@ fn pass_to_children(joints: &[JointBand], body: usize, p: Vec3, amount: f32, row
 
 /// `3x^2 - 2x^3` of `s` mapped from [-1, 1] to [0, 1].
 fn smoothstep(s: f32) -> f32 {
-    let x = ((s + 1.0) * 0.5).clamp(0.0, 1.0);
-    x * x * (3.0 - 2.0 * x)
+    smoothstep_over([-1.0, 1.0], s)
+}
+
+/// `3t^2 - 2t^3` of `x` mapped from `[e0, e1]` to [0, 1] (clamped).
+fn smoothstep_over([e0, e1]: [f32; 2], x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// Where a joint's skin blends between its parent and child bodies.

@@ -4,7 +4,7 @@
 
 use hand_model::Skin;
 use hand_model::pose::RigidTransform;
-use hand_model::skin::{DualQuat, SkinTwist};
+use hand_model::skin::DualQuat;
 use wgpu::util::DeviceExt;
 
 /// Bodies the skin's uniform block holds (two vec4 each; `Bodies` in `shaders/hand.wgsl`).
@@ -15,8 +15,9 @@ pub const MAX_SKIN_BODIES: usize = 64;
 pub const MAX_SKIN_KNUCKLES: usize = MAX_SKIN_BODIES - 1;
 
 /// The skin's vertex: rest position and normal, ambient factor, bodies and weights, its
-/// section's swell over the twist joint ([`SkinTwist`]; 0 where the skin has none), and its
-/// knuckle (its index plus one, 0 for none) with the weight it takes of the wrap.
+/// section's swell over the twist joint ([`hand_model::skin::SkinTwist`]; 0 where the skin
+/// has none), and its knuckle (its index plus one, 0 for none) with the weight it takes of
+/// the wrap.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct SkinVertex {
@@ -111,8 +112,7 @@ pub fn skin_uniform(bodies: &[RigidTransform], skin: &Skin) -> Vec<[f32; 4]> {
         out[2 * i] = q.real.to_array();
         out[2 * i + 1] = q.dual.to_array();
     }
-    let twist: Option<&SkinTwist> = skin.twist.as_ref();
-    if let Some(twist) = twist {
+    if let Some(twist) = &skin.twist {
         out[2 * MAX_SKIN_BODIES] = twist.origin.extend(twist.angle(bodies)).to_array();
         out[2 * MAX_SKIN_BODIES + 1] = twist.axis.extend(0.0).to_array();
     }

@@ -29,6 +29,7 @@
 
 use glam::{Quat, Vec3};
 
+use super::smoothstep_over;
 use crate::pose::RigidTransform;
 
 /// One hinge whose skin wraps round its head on the outside of the bend.
@@ -101,7 +102,8 @@ impl Knuckle {
         if height <= 0.0 {
             return (p, n);
         }
-        let fade = weight * smoothstep(FADE, height / (height * height + across * across).sqrt());
+        let fade =
+            weight * smoothstep_over(FADE, height / (height * height + across * across).sqrt());
         if fade == 0.0 {
             return (p, n);
         }
@@ -128,11 +130,6 @@ fn normal_at_rest(psi: f32, rest_bend: f32) -> f32 {
     } else {
         half
     }
-}
-
-fn smoothstep([e0, e1]: [f32; 2], x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }
 
 #[cfg(test)]

@@ -59,7 +59,7 @@ impl TwistProfile {
     /// the skin regenerated round the fingers' hulls turned one triangle over in full
     /// pronation, 70 mm from the elbow, where the lean's turn between two sections made the
     /// share change round the section faster than its cap (6 passes: still one); with 8, none
-    /// on either skin, and full supination holds 99.95 % of the bone vertices inside (99.93
+    /// on either skin, and full supination holds 99.90 % of the bone vertices inside (99.93
     /// on the skin before the hulls, where 4 passes held 99.91).
     const SMOOTHING_PASSES: usize = 8;
     /// The most any arc of a section may shorten at the end of the joint's range (the lean's

@@ -19,6 +19,7 @@
 
 use glam::{Vec2, Vec3};
 
+use super::smoothstep;
 use crate::voxels::{Grid, Region};
 
 /// Directions round the axis that each section's radius is sampled in.
@@ -98,8 +99,7 @@ impl DigitHull {
         for j in 0..DIRECTIONS {
             // across[0] is the dorsal: direction j lies cos(angle) from it.
             let [from, to] = PALMAR_FADE;
-            let x = ((direction_angle(j).cos() - to) / (from - to)).clamp(0.0, 1.0);
-            let kept = x * x * (3.0 - 2.0 * x);
+            let kept = smoothstep(to, from, direction_angle(j).cos());
             let profile: Vec<Vec2> = known
                 .iter()
                 .map(|(k, section)| Vec2::new(*k as f32, section[j]))
@@ -178,15 +178,11 @@ fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
     if sorted.len() < 3 {
         return sorted;
     }
-    let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<Vec2> = Vec::with_capacity(2 * sorted.len());
-    for pass in [false, true] {
+    // One chain of left turns through `ordered` onto `hull`, its last point left off (the
+    // next chain starts there).
+    fn chain<'a>(ordered: impl Iterator<Item = &'a Vec2>, hull: &mut Vec<Vec2>) {
+        let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
         let floor = hull.len();
-        let ordered: Box<dyn Iterator<Item = &Vec2>> = if pass {
-            Box::new(sorted.iter().rev())
-        } else {
-            Box::new(sorted.iter())
-        };
         for &p in ordered {
             while hull.len() >= floor + 2
                 && turn(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
@@ -197,6 +193,9 @@ fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
         }
         hull.pop();
     }
+    let mut hull: Vec<Vec2> = Vec::with_capacity(2 * sorted.len());
+    chain(sorted.iter(), &mut hull);
+    chain(sorted.iter().rev(), &mut hull);
     hull
 }
 
